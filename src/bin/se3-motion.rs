@@ -1,0 +1,3 @@
+//! Command-line solver: reads a problem (file or stdin), prints the motion as JSON.
+
+fn main() {}

@@ -1,0 +1,1 @@
+//! Closed-form geodesic for G = αI, eqs. (15)–(18).

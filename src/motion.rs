@@ -1,0 +1,100 @@
+//! A solved motion A(t) ∈ SE(3), delivered at `samples` output times.
+//!
+//! Solvers produce a [`Trajectory`]; [`Motion::sample`] evaluates it at
+//! t_k = k/(samples − 1) and lays the results out as flat arrays with fixed
+//! strides (the layout the JS API hands out as `Float64Array`s).
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Which functional the motion minimizes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Kind {
+    /// Minimum kinetic energy, eq. (11); satisfies (12) and (13).
+    Geodesic,
+    /// Minimum covariant acceleration, eq. (19); satisfies (20) and (21) when G = αI.
+    MinimumAcceleration,
+}
+
+/// The method that produced a motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Eqs. (15)–(18), geodesics with G = αI only.
+    ClosedForm,
+    /// Section 4.2: optimal curve in GA(3) projected onto SE(3).
+    Projection,
+    /// Section 4.1: the Euler–Lagrange boundary-value problem solved by collocation and Newton.
+    Relaxation,
+}
+
+/// Which branch of the rotation logarithm the motion follows from R(0) to R(1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Branch {
+    /// The rotation turns through θ = ‖log(R(0)ᵀR(1))‖ ≤ π about its axis.
+    Short,
+    /// The rotation turns the other way round, through 2π − θ.
+    Long,
+}
+
+/// The state of the body at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct State {
+    /// R(t), orthonormal with det +1.
+    pub rotation: Matrix3<f64>,
+    /// ω(t) in the body frame, ω̂ = RᵀṘ.
+    pub angular_velocity: Vector3<f64>,
+    /// d(t) in the fixed frame.
+    pub position: Vector3<f64>,
+    /// ḋ(t) in the fixed frame.
+    pub velocity: Vector3<f64>,
+}
+
+/// A continuous motion on t ∈ [0, 1] that can be evaluated at any time.
+pub trait Trajectory {
+    /// The state at time `t` ∈ [0, 1].
+    ///
+    /// The sampler calls this with non-decreasing `t`, so an implementation may
+    /// keep a warm start from the previous call (the projection does).
+    fn state(&mut self, t: f64) -> State;
+}
+
+/// A solved motion, sampled at `times`.
+///
+/// Every per-sample array is flat, sample-major, with the stride given in its
+/// doc: sample k of `poses` is `poses[16 * k..16 * k + 16]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motion {
+    /// The functional minimized.
+    pub kind: Kind,
+    /// The method actually used (never `auto`).
+    pub method: Method,
+    /// t_k = k/(samples − 1); stride 1.
+    pub times: Vec<f64>,
+    /// Homogeneous 4×4 pose A(t_k), column-major; stride 16
+    /// (three.js `Matrix4.fromArray(poses, 16 * k)`).
+    pub poses: Vec<f64>,
+    /// d(t_k); stride 3.
+    pub positions: Vec<f64>,
+    /// R(t_k) as a unit quaternion [x, y, z, w] with w ≥ 0 at k = 0 and sign
+    /// continuity along the motion; stride 4.
+    pub quaternions: Vec<f64>,
+    /// Exponential coordinates σ(t_k) of R(t_k), continuous along the motion; stride 3.
+    pub rotation_vectors: Vec<f64>,
+    /// ω(t_k), body frame; stride 3.
+    pub angular_velocities: Vec<f64>,
+    /// ḋ(t_k), fixed frame; stride 3.
+    pub velocities: Vec<f64>,
+    /// The minimized functional of the motion: E (11) for geodesics,
+    /// L_a (19) for minimum-acceleration motions.
+    pub energy: f64,
+    /// Newton iterations (relaxation); 0 for the other methods.
+    pub iterations: usize,
+    /// Final max-norm collocation residual (relaxation); 0 for the other methods.
+    pub residual: f64,
+    /// Mesh points used (relaxation only).
+    pub mesh: Option<usize>,
+    /// The branch of the logarithm followed (closed form and relaxation).
+    pub branch: Option<Branch>,
+    /// Projection only: the smallest singular value of M(t)W over the samples.
+    /// At the ends it equals the smallest eigenvalue of W; near 0 the projection degenerates.
+    pub min_singular_value: Option<f64>,
+}

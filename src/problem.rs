@@ -1,0 +1,1 @@
+//! The problem format: parsing and validation with field paths.

@@ -1,0 +1,1 @@
+//! The projection method (section 4.2).

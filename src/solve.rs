@@ -1,0 +1,1 @@
+//! Dispatch of a problem to its method.
