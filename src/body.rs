@@ -23,10 +23,16 @@ pub struct Body {
 
 fn check_positive(field: &str, value: f64) -> Result<()> {
     if !value.is_finite() {
-        return Err(Error::invalid(field, format!("expected a finite number, got {value}")));
+        return Err(Error::invalid(
+            field,
+            format!("expected a finite number, got {value}"),
+        ));
     }
     if value <= 0.0 {
-        return Err(Error::invalid(field, format!("must be positive, got {value}")));
+        return Err(Error::invalid(
+            field,
+            format!("must be positive, got {value}"),
+        ));
     }
     Ok(())
 }
@@ -78,7 +84,14 @@ impl Body {
         check_positive("body.mass", mass)?;
         let [a, b, c] = size;
         let k = mass / 12.0;
-        Body::from_inertia([k * (b * b + c * c), k * (a * a + c * c), k * (a * a + b * b)], mass)
+        Body::from_inertia(
+            [
+                k * (b * b + c * c),
+                k * (a * a + c * c),
+                k * (a * a + b * b),
+            ],
+            mass,
+        )
     }
 
     /// [Gxx, Gyy, Gzz].

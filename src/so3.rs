@@ -254,7 +254,18 @@ mod tests {
     #[test]
     fn exp_log_round_trip_across_angles() {
         let axis = Vector3::new(0.2, -0.5, 0.84).normalize();
-        for &t in &[0.0, 1e-12, 1e-8, 1e-5, 1e-3, 0.5, 2.0, 3.0, PI - 1e-6, PI - 1e-9] {
+        for &t in &[
+            0.0,
+            1e-12,
+            1e-8,
+            1e-5,
+            1e-3,
+            0.5,
+            2.0,
+            3.0,
+            PI - 1e-6,
+            PI - 1e-9,
+        ] {
             let s = axis * t;
             let back = log(&exp(&s));
             assert!((back - s).norm() < 1e-9 * (1.0 + t), "t = {t}: {back:?}");
@@ -263,7 +274,11 @@ mod tests {
 
     #[test]
     fn log_at_pi_is_deterministic_and_valid() {
-        for axis in [Vector3::x(), -Vector3::y(), Vector3::new(1.0, -2.0, 0.5).normalize()] {
+        for axis in [
+            Vector3::x(),
+            -Vector3::y(),
+            Vector3::new(1.0, -2.0, 0.5).normalize(),
+        ] {
             let r = exp(&(axis * PI));
             let s = log(&r);
             assert!((s.norm() - PI).abs() < 1e-12);

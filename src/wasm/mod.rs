@@ -1,0 +1,1 @@
+//! WebAssembly bindings (wasm32 only): thin wrappers over the core.
