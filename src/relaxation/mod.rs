@@ -1,22 +1,127 @@
-//! The relaxation method (section 4.1).
+//! The relaxation method (section 4.1): the Euler–Lagrange boundary-value
+//! problem, (12) with (7) for geodesics (any valid G) and (20) with (7) for
+//! minimum-acceleration motions (G = αI), solved by fourth-order collocation
+//! and damped Newton with a block-banded linear solver.
 //!
-//! CONTRACT STUB: signatures fixed; bodies to be implemented.
+//! - [`chart`]: the rotation is solved in exponential coordinates τ about the
+//!   midpoint of the branch, R(t) = R_c exp(τ̂(t)), so any start rotation and
+//!   relative rotations up to (and through) π stay far from the singularity of (7);
+//! - [`collocation`]: Lobatto IIIA / Hermite–Simpson equations and their exact Jacobian;
+//! - [`block_banded`]: the O(M·N³) Newton step; [`dense`]: the O((MN)³) reference;
+//! - [`newton`]: damped Newton, with [`continuation`] as its fallback; [`mesh`]: automatic mesh by Richardson estimates;
+//! - [`branches`]: the short and long branch of the logarithm, the cheaper returned;
+//! - [`interpolation`]: the fourth-order Hermite interpolant between mesh points.
+//!
+//! The translation is polynomial, (13) linear and (21) cubic Hermite, and is not relaxed.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use se3_motion::{relaxation, so3, Body, BoundaryConditions, Endpoint, Kind, Trajectory};
+//! let slab = Body::from_inertia([52.0, 4.0, 52.0], 12.0).unwrap();
+//! let end = so3::exp(&Vector3::new(0.5, 1.0, 1.5));
+//! let boundary = BoundaryConditions {
+//!     start: Endpoint::at_rest(nalgebra::Matrix3::identity(), Vector3::zeros()),
+//!     end: Endpoint::at_rest(end, Vector3::new(8.0, 10.0, 12.0)),
+//! };
+//! let mut motion = relaxation::solve(Kind::Geodesic, &slab, &boundary, &Default::default()).unwrap();
+//! assert!(so3::angle_between(&motion.state(1.0).rotation, &end) < 1e-9);
+//! ```
 
+mod block_banded;
+mod branches;
+mod chart;
+mod collocation;
+mod continuation;
+mod dense;
+mod geodesic;
+mod interpolation;
+mod mesh;
+mod minimum_acceleration;
+mod newton;
+mod ode;
 mod options;
 
 pub use options::{Kinematics, RelaxationOptions};
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::motion::{Branch, Kind, State, Trajectory};
+use crate::so3;
+use branches::BranchRequest;
+use geodesic::GeodesicOde;
+use interpolation::MeshSolution;
+use mesh::{
+    BranchFailure, BranchFailureReason, BranchSolution, Settings, CHART_LIMIT, MAX_AUTO_MESH,
+};
+use minimum_acceleration::MinimumAccelerationOde;
+use nalgebra::{Matrix3, Vector3};
+use newton::{FailureReason, LinearSolver};
+use ode::Ode;
+use std::f64::consts::PI;
+
+/// Relative rotations within this angle (rad) of π are rejected for
+/// isotropic geodesics, where the two half-turn geodesics tie.
+pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+
+/// Largest mesh accepted in `options.mesh`.
+pub const MAX_MESH: usize = 1_000_000;
+
+/// Largest entry of |RᵀR − I| accepted for a boundary rotation.
+const ROTATION_TOLERANCE: f64 = 1e-9;
+
+/// The polynomial translation: (13) for geodesics, the cubic Hermite (21) otherwise.
+#[derive(Debug, Clone, Copy)]
+struct Translation {
+    /// d(t) = c₀ + c₁t + c₂t² + c₃t³.
+    coefficients: [Vector3<f64>; 4],
+}
+
+impl Translation {
+    fn new(kind: Kind, boundary: &BoundaryConditions) -> Self {
+        let (d0, d1) = (boundary.start.position, boundary.end.position);
+        let coefficients = match kind {
+            Kind::Geodesic => [d0, d1 - d0, Vector3::zeros(), Vector3::zeros()],
+            Kind::MinimumAcceleration => {
+                let (v0, v1) = (boundary.start.velocity, boundary.end.velocity);
+                [
+                    d0,
+                    v0,
+                    (d1 - d0) * 3.0 - v0 * 2.0 - v1,
+                    (d0 - d1) * 2.0 + v0 + v1,
+                ]
+            }
+        };
+        Translation { coefficients }
+    }
+
+    /// ∫₀¹ m‖ḋ‖² (geodesic) or ∫₀¹ m‖d̈‖² dt (minimum acceleration), exactly.
+    fn functional(&self, kind: Kind, mass: f64) -> f64 {
+        let [_, c1, c2, c3] = self.coefficients;
+        match kind {
+            Kind::Geodesic => mass * c1.norm_squared(),
+            // d̈ = 2c₂ + 6c₃t: ∫‖d̈‖² = 4‖c₂‖² + 12 c₂·c₃ + 12‖c₃‖².
+            Kind::MinimumAcceleration => {
+                mass * (4.0 * c2.norm_squared() + 12.0 * c2.dot(&c3) + 12.0 * c3.norm_squared())
+            }
+        }
+    }
+
+    fn at(&self, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let [c0, c1, c2, c3] = self.coefficients;
+        (
+            c0 + (c1 + (c2 + c3 * t) * t) * t,
+            c1 + (c2 * 2.0 + c3 * (3.0 * t)) * t,
+        )
+    }
+}
 
 /// A motion solved by relaxation, with its solver figures.
 #[derive(Debug, Clone)]
 pub struct RelaxedMotion {
     /// The minimized functional, (11) or (19).
     pub energy: f64,
-    /// Newton iterations of the returned branch's solve.
+    /// Newton iterations of the returned branch's solve (over all mesh levels).
     pub iterations: usize,
     /// Final max-norm collocation residual.
     pub residual: f64,
@@ -24,24 +129,312 @@ pub struct RelaxedMotion {
     pub mesh: usize,
     /// The branch of the logarithm the returned motion follows.
     pub branch: Branch,
+    /// Richardson estimate of the rotation error (rad) of the automatic mesh;
+    /// `None` for a fixed mesh.
+    pub error_estimate: Option<f64>,
+    solution: MeshSolution,
+    centre: Matrix3<f64>,
+    translation: Translation,
+    cursor: usize,
+}
+
+impl RelaxedMotion {
+    /// The chart centre R_c: R(t) = R_c exp(τ̂(t)).
+    pub fn chart_centre(&self) -> Matrix3<f64> {
+        self.centre
+    }
+
+    /// The mesh nodes t_k.
+    pub fn mesh_times(&self) -> &[f64] {
+        &self.solution.t
+    }
+
+    /// (ω̇(t), ω̈(t)) of a minimum-acceleration motion (states x₃, x₄ of (22)),
+    /// `None` for geodesics.
+    pub fn angular_derivatives(&mut self, t: f64) -> Option<(Vector3<f64>, Vector3<f64>)> {
+        if self.solution.n != 12 {
+            return None;
+        }
+        let mut x = [0.0; 12];
+        self.solution.eval(t, &mut self.cursor, &mut x);
+        Some((
+            Vector3::new(x[6], x[7], x[8]),
+            Vector3::new(x[9], x[10], x[11]),
+        ))
+    }
+
+    /// The largest ‖τ‖ over the mesh nodes: the chart's distance from its
+    /// singularity at 2π.
+    pub fn max_chart_radius(&self) -> f64 {
+        self.solution
+            .y
+            .chunks_exact(self.solution.n)
+            .map(|x| (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt())
+            .fold(0.0, f64::max)
+    }
 }
 
 /// Solves the Euler–Lagrange boundary-value problem of `kind`: (12)+(7) for
 /// geodesics (any valid G), (20)+(7) for minimum acceleration (G = αI only;
 /// otherwise `Unsupported` on field `method`, pointing to the projection).
+///
+/// Both branches of the logarithm are considered and the cheaper motion is
+/// returned (see [`RelaxedMotion::branch`]).
+///
+/// Errors: `InvalidInput` for a bad option (`mesh`, `tolerance`,
+/// `maxIterations`), non-finite or non-rotation boundary data, or (isotropic
+/// geodesics) a half-turn between the ends; `NotConverged` when Newton or the
+/// automatic mesh fails on a branch that cannot be excluded.
 pub fn solve(
     kind: Kind,
     body: &Body,
     boundary: &BoundaryConditions,
     options: &RelaxationOptions,
 ) -> Result<RelaxedMotion> {
-    let _ = (kind, body, boundary, options);
-    unimplemented!()
+    solve_with(
+        kind,
+        body,
+        boundary,
+        options,
+        None,
+        LinearSolver::BlockBanded,
+    )
+}
+
+/// Solves one given branch only (no comparison with the other), e.g. to
+/// cross-check [`solve`]'s choice. Errors as [`solve`].
+pub fn solve_branch(
+    kind: Kind,
+    body: &Body,
+    boundary: &BoundaryConditions,
+    options: &RelaxationOptions,
+    branch: Branch,
+) -> Result<RelaxedMotion> {
+    solve_with(
+        kind,
+        body,
+        boundary,
+        options,
+        Some(branch),
+        LinearSolver::BlockBanded,
+    )
+}
+
+/// [`solve`] with every Newton step solved by dense Gaussian elimination on the
+/// whole (M−1)N × (M−1)N system, the paper's O((MN)³) approach (section 6).
+/// For the benchmark's comparison only.
+#[doc(hidden)]
+pub fn solve_dense(
+    kind: Kind,
+    body: &Body,
+    boundary: &BoundaryConditions,
+    options: &RelaxationOptions,
+) -> Result<RelaxedMotion> {
+    solve_with(kind, body, boundary, options, None, LinearSolver::Dense)
+}
+
+fn check_options(options: &RelaxationOptions) -> Result<()> {
+    if let Some(m) = options.mesh {
+        if m < 3 {
+            return Err(Error::invalid(
+                "mesh",
+                format!("expected at least 3 mesh points, got {m}"),
+            ));
+        }
+        if m > MAX_MESH {
+            return Err(Error::invalid(
+                "mesh",
+                format!("at most {MAX_MESH} mesh points, got {m}"),
+            ));
+        }
+    }
+    let tol = options.tolerance;
+    if !(tol.is_finite() && (1e-14..=1e-3).contains(&tol)) {
+        return Err(Error::invalid(
+            "tolerance",
+            format!("expected a number in [1e-14, 1e-3], got {tol}"),
+        ));
+    }
+    if options.max_iterations == 0 {
+        return Err(Error::invalid("maxIterations", "must be at least 1, got 0"));
+    }
+    Ok(())
+}
+
+fn check_boundary(kind: Kind, boundary: &BoundaryConditions) -> Result<()> {
+    for (name, end) in [("start", &boundary.start), ("end", &boundary.end)] {
+        let mut fields: Vec<(&str, &[f64])> = vec![
+            ("rotation", end.rotation.as_slice()),
+            ("position", end.position.as_slice()),
+        ];
+        if kind == Kind::MinimumAcceleration {
+            fields.push(("angularVelocity", end.angular_velocity.as_slice()));
+            fields.push(("velocity", end.velocity.as_slice()));
+        }
+        for (field, values) in fields {
+            if values.iter().any(|v| !v.is_finite()) {
+                return Err(Error::invalid(
+                    format!("{name}.{field}"),
+                    "expected finite numbers",
+                ));
+            }
+        }
+        let r = &end.rotation;
+        let defect = (r.transpose() * r - Matrix3::identity()).abs().max();
+        if defect > ROTATION_TOLERANCE || r.determinant() <= 0.0 {
+            return Err(Error::invalid(
+                format!("{name}.rotation"),
+                format!(
+                    "not a rotation matrix (|RᵀR − I| = {defect:.3e}, det = {:.6})",
+                    r.determinant()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The field a failure is most likely due to, for the error message.
+fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure, mesh: Option<usize>) -> Error {
+    let velocity_field = match kind {
+        Kind::Geodesic => "end.rotation",
+        Kind::MinimumAcceleration => "start.angularVelocity",
+    };
+    let which = match branch {
+        Branch::Short => "short",
+        Branch::Long => "long",
+    };
+    let (field, hint) = match failure.reason {
+        BranchFailureReason::Newton(FailureReason::MaxIterations) => (
+            "maxIterations",
+            format!(
+                "the {which} branch needs more Newton iterations: raise maxIterations, \
+                 or reduce the boundary velocities"
+            ),
+        ),
+        BranchFailureReason::Newton(FailureReason::Stalled) => (
+            velocity_field,
+            format!(
+                "Newton's line search found no descent on the {which} branch; reduce the \
+                 boundary velocities, or use \"projection\""
+            ),
+        ),
+        BranchFailureReason::Newton(FailureReason::Chart) | BranchFailureReason::ChartBreakdown => (
+            velocity_field,
+            format!(
+                "the {which}-branch motion turns further than the exponential chart of (7) \
+                 reaches (‖τ‖ must stay below 2π − 0.3 = {CHART_LIMIT:.3}); reduce the boundary \
+                 velocities, or use \"projection\""
+            ),
+        ),
+        BranchFailureReason::MeshLimit => (
+            "mesh",
+            format!(
+                "the automatic mesh reached {MAX_AUTO_MESH} points on the {which} branch without \
+                 meeting its accuracy target; set mesh explicitly, or reduce the boundary velocities"
+            ),
+        ),
+    };
+    let _ = mesh;
+    Error::NotConverged {
+        field: field.to_string(),
+        iterations: failure.iterations,
+        residual: failure.residual,
+        hint,
+    }
+}
+
+fn solve_with(
+    kind: Kind,
+    body: &Body,
+    boundary: &BoundaryConditions,
+    options: &RelaxationOptions,
+    only: Option<Branch>,
+    solver: LinearSolver,
+) -> Result<RelaxedMotion> {
+    check_options(options)?;
+    check_boundary(kind, boundary)?;
+    let inertia = body.inertia();
+    let ode = match kind {
+        Kind::Geodesic => Ode::Geodesic(GeodesicOde {
+            inertia,
+            kinematics: options.kinematics,
+        }),
+        Kind::MinimumAcceleration => {
+            if !body.is_isotropic() {
+                return Err(Error::unsupported(
+                    "method",
+                    format!(
+                        "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
+                         not in the paper's method: the relaxation solves (20), which holds for \
+                         G = αI only; use \"projection\"",
+                        inertia.x, inertia.y, inertia.z
+                    ),
+                ));
+            }
+            Ode::MinimumAcceleration(MinimumAccelerationOde {
+                kinematics: options.kinematics,
+            })
+        }
+    };
+    let relative = boundary.start.rotation.transpose() * boundary.end.rotation;
+    let short = so3::log(&relative);
+    let theta = short.norm();
+    if kind == Kind::Geodesic && body.is_isotropic() && theta > PI - HALF_TURN_TOLERANCE {
+        return Err(Error::invalid(
+            "end.rotation",
+            format!(
+                "the rotation from start to end is a half-turn ({theta:.9} rad, within \
+                 {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
+                 move the end rotation off the half-turn"
+            ),
+        ));
+    }
+    let request = BranchRequest {
+        ode: &ode,
+        inertia: &inertia,
+        boundary,
+        short,
+        kinematics: options.kinematics,
+        mesh: options.mesh,
+        settings: Settings {
+            tolerance: options.tolerance,
+            max_iterations: options.max_iterations,
+            solver,
+        },
+    };
+    let result = request.solve(only);
+    let solved: BranchSolution =
+        result.map_err(|(branch, failure)| failure_error(kind, branch, failure, options.mesh))?;
+    let translation = Translation::new(kind, boundary);
+    Ok(RelaxedMotion {
+        energy: solved.rotational + translation.functional(kind, body.mass()),
+        iterations: solved.iterations,
+        residual: solved.residual,
+        mesh: solved.solution.t.len(),
+        branch: solved.problem.branch,
+        error_estimate: solved.error_estimate,
+        centre: solved.problem.centre,
+        solution: solved.solution,
+        translation,
+        cursor: 0,
+    })
 }
 
 impl Trajectory for RelaxedMotion {
     fn state(&mut self, t: f64) -> State {
-        let _ = t;
-        unimplemented!()
+        let mut x = [0.0; 12];
+        let n = self.solution.n.min(12);
+        self.solution.eval(t, &mut self.cursor, &mut x[..n]);
+        let tau = Vector3::new(x[0], x[1], x[2]);
+        let (position, velocity) =
+            self.translation
+                .at(if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) });
+        State {
+            rotation: self.centre * so3::exp(&tau),
+            angular_velocity: Vector3::new(x[3], x[4], x[5]),
+            position,
+            velocity,
+        }
     }
 }

@@ -1,0 +1,219 @@
+//! The Newton system of the collocation, solved by block elimination in
+//! O(M·N³) (the staircase of Numerical Recipes' `solvde`).
+//!
+//! The boundary conditions fix the first p = N/2 components of y at both ends,
+//! so the unknowns are the last p components at nodes 0 and M − 1 and all N
+//! components in between. Interval k contributes N equations in (Δy_k, Δy_{k+1}).
+//! Sweeping k = 0, 1, …: the p equations left over from the previous interval
+//! (in Δy_k only) are stacked on the N new ones; Gaussian elimination with
+//! partial pivoting over these rows removes Δy_k, leaving N pivot rows (kept
+//! for back substitution) and again p rows in Δy_{k+1} only. This is banded
+//! Gaussian elimination with partial pivoting, ordered by blocks.
+
+/// Preallocated workspace for one mesh.
+#[derive(Debug, Clone)]
+pub(crate) struct BlockBandedSolver {
+    n: usize,
+    p: usize,
+    m: usize,
+    /// Per interval: the pivot rows, w_k × (2N + 1) (row stride 2N + 1).
+    store: Vec<f64>,
+    /// The rows being eliminated, (N + p) × (2N + 1).
+    work: Vec<f64>,
+    carry: Vec<f64>,
+    x: Vec<f64>,
+}
+
+/// Unknowns of node k: the p free components at the ends, all N inside.
+#[inline]
+fn width(n: usize, p: usize, m: usize, k: usize) -> usize {
+    if k == 0 || k + 1 == m {
+        p
+    } else {
+        n
+    }
+}
+
+/// First free component of y_k.
+#[inline]
+fn offset(p: usize, m: usize, k: usize) -> usize {
+    if k == 0 || k + 1 == m {
+        p
+    } else {
+        0
+    }
+}
+
+/// A pivot below this (relative to the row scale) counts as singular.
+const SINGULAR: f64 = 1e-300;
+
+impl BlockBandedSolver {
+    pub(crate) fn new(n: usize, m: usize) -> Self {
+        let stride = 2 * n + 1;
+        let p = n / 2;
+        BlockBandedSolver {
+            n,
+            p,
+            m,
+            store: vec![0.0; m.saturating_sub(1) * n * stride],
+            work: vec![0.0; (n + p) * stride],
+            carry: vec![0.0; p * (n + 1)],
+            x: vec![0.0; m * n],
+        }
+    }
+
+    /// Solves Σ blocks · Δy = −r for Δy (M × N, fixed components 0).
+    /// `false` when the system is singular.
+    pub(crate) fn solve(&mut self, a: &[f64], b: &[f64], r: &[f64], dy: &mut [f64]) -> bool {
+        match (self.n, self.p) {
+            (6, 3) => self.solve_n::<6, 3>(a, b, r, dy),
+            (12, 6) => self.solve_n::<12, 6>(a, b, r, dy),
+            _ => false,
+        }
+    }
+
+    /// [`Self::solve`] for compile-time N and p = N/2.
+    fn solve_n<const N: usize, const P: usize>(
+        &mut self,
+        a: &[f64],
+        b: &[f64],
+        r: &[f64],
+        dy: &mut [f64],
+    ) -> bool {
+        let (n, p, m) = (N, P, self.m);
+        if m < 2 {
+            return false;
+        }
+        let stride = 2 * n + 1;
+        let nn = n * n;
+        for k in 0..m - 1 {
+            let wc = width(n, p, m, k);
+            let wn = width(n, p, m, k + 1);
+            let (oc, on) = (offset(p, m, k), offset(p, m, k + 1));
+            let cols = wc + wn + 1;
+            let carry_rows = if k == 0 { 0 } else { p };
+            let rows = carry_rows + n;
+            let w = &mut self.work;
+            // Carry rows: coefficients of Δy_k, zeros for Δy_{k+1}, right-hand side.
+            for i in 0..carry_rows {
+                let row = &mut w[i * stride..i * stride + cols];
+                row[..wc].copy_from_slice(&self.carry[i * (n + 1)..i * (n + 1) + wc]);
+                row[wc..wc + wn].fill(0.0);
+                row[wc + wn] = self.carry[i * (n + 1) + wc];
+            }
+            for i in 0..n {
+                let row = &mut w[(carry_rows + i) * stride..(carry_rows + i) * stride + cols];
+                let ar = &a[k * nn + i * n..k * nn + (i + 1) * n];
+                let br = &b[k * nn + i * n..k * nn + (i + 1) * n];
+                row[..wc].copy_from_slice(&ar[oc..oc + wc]);
+                row[wc..wc + wn].copy_from_slice(&br[on..on + wn]);
+                row[wc + wn] = -r[k * n + i];
+            }
+            // Eliminate the wc columns of Δy_k.
+            for j in 0..wc {
+                let mut piv = j;
+                let mut best = w[j * stride + j].abs();
+                for i in j + 1..rows {
+                    let v = w[i * stride + j].abs();
+                    if v > best {
+                        best = v;
+                        piv = i;
+                    }
+                }
+                if !(best > SINGULAR) {
+                    return false;
+                }
+                if piv != j {
+                    for c in j..cols {
+                        w.swap(j * stride + c, piv * stride + c);
+                    }
+                }
+                let inv = 1.0 / w[j * stride + j];
+                for i in j + 1..rows {
+                    let factor = w[i * stride + j] * inv;
+                    if factor != 0.0 {
+                        for c in j + 1..cols {
+                            w[i * stride + c] -= factor * w[j * stride + c];
+                        }
+                    }
+                }
+            }
+            let st = &mut self.store[k * n * stride..];
+            st[..wc * stride].copy_from_slice(&w[..wc * stride]);
+            // The p rows left form the next carry (columns of Δy_{k+1} and rhs).
+            for i in 0..p {
+                let src = (wc + i) * stride;
+                let dst = i * (n + 1);
+                self.carry[dst..dst + wn].copy_from_slice(&w[src + wc..src + wc + wn]);
+                self.carry[dst + wn] = w[src + wc + wn];
+            }
+        }
+        // Last node: p × p system in the free components of Δy_{M−1}.
+        let last = m - 1;
+        let wl = width(n, p, m, last);
+        let cs = n + 1;
+        let c = &mut self.carry;
+        for j in 0..wl {
+            let mut piv = j;
+            let mut best = c[j * cs + j].abs();
+            for i in j + 1..wl {
+                let v = c[i * cs + j].abs();
+                if v > best {
+                    best = v;
+                    piv = i;
+                }
+            }
+            if !(best > SINGULAR) {
+                return false;
+            }
+            if piv != j {
+                for col in j..=wl {
+                    let (x1, x2) = (j * cs + col, piv * cs + col);
+                    c.swap(x1, x2);
+                }
+                // The rhs sits at column wl.
+            }
+            let inv = 1.0 / c[j * cs + j];
+            for i in j + 1..wl {
+                let factor = c[i * cs + j] * inv;
+                for col in j + 1..=wl {
+                    c[i * cs + col] -= factor * c[j * cs + col];
+                }
+            }
+        }
+        let x = &mut self.x;
+        let ol = if m == 1 { 0 } else { p };
+        let xl = last * n;
+        for j in (0..wl).rev() {
+            let mut s = c[j * cs + wl];
+            for i in j + 1..wl {
+                s -= c[j * cs + i] * x[xl + ol + i];
+            }
+            x[xl + ol + j] = s / c[j * cs + j];
+        }
+        // Back substitution through the stored pivot rows.
+        for k in (0..m - 1).rev() {
+            let wc = width(n, p, m, k);
+            let wn = width(n, p, m, k + 1);
+            let (oc, on) = (offset(p, m, k), offset(p, m, k + 1));
+            let cols = wc + wn + 1;
+            let st = &self.store[k * n * stride..];
+            for j in (0..wc).rev() {
+                let row = &st[j * stride..j * stride + cols];
+                let mut s = row[wc + wn];
+                for i in j + 1..wc {
+                    s -= row[i] * x[k * n + oc + i];
+                }
+                for i in 0..wn {
+                    s -= row[wc + i] * x[(k + 1) * n + on + i];
+                }
+                x[k * n + oc + j] = s / row[j];
+            }
+        }
+        for k in [0, m - 1] {
+            x[k * n..k * n + p].fill(0.0);
+        }
+        dy.copy_from_slice(&x[..m * n]);
+        dy.iter().all(|v| v.is_finite())
+    }
+}

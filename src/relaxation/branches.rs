@@ -1,0 +1,228 @@
+//! Choosing the branch of the logarithm: the minimizer, not merely an extremal.
+//!
+//! Paths from R(0) to R(1) fall into two homotopy classes (π₁(SO(3)) = ℤ₂).
+//! In the centred chart a candidate is fixed by its winding k, s = (θ + 2πk)n:
+//! k = 0 is the short branch (θ), k = −1 the long branch (−(2π − θ)n, turning
+//! the other way), and for minimum acceleration also k = +1 (turning on
+//! through θ + 2π, the long class again: the cheaper long-class motion when
+//! the body already spins along n). Each candidate is solved and the cheapest
+//! returned, its class reported as [`Branch`].
+//!
+//! A candidate is skipped when a lower bound for its whole class exceeds the
+//! best energy found:
+//! - geodesics: any curve of the long class has bi-invariant length ≥ 2π − θ,
+//!   so its rotational energy (11) is ≥ G_min(2π − θ)² (Cauchy–Schwarz);
+//! - minimum acceleration (G = αI): with the spatial angular velocity w = Rω,
+//!   ẇ = Rω̇, so ∫‖ω̇‖² = ∫‖ẇ‖² with w(0), w(1) fixed. Writing
+//!   w = w_lin + u (w_lin linear, u(0) = u(1) = 0) gives
+//!   ∫‖ẇ‖² = ‖w(1) − w(0)‖² + ∫‖u̇‖², and ∫‖u‖ ≤ ‖u‖₂ ≤ ‖u̇‖₂/π (Wirtinger).
+//!   A long-class curve needs ∫‖w‖ ≥ 2π − θ, and ∫‖w‖ ≤ ∫‖w_lin‖ + ∫‖u‖, so
+//!   (19) ≥ α(‖w(1) − w(0)‖² + π² max(0, 2π − θ − ∫‖w_lin‖)²).
+//!
+//! With the automatic mesh, a further candidate is first solved on the initial
+//! mesh only and refined only when its energy there is within
+//! [`SCREEN_MARGIN`] of the best. A candidate whose Newton iteration fails
+//! (also after continuation) is an error unless its class is excluded by the
+//! bound or represented by another candidate that converged.
+
+use super::chart::{branch_of, ChartedProblem};
+use super::continuation::solve_by_continuation;
+use super::mesh::{initial_mesh, refine, solve_fixed, BranchFailure, BranchSolution, Settings};
+use super::ode::Ode;
+use super::options::Kinematics;
+use crate::boundary::BoundaryConditions;
+use crate::motion::Branch;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+/// Relative margin by which a coarse candidate's energy must exceed the best
+/// to be discarded without refinement (the coarse energy is far more accurate).
+pub(crate) const SCREEN_MARGIN: f64 = 1e-2;
+
+/// Below this relative angle the long class (a full turn about an axis the
+/// data do not define) is not considered.
+pub(crate) const LONG_MIN_ANGLE: f64 = 1e-6;
+
+/// What to solve.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BranchRequest<'a> {
+    pub(crate) ode: &'a Ode,
+    pub(crate) inertia: &'a Vector3<f64>,
+    pub(crate) boundary: &'a BoundaryConditions,
+    /// The principal logarithm of R(0)ᵀR(1).
+    pub(crate) short: Vector3<f64>,
+    pub(crate) kinematics: Kinematics,
+    pub(crate) mesh: Option<usize>,
+    pub(crate) settings: Settings,
+}
+
+impl BranchRequest<'_> {
+    fn problem(&self, winding: i32) -> ChartedProblem {
+        ChartedProblem::new(self.boundary, &self.short, winding, self.kinematics)
+    }
+
+    /// The windings to consider for a class (`None`: both classes).
+    fn windings(&self, class: Option<Branch>) -> Vec<i32> {
+        let long_ok = self.short.norm() >= LONG_MIN_ANGLE;
+        let long: &[i32] = match self.ode {
+            Ode::Geodesic(_) => &[-1],
+            Ode::MinimumAcceleration(_) => &[-1, 1],
+        };
+        let mut out = Vec::new();
+        if class != Some(Branch::Long) {
+            out.push(0);
+        }
+        if class != Some(Branch::Short) && long_ok {
+            out.extend_from_slice(long);
+        }
+        out
+    }
+
+    /// A lower bound of the rotational functional over the whole long class.
+    fn long_class_bound(&self) -> f64 {
+        let theta = self.short.norm();
+        let length = 2.0 * PI - theta;
+        match self.ode {
+            Ode::Geodesic(_) => self.inertia.min() * length * length,
+            Ode::MinimumAcceleration(_) => {
+                let w0 = self.boundary.start.rotation * self.boundary.start.angular_velocity;
+                let w1 = self.boundary.end.rotation * self.boundary.end.angular_velocity;
+                // ‖w_lin(t)‖ is convex in t, so the trapezoid rule overestimates
+                // its integral, keeping the bound a bound.
+                const PANELS: usize = 64;
+                let norm_at = |k: usize| (w0 + (w1 - w0) * (k as f64 / PANELS as f64)).norm();
+                let mut travel = 0.5 * (norm_at(0) + norm_at(PANELS));
+                for k in 1..PANELS {
+                    travel += norm_at(k);
+                }
+                travel /= PANELS as f64;
+                let deficit = (length - travel).max(0.0);
+                self.inertia.min() * ((w1 - w0).norm_squared() + PI * PI * deficit * deficit)
+            }
+        }
+    }
+
+    /// A candidate on the given or initial mesh, Newton from the guess.
+    fn coarse(&self, winding: i32) -> Result<BranchSolution, BranchFailure> {
+        let m = self.mesh.unwrap_or_else(|| initial_mesh(self.ode));
+        solve_fixed(
+            self.ode,
+            self.inertia,
+            &self.problem(winding),
+            m,
+            &self.settings,
+        )
+    }
+
+    /// The same by continuation, after Newton from the guess failed with `failure`.
+    fn coarse_by_continuation(
+        &self,
+        winding: i32,
+        failure: BranchFailure,
+    ) -> Result<BranchSolution, BranchFailure> {
+        let m = self.mesh.unwrap_or_else(|| initial_mesh(self.ode));
+        solve_by_continuation(
+            self.ode,
+            self.inertia,
+            &self.problem(winding),
+            m,
+            &self.settings,
+            failure,
+        )
+    }
+
+    fn finish(&self, coarse: BranchSolution) -> Result<BranchSolution, BranchFailure> {
+        match self.mesh {
+            Some(_) => Ok(coarse),
+            None => refine(self.ode, self.inertia, coarse, &self.settings),
+        }
+    }
+
+    /// The cheapest candidate of `class` (`None`: of both classes).
+    ///
+    /// Newton from the guess is tried on every candidate first; the (costly)
+    /// continuation only on failed candidates whose class is neither
+    /// represented by a converged candidate nor excluded by the bound.
+    pub(crate) fn solve(
+        &self,
+        class: Option<Branch>,
+    ) -> Result<BranchSolution, (Branch, BranchFailure)> {
+        let mut best: Option<BranchSolution> = None;
+        let mut converged = [false; 2];
+        let mut failures: Vec<(Branch, BranchFailure)> = Vec::new();
+        let class_index = |b: Branch| usize::from(b == Branch::Long);
+        let mut pending: Vec<(i32, BranchFailure)> = Vec::new();
+        let windings = self.windings(class);
+        for pass in 0..2 {
+            let todo: Vec<(i32, Option<BranchFailure>)> = if pass == 0 {
+                windings.iter().map(|&w| (w, None)).collect()
+            } else {
+                std::mem::take(&mut pending)
+                    .into_iter()
+                    .filter(|(w, _)| !converged[class_index(branch_of(*w))])
+                    .map(|(w, f)| (w, Some(f)))
+                    .collect()
+            };
+            for (winding, earlier) in todo {
+                let branch = branch_of(winding);
+                if let (Some(b), Branch::Long) = (&best, branch) {
+                    if self.long_class_bound() > b.rotational {
+                        continue;
+                    }
+                }
+                let attempt = match earlier {
+                    None => self.coarse(winding),
+                    Some(f) => self.coarse_by_continuation(winding, f),
+                };
+                let coarse = match attempt {
+                    Ok(c) => c,
+                    Err(e) => {
+                        if pass == 0 {
+                            pending.push((winding, e));
+                        } else {
+                            failures.push((branch, e));
+                        }
+                        continue;
+                    }
+                };
+                if let Some(b) = &best {
+                    if self.mesh.is_none()
+                        && coarse.rotational > b.rotational * (1.0 + SCREEN_MARGIN)
+                    {
+                        converged[class_index(branch)] = true;
+                        continue;
+                    }
+                }
+                match self.finish(coarse) {
+                    Ok(s) => {
+                        converged[class_index(branch)] = true;
+                        if best.as_ref().is_none_or(|b| s.rotational < b.rotational) {
+                            best = Some(s);
+                        }
+                    }
+                    Err(e) => failures.push((branch, e)),
+                }
+            }
+        }
+        // A failed candidate is tolerable only if its class is represented or excluded.
+        for (branch, failure) in failures {
+            let excluded = match (&best, branch) {
+                (Some(b), Branch::Long) => self.long_class_bound() > b.rotational,
+                _ => false,
+            };
+            if !converged[class_index(branch)] && !excluded {
+                return Err((branch, failure));
+            }
+        }
+        best.ok_or((
+            class.unwrap_or(Branch::Short),
+            BranchFailure {
+                reason: super::mesh::BranchFailureReason::Newton(
+                    super::newton::FailureReason::Stalled,
+                ),
+                iterations: 0,
+                residual: f64::INFINITY,
+            },
+        ))
+    }
+}

@@ -1,0 +1,222 @@
+//! Solving one branch on a mesh: a given mesh, or the automatic mesh that
+//! refines until the estimated rotation error is below [`TARGET_ERROR`].
+//!
+//! The error estimate is Richardson's: the scheme is fourth order, so with
+//! solutions on meshes of spacing h_c > h_f, e_f ≈ ‖τ_f − τ_c‖ / ((h_c/h_f)⁴ − 1),
+//! measured at every fine node with τ_c the coarse interpolant (which includes
+//! points inside the coarse intervals, so the interpolation error is seen too).
+//! Since ‖dexp‖ ≤ 1, an error in τ bounds the rotation error in radians.
+
+use super::chart::ChartedProblem;
+use super::collocation::Collocation;
+use super::interpolation::{uniform_mesh, MeshSolution};
+use super::newton::{newton, FailureReason, LinearSolver};
+use super::ode::Ode;
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+
+/// The automatic mesh aims at this rotation error (rad); the product promises 1e-6.
+pub(crate) const TARGET_ERROR: f64 = 1e-7;
+/// The automatic mesh gives up beyond this many points.
+pub(crate) const MAX_AUTO_MESH: usize = 8193;
+/// Results with ‖τ‖ beyond this anywhere are rejected: the chart of (7) breaks down at 2π.
+pub(crate) const CHART_LIMIT: f64 = 2.0 * PI - 0.3;
+
+/// Newton settings shared by every mesh level.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Settings {
+    pub(crate) tolerance: f64,
+    pub(crate) max_iterations: usize,
+    pub(crate) solver: LinearSolver,
+}
+
+/// Why a branch has no solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum BranchFailureReason {
+    Newton(FailureReason),
+    /// The solution reaches ‖τ‖ > [`CHART_LIMIT`].
+    ChartBreakdown,
+    /// The automatic mesh could not meet [`TARGET_ERROR`] within [`MAX_AUTO_MESH`].
+    MeshLimit,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct BranchFailure {
+    pub(crate) reason: BranchFailureReason,
+    pub(crate) iterations: usize,
+    pub(crate) residual: f64,
+}
+
+/// A converged branch.
+#[derive(Debug, Clone)]
+pub(crate) struct BranchSolution {
+    pub(crate) problem: ChartedProblem,
+    pub(crate) solution: MeshSolution,
+    /// Newton iterations over all mesh levels.
+    pub(crate) iterations: usize,
+    pub(crate) residual: f64,
+    /// The rotational part of (11) or (19).
+    pub(crate) rotational: f64,
+    /// Richardson estimate of the rotation error (automatic mesh only).
+    pub(crate) error_estimate: Option<f64>,
+}
+
+/// ωᵀGω (geodesic) or ω̇ᵀGω̇ (minimum acceleration, a = ω̇ for G = αI) of a state.
+#[inline]
+fn integrand(ode: &Ode, inertia: &Vector3<f64>, x: &[f64]) -> f64 {
+    let o = match ode {
+        Ode::Geodesic(_) => 3,
+        Ode::MinimumAcceleration(_) => 6,
+    };
+    inertia[0] * x[o] * x[o] + inertia[1] * x[o + 1] * x[o + 1] + inertia[2] * x[o + 2] * x[o + 2]
+}
+
+/// Damped Newton on the mesh `t` from `y` (boundary values are imposed here).
+pub(crate) fn solve_on_mesh(
+    ode: &Ode,
+    inertia: &Vector3<f64>,
+    problem: &ChartedProblem,
+    t: Vec<f64>,
+    mut y: Vec<f64>,
+    settings: &Settings,
+) -> Result<BranchSolution, BranchFailure> {
+    let n = ode.dim();
+    problem.impose_boundary(&mut y, n);
+    let mut colloc = Collocation::new(n, t);
+    let report = newton(
+        ode,
+        &mut colloc,
+        settings.solver,
+        &mut y,
+        settings.tolerance,
+        settings.max_iterations,
+    );
+    if let Some(reason) = report.failure {
+        return Err(BranchFailure {
+            reason: BranchFailureReason::Newton(reason),
+            iterations: report.iterations,
+            residual: report.residual,
+        });
+    }
+    let m = colloc.mesh_len();
+    // Simpson per interval with the stage y_m: fourth order, like the scheme.
+    let mut rotational = 0.0;
+    let mut max_tau = 0.0_f64;
+    for k in 0..m - 1 {
+        let h = colloc.t[k + 1] - colloc.t[k];
+        let (y0, y1) = (&y[k * n..(k + 1) * n], &y[(k + 1) * n..(k + 2) * n]);
+        let ym = &colloc.ym[k * n..(k + 1) * n];
+        rotational += h / 6.0
+            * (integrand(ode, inertia, y0)
+                + 4.0 * integrand(ode, inertia, ym)
+                + integrand(ode, inertia, y1));
+        for x in [y0, ym] {
+            max_tau = max_tau.max((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt());
+        }
+    }
+    if let Some(x) = y.get((m - 1) * n..m * n) {
+        max_tau = max_tau.max((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt());
+    }
+    if !(max_tau <= CHART_LIMIT) {
+        return Err(BranchFailure {
+            reason: BranchFailureReason::ChartBreakdown,
+            iterations: report.iterations,
+            residual: report.residual,
+        });
+    }
+    let f = std::mem::take(&mut colloc.f);
+    Ok(BranchSolution {
+        problem: *problem,
+        solution: MeshSolution {
+            n,
+            t: colloc.t,
+            y,
+            f,
+        },
+        iterations: report.iterations,
+        residual: report.residual,
+        rotational,
+        error_estimate: None,
+    })
+}
+
+/// The first mesh of the automatic refinement.
+pub(crate) fn initial_mesh(ode: &Ode) -> usize {
+    match ode {
+        Ode::Geodesic(_) => 17,
+        Ode::MinimumAcceleration(_) => 25,
+    }
+}
+
+/// The initial guess of the problem on nodes `t`.
+pub(crate) fn guess(ode: &Ode, problem: &ChartedProblem, t: &[f64]) -> Vec<f64> {
+    match ode {
+        Ode::Geodesic(_) => problem.geodesic_guess(t),
+        Ode::MinimumAcceleration(_) => problem.minimum_acceleration_guess(t),
+    }
+}
+
+/// A branch on exactly `m` uniform mesh points, from the initial guess.
+pub(crate) fn solve_fixed(
+    ode: &Ode,
+    inertia: &Vector3<f64>,
+    problem: &ChartedProblem,
+    m: usize,
+    settings: &Settings,
+) -> Result<BranchSolution, BranchFailure> {
+    let t = uniform_mesh(m);
+    let y = guess(ode, problem, &t);
+    solve_on_mesh(ode, inertia, problem, t, y, settings)
+}
+
+/// Refines a converged solution until the estimated error meets [`TARGET_ERROR`].
+pub(crate) fn refine(
+    ode: &Ode,
+    inertia: &Vector3<f64>,
+    coarse: BranchSolution,
+    settings: &Settings,
+) -> Result<BranchSolution, BranchFailure> {
+    let n = ode.dim();
+    let mut coarse = coarse;
+    let mut iterations = coarse.iterations;
+    let mut m_fine = 2 * coarse.solution.t.len() - 1;
+    loop {
+        let t = uniform_mesh(m_fine);
+        let start = coarse.solution.resample(&t);
+        let mut fine = solve_on_mesh(ode, inertia, &coarse.problem, t, start.clone(), settings)
+            .map_err(|e| BranchFailure {
+                iterations: iterations + e.iterations,
+                ..e
+            })?;
+        iterations += fine.iterations;
+        let diff = fine
+            .solution
+            .y
+            .chunks_exact(n)
+            .zip(start.chunks_exact(n))
+            .map(|(a, b)| {
+                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+            })
+            .fold(0.0_f64, f64::max);
+        let ratio = (m_fine - 1) as f64 / (coarse.solution.t.len() - 1) as f64;
+        let estimate = diff / (ratio.powi(4) - 1.0);
+        fine.iterations = iterations;
+        fine.error_estimate = Some(estimate);
+        if estimate <= TARGET_ERROR {
+            return Ok(fine);
+        }
+        if m_fine >= MAX_AUTO_MESH {
+            return Err(BranchFailure {
+                reason: BranchFailureReason::MeshLimit,
+                iterations,
+                residual: fine.residual,
+            });
+        }
+        // h needed for the target, with a safety factor; at least 1.5× finer.
+        let intervals = (m_fine - 1) as f64;
+        let wanted = intervals * (estimate / TARGET_ERROR).powf(0.25) * 1.25;
+        let next = (wanted.max(1.5 * intervals).ceil() as usize + 1).min(MAX_AUTO_MESH);
+        coarse = fine;
+        m_fine = next;
+    }
+}
