@@ -120,7 +120,7 @@ impl BlockBandedSolver {
                         piv = i;
                     }
                 }
-                if !(best > SINGULAR) {
+                if best.is_nan() || best <= SINGULAR {
                     return false;
                 }
                 if piv != j {
@@ -163,7 +163,7 @@ impl BlockBandedSolver {
                     piv = i;
                 }
             }
-            if !(best > SINGULAR) {
+            if best.is_nan() || best <= SINGULAR {
                 return false;
             }
             if piv != j {

@@ -70,7 +70,7 @@ impl DenseSolver {
                     piv = i;
                 }
             }
-            if !(best > 1e-300) {
+            if best.is_nan() || best <= 1e-300 {
                 return false;
             }
             if piv != j {

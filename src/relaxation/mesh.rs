@@ -117,7 +117,7 @@ pub(crate) fn solve_on_mesh(
     if let Some(x) = y.get((m - 1) * n..m * n) {
         max_tau = max_tau.max((x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt());
     }
-    if !(max_tau <= CHART_LIMIT) {
+    if max_tau.is_nan() || max_tau > CHART_LIMIT {
         return Err(BranchFailure {
             reason: BranchFailureReason::ChartBreakdown,
             iterations: report.iterations,

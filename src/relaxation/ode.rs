@@ -31,7 +31,7 @@ impl Ode {
     #[inline]
     pub(crate) fn eval(&self, x: &[f64], f: &mut [f64], jac: Option<&mut [f64]>) -> bool {
         let s2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
-        if !(s2 < CHART_GUARD * CHART_GUARD) || x.iter().any(|v| !v.is_finite()) {
+        if s2.is_nan() || s2 >= CHART_GUARD * CHART_GUARD || x.iter().any(|v| !v.is_finite()) {
             return false;
         }
         match self {

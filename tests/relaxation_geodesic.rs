@@ -1,0 +1,361 @@
+//! The relaxation geodesic (12) with (7), checked against computations that
+//! do not use the solver: the closed form of the isotropic case written here,
+//! the ODE residual by finite differences of the sampled motion, and a
+//! separate RK4 shooting integrator on R (tests/relaxation_support).
+#![cfg(not(target_arch = "wasm32"))]
+
+mod relaxation_support;
+
+use nalgebra::{Matrix3, Vector3};
+use proptest::prelude::*;
+use relaxation_support::*;
+use se3_motion::{
+    relaxation, Body, BoundaryConditions, Branch, Endpoint, Kind, Kinematics, RelaxationOptions,
+    Trajectory,
+};
+use std::f64::consts::PI;
+
+fn solve(body: &Body, boundary: &BoundaryConditions) -> relaxation::RelaxedMotion {
+    relaxation::solve(
+        Kind::Geodesic,
+        body,
+        boundary,
+        &RelaxationOptions::default(),
+    )
+    .unwrap()
+}
+
+fn boundary_between(r0: Matrix3<f64>, r1: Matrix3<f64>) -> BoundaryConditions {
+    BoundaryConditions {
+        start: Endpoint::at_rest(r0, Vector3::new(1.0, -2.0, 0.5)),
+        end: Endpoint::at_rest(r1, Vector3::new(4.0, 3.0, -1.0)),
+    }
+}
+
+/// Checks the relaxation against RK4 shooting from its own ω(0), at
+/// `samples` output times: the error at every sample and at R(1).
+fn assert_matches_shooting(body: &Body, boundary: &BoundaryConditions, samples: usize, tol: f64) {
+    let mut motion = solve(body, boundary);
+    let start = motion.state(0.0);
+    assert!(angle_between(&start.rotation, &boundary.start.rotation) < 1e-12);
+    // 10 000 RK4 steps in all (h = 1e-4), whatever the number of samples.
+    let per_sample = (10_000 / (samples - 1)).max(1);
+    let shot = shoot_geodesic(
+        &body.inertia(),
+        &start.rotation,
+        &start.angular_velocity,
+        samples,
+        per_sample,
+    );
+    let landing = angle_between(&shot[samples - 1], &boundary.end.rotation);
+    assert!(landing < tol, "shooting lands {landing:e} rad from R(1)");
+    let mut worst: f64 = 0.0;
+    for (k, r) in shot.iter().enumerate() {
+        let t = k as f64 / (samples - 1) as f64;
+        worst = worst.max(angle_between(r, &motion.state(t).rotation));
+    }
+    assert!(
+        worst < tol,
+        "samples = {samples}: worst deviation {worst:e} rad"
+    );
+}
+
+#[test]
+fn isotropic_geodesic_equals_the_closed_form() {
+    let mut rng = Rng(7);
+    let cube = cube();
+    for angle in [0.0, 1e-7, 0.3, 1.9, 3.0, 3.1, PI - 1e-4] {
+        let r0 = rng.rotation();
+        let axis = rng.unit();
+        let r1 = r0 * rodrigues(&(axis * angle));
+        let boundary = boundary_between(r0, r1);
+        let mut motion = solve(&cube, &boundary);
+        assert_eq!(motion.branch, Branch::Short);
+        // (16)-(18) written here: R(t) = R(0) exp(t ω̂₀), ω₀ = angle·axis.
+        let omega0 = axis * angle;
+        for k in 0..=100 {
+            let t = k as f64 / 100.0;
+            let s = motion.state(t);
+            let expected = r0 * rodrigues(&(omega0 * t));
+            let err = angle_between(&s.rotation, &expected);
+            assert!(err < 1e-9, "angle {angle}, t = {t}: {err:e}");
+            assert!((s.angular_velocity - omega0).norm() < 1e-9);
+            let d = boundary.start.position + (boundary.end.position - boundary.start.position) * t;
+            assert!((s.position - d).norm() < 1e-12);
+        }
+        let energy = 4.0 * angle * angle
+            + 12.0 * (boundary.end.position - boundary.start.position).norm_squared();
+        assert!(
+            (motion.energy - energy).abs() < 1e-9 * energy.max(1.0),
+            "{} vs {energy}",
+            motion.energy
+        );
+    }
+}
+
+#[test]
+fn isotropic_half_turn_is_rejected() {
+    let r1 = rodrigues(&(Vector3::new(0.0, 0.6, 0.8) * PI));
+    let err = relaxation::solve(
+        Kind::Geodesic,
+        &cube(),
+        &boundary_between(Matrix3::identity(), r1),
+        &RelaxationOptions::default(),
+    )
+    .unwrap_err();
+    assert_eq!(err.field(), "end.rotation");
+    assert_eq!(err.code(), "invalid-input");
+}
+
+/// ω by a fourth-order central difference of the sampled R(t): ω̂ = RᵀṘ.
+fn omega_by_differences(motion: &mut relaxation::RelaxedMotion, t: f64, h: f64) -> Vector3<f64> {
+    let r = |m: &mut relaxation::RelaxedMotion, t: f64| m.state(t).rotation;
+    let d = (r(motion, t - 2.0 * h) - r(motion, t - h) * 8.0 + r(motion, t + h) * 8.0
+        - r(motion, t + 2.0 * h))
+        / (12.0 * h);
+    let w = r(motion, t).transpose() * d;
+    Vector3::new(
+        w[(2, 1)] - w[(1, 2)],
+        w[(0, 2)] - w[(2, 0)],
+        w[(1, 0)] - w[(0, 1)],
+    ) * 0.5
+}
+
+/// (7) written here with the closed form α(y) = (y/2)cot(y/2).
+fn b_times(sigma: &Vector3<f64>, omega: &Vector3<f64>) -> Vector3<f64> {
+    let y = sigma.norm();
+    let k = hat(sigma);
+    let coefficient = if y < 1e-3 {
+        1.0 / 12.0
+    } else {
+        (1.0 - 0.5 * y / (0.5 * y).tan()) / (y * y)
+    };
+    (Matrix3::identity() + k * 0.5 + k * k * coefficient) * omega
+}
+
+#[test]
+fn slab_geodesic_satisfies_euler_and_kinematics() {
+    let slab = slab();
+    let g = slab.inertia();
+    let boundary = paper_boundary(Matrix3::identity());
+    let mut motion = solve(&slab, &boundary);
+    let h = 1e-3;
+    for k in 1..40 {
+        let t = 0.025 * k as f64;
+        let s = motion.state(t);
+        let w_fd = omega_by_differences(&mut motion, t, h);
+        assert!(
+            (w_fd - s.angular_velocity).norm() < 1e-6,
+            "t = {t}: ω {w_fd:?} vs {:?}",
+            s.angular_velocity
+        );
+        // (12): ω̇ = −G⁻¹(ω × Gω), ω̇ from differences of the sampled ω.
+        let w = |m: &mut relaxation::RelaxedMotion, t: f64| m.state(t).angular_velocity;
+        let w_dot = (w(&mut motion, t - 2.0 * h) - w(&mut motion, t - h) * 8.0
+            + w(&mut motion, t + h) * 8.0
+            - w(&mut motion, t + 2.0 * h))
+            / (12.0 * h);
+        let om = s.angular_velocity;
+        let euler = -om.cross(&om.component_mul(&g)).component_div(&g);
+        assert!(
+            (w_dot - euler).norm() < 1e-5,
+            "t = {t}: {w_dot:?} vs {euler:?}"
+        );
+        // (7): σ̇ = B(σ)ω with σ = log R (R(0) = I, so ‖σ‖ < π here).
+        let sigma = |m: &mut relaxation::RelaxedMotion, t: f64| log(&m.state(t).rotation);
+        let s_dot = (sigma(&mut motion, t - 2.0 * h) - sigma(&mut motion, t - h) * 8.0
+            + sigma(&mut motion, t + h) * 8.0
+            - sigma(&mut motion, t + 2.0 * h))
+            / (12.0 * h);
+        let sg = sigma(&mut motion, t);
+        assert!((s_dot - b_times(&sg, &om)).norm() < 1e-6, "t = {t}");
+    }
+    assert!(angle_between(&motion.state(1.0).rotation, &boundary.end.rotation) < 1e-12);
+}
+
+#[test]
+fn slab_geodesic_matches_shooting_at_every_sample() {
+    let boundary = paper_boundary(Matrix3::identity());
+    for samples in [2, 101, 10_001] {
+        assert_matches_shooting(&slab(), &boundary, samples, 1e-6);
+    }
+}
+
+#[test]
+fn geodesics_match_shooting_for_random_rotations_and_bodies() {
+    let mut rng = Rng(2024);
+    let bodies = [
+        Body::from_inertia([1.0, 2.0, 2.5], 1.0).unwrap(),
+        slab(),
+        Body::from_inertia([3.0, 3.0, 5.9], 2.0).unwrap(),
+        Body::from_box([1.0, 2.0, 3.0], 5.0).unwrap(),
+    ];
+    for (i, body) in bodies.iter().enumerate() {
+        for angle in [0.4, 1.5, 2.5, 3.0] {
+            let r0 = rng.rotation();
+            let r1 = r0 * rodrigues(&(rng.unit() * angle));
+            let samples = [2, 101, 10_001][(i + (angle * 10.0) as usize) % 3];
+            assert_matches_shooting(body, &boundary_between(r0, r1), samples, 1e-6);
+        }
+    }
+}
+
+#[test]
+fn near_half_turn_relative_rotations_work() {
+    let mut rng = Rng(99);
+    let body = Body::from_inertia([1.0, 2.0, 2.5], 1.0).unwrap();
+    for angle in [3.0, 3.1, PI - 1e-3, PI] {
+        let r0 = rng.rotation();
+        let r1 = r0 * rodrigues(&(rng.unit() * angle));
+        assert_matches_shooting(&body, &boundary_between(r0, r1), 101, 1e-6);
+    }
+}
+
+#[test]
+fn slab_geodesic_is_cheaper_than_the_bi_invariant_interpolant() {
+    let slab = slab();
+    let boundary = paper_boundary(Matrix3::identity());
+    let motion = solve(&slab, &boundary);
+    // The bi-invariant interpolant (16) written here: ω₀ constant, energy ω₀ᵀGω₀ + m‖Δd‖².
+    let omega0 = log(&boundary.end.rotation);
+    let bi = omega0.component_mul(&slab.inertia()).dot(&omega0)
+        + 12.0 * (boundary.end.position - boundary.start.position).norm_squared();
+    assert!(motion.energy < bi, "{} vs {bi}", motion.energy);
+    // Energy by an independent quadrature of the sampled ω (composite Simpson, 2000 panels).
+    let mut m = motion.clone();
+    let n = 2000;
+    let mut e = 0.0;
+    for k in 0..=n {
+        let t = k as f64 / n as f64;
+        let w = m.state(t).angular_velocity;
+        let weight = if k == 0 || k == n {
+            1.0
+        } else if k % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        e += weight * w.component_mul(&slab.inertia()).dot(&w);
+    }
+    e = e / (3.0 * n as f64)
+        + 12.0 * (boundary.end.position - boundary.start.position).norm_squared();
+    assert!(
+        (e - motion.energy).abs() < 1e-6 * e,
+        "{e} vs {}",
+        motion.energy
+    );
+}
+
+#[test]
+fn truncated_series_reproduces_the_papers_deviation() {
+    let slab = slab();
+    let boundary = paper_boundary(Matrix3::identity());
+    let mut exact = solve(&slab, &boundary);
+    let options = RelaxationOptions {
+        kinematics: Kinematics::TruncatedSeries,
+        ..Default::default()
+    };
+    let mut series = relaxation::solve(Kind::Geodesic, &slab, &boundary, &options).unwrap();
+    let mut worst: f64 = 0.0;
+    for k in 0..=1000 {
+        let t = k as f64 / 1000.0;
+        worst = worst.max(angle_between(
+            &exact.state(t).rotation,
+            &series.state(t).rotation,
+        ));
+    }
+    assert!((3.0e-3..4.5e-3).contains(&worst), "deviation {worst:e}");
+    // Meanwhile the exact kinematics agree with shooting to 1e-6.
+    assert_matches_shooting(&slab, &boundary, 101, 1e-6);
+}
+
+#[test]
+fn fixed_mesh_is_used_exactly_and_converges_at_fourth_order() {
+    let slab = slab();
+    let boundary = paper_boundary(Matrix3::identity());
+    let fine = RelaxationOptions {
+        mesh: Some(641),
+        ..Default::default()
+    };
+    let mut reference =
+        relaxation::solve_branch(Kind::Geodesic, &slab, &boundary, &fine, Branch::Short).unwrap();
+    let mut errors = Vec::new();
+    for m in [11, 21, 41] {
+        let options = RelaxationOptions {
+            mesh: Some(m),
+            ..Default::default()
+        };
+        let mut motion =
+            relaxation::solve_branch(Kind::Geodesic, &slab, &boundary, &options, Branch::Short)
+                .unwrap();
+        assert_eq!(motion.mesh, m);
+        let mut worst: f64 = 0.0;
+        for k in 0..=400 {
+            let t = k as f64 / 400.0;
+            worst = worst.max(angle_between(
+                &motion.state(t).rotation,
+                &reference.state(t).rotation,
+            ));
+        }
+        errors.push(worst);
+    }
+    // Halving h divides the error by ~16 (fourth order).
+    for pair in errors.windows(2) {
+        let ratio = pair[0] / pair[1];
+        assert!((12.0..20.0).contains(&ratio), "{errors:?}");
+    }
+}
+
+#[test]
+fn anisotropic_long_branch_is_considered() {
+    // A thin rod about to be turned by 3.1 rad about its long axis... the
+    // long way round about the cheap axis can win.
+    let rod = Body::from_inertia([10.0, 10.0, 0.5], 1.0).unwrap();
+    let axis = Vector3::new(1.0, 0.0, 0.2).normalize();
+    let boundary = boundary_between(Matrix3::identity(), rodrigues(&(axis * 3.0)));
+    let options = RelaxationOptions::default();
+    let best = relaxation::solve(Kind::Geodesic, &rod, &boundary, &options).unwrap();
+    let short =
+        relaxation::solve_branch(Kind::Geodesic, &rod, &boundary, &options, Branch::Short).unwrap();
+    let long =
+        relaxation::solve_branch(Kind::Geodesic, &rod, &boundary, &options, Branch::Long).unwrap();
+    let expected = if long.energy < short.energy {
+        Branch::Long
+    } else {
+        Branch::Short
+    };
+    assert_eq!(best.branch, expected);
+    println!("rod: short {} long {}", short.energy, long.energy);
+    assert!((best.energy - short.energy.min(long.energy)).abs() < 1e-9 * best.energy);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    /// Left invariance: premultiplying both ends by A₀ gives A₀·A(t).
+    #[test]
+    fn left_invariance(
+        a in prop::array::uniform3(-3.0f64..3.0),
+        b in prop::array::uniform3(-3.0f64..3.0),
+        p in prop::array::uniform3(-10.0f64..10.0),
+    ) {
+        let body = Body::from_inertia([1.0, 2.0, 2.5], 1.0).unwrap();
+        let boundary = paper_boundary(rodrigues(&Vector3::from(b)));
+        let r_a = rodrigues(&Vector3::from(a));
+        let d_a = Vector3::from(p);
+        let moved = BoundaryConditions {
+            start: Endpoint { rotation: r_a * boundary.start.rotation, position: r_a * boundary.start.position + d_a, ..boundary.start },
+            end: Endpoint { rotation: r_a * boundary.end.rotation, position: r_a * boundary.end.position + d_a, ..boundary.end },
+        };
+        let mut m1 = solve(&body, &boundary);
+        let mut m2 = solve(&body, &moved);
+        prop_assert_eq!(m1.branch, m2.branch);
+        prop_assert!((m1.energy - m2.energy).abs() < 1e-7 * m1.energy);
+        for k in 0..=20 {
+            let t = k as f64 / 20.0;
+            let (s1, s2) = (m1.state(t), m2.state(t));
+            prop_assert!(angle_between(&(r_a * s1.rotation), &s2.rotation) < 1e-7);
+            prop_assert!((r_a * s1.position + d_a - s2.position).norm() < 1e-9);
+            prop_assert!((s1.angular_velocity - s2.angular_velocity).norm() < 1e-6);
+        }
+    }
+}

@@ -1,0 +1,359 @@
+//! The relaxation's minimum-acceleration motions (20) with (7), G = αI:
+//! boundary conditions, the first integral of (20) by finite differences of
+//! the sampled ω, RK4 shooting agreement, and the branch choice.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod relaxation_support;
+
+use nalgebra::{Matrix3, Vector3};
+use relaxation_support::*;
+use se3_motion::{
+    relaxation, Body, BoundaryConditions, Branch, Endpoint, Kind, RelaxationOptions, Trajectory,
+};
+use std::f64::consts::PI;
+
+fn solve(body: &Body, boundary: &BoundaryConditions) -> relaxation::RelaxedMotion {
+    relaxation::solve(
+        Kind::MinimumAcceleration,
+        body,
+        boundary,
+        &RelaxationOptions::default(),
+    )
+    .unwrap()
+}
+
+fn assert_boundary_met(motion: &mut relaxation::RelaxedMotion, boundary: &BoundaryConditions) {
+    let (s0, s1) = (motion.state(0.0), motion.state(1.0));
+    assert!(angle_between(&s0.rotation, &boundary.start.rotation) < 1e-12);
+    assert!(angle_between(&s1.rotation, &boundary.end.rotation) < 1e-12);
+    assert!((s0.angular_velocity - boundary.start.angular_velocity).norm() < 1e-12);
+    assert!((s1.angular_velocity - boundary.end.angular_velocity).norm() < 1e-12);
+    assert!((s0.position - boundary.start.position).norm() < 1e-12);
+    assert!((s1.position - boundary.end.position).norm() < 1e-12);
+    assert!((s0.velocity - boundary.start.velocity).norm() < 1e-12);
+    assert!((s1.velocity - boundary.end.velocity).norm() < 1e-12);
+}
+
+/// Shooting (20) from the relaxation's (R, ω, ω̇, ω̈)(0): agreement at every
+/// sample and landing on R(1), ω(1).
+fn assert_matches_shooting(
+    motion: &mut relaxation::RelaxedMotion,
+    boundary: &BoundaryConditions,
+    samples: usize,
+) {
+    let s0 = motion.state(0.0);
+    let (wd, wdd) = motion.angular_derivatives(0.0).unwrap();
+    let per_sample = (10_000 / (samples - 1)).max(1);
+    let shot = shoot_minimum_acceleration(
+        &s0.rotation,
+        [s0.angular_velocity, wd, wdd],
+        samples,
+        per_sample,
+    );
+    let (r1, w1) = shot[samples - 1];
+    assert!(
+        angle_between(&r1, &boundary.end.rotation) < 1e-6,
+        "lands {:e}",
+        angle_between(&r1, &boundary.end.rotation)
+    );
+    assert!(
+        (w1 - boundary.end.angular_velocity).norm() < 1e-5,
+        "ω(1) off by {:e}",
+        (w1 - boundary.end.angular_velocity).norm()
+    );
+    let mut worst: f64 = 0.0;
+    for (k, (r, _)) in shot.iter().enumerate() {
+        let t = k as f64 / (samples - 1) as f64;
+        worst = worst.max(angle_between(r, &motion.state(t).rotation));
+    }
+    assert!(worst < 1e-6, "samples = {samples}: worst {worst:e}");
+}
+
+#[test]
+fn cube_meets_its_four_boundary_conditions_and_matches_shooting() {
+    let boundary = paper_boundary(Matrix3::identity());
+    let mut motion = solve(&cube(), &boundary);
+    assert_eq!(motion.branch, Branch::Short);
+    assert_boundary_met(&mut motion, &boundary);
+    for samples in [2, 101, 10_001] {
+        assert_matches_shooting(&mut motion, &boundary, samples);
+    }
+}
+
+#[test]
+fn cube_satisfies_the_first_integral_of_equation_20() {
+    // (20) integrates to ω̈ + ω × ω̇ = c; check c is constant, with ω̇, ω̈ from
+    // central differences of the sampled ω.
+    let boundary = paper_boundary(Matrix3::identity());
+    let mut motion = solve(&cube(), &boundary);
+    let h = 1e-3;
+    let mut constants = Vec::new();
+    for k in 1..20 {
+        let t = 0.05 * k as f64;
+        let w = |m: &mut relaxation::RelaxedMotion, t: f64| m.state(t).angular_velocity;
+        let (wm2, wm, w0, wp, wp2) = (
+            w(&mut motion, t - 2.0 * h),
+            w(&mut motion, t - h),
+            w(&mut motion, t),
+            w(&mut motion, t + h),
+            w(&mut motion, t + 2.0 * h),
+        );
+        let wd = (wm2 - wm * 8.0 + wp * 8.0 - wp2) / (12.0 * h);
+        let wdd = (wm * 16.0 + wp * 16.0 - wm2 - wp2 - w0 * 30.0) / (12.0 * h * h);
+        constants.push(wdd + w0.cross(&wd));
+    }
+    let scale = constants[0].norm().max(1.0);
+    for c in &constants {
+        assert!(
+            (c - constants[0]).norm() < 1e-3 * scale,
+            "{c:?} vs {:?}",
+            constants[0]
+        );
+    }
+    // Translation (21): the cubic Hermite, d⁽⁴⁾ = 0 and the end velocities met.
+    let s = motion.state(0.5);
+    let (d0, d1, v0, v1) = (
+        boundary.start.position,
+        boundary.end.position,
+        boundary.start.velocity,
+        boundary.end.velocity,
+    );
+    let expected = (d0 + d1) * 0.5 + (v0 - v1) * 0.125;
+    assert!((s.position - expected).norm() < 1e-12);
+}
+
+#[test]
+fn random_rotations_match_shooting() {
+    let mut rng = Rng(11);
+    let body = Body::from_inertia([2.0, 2.0, 2.0], 3.0).unwrap();
+    for (i, angle) in [0.0, 0.5, 1.5, 2.5, 3.0].into_iter().enumerate() {
+        let r0 = rng.rotation();
+        let r1 = r0 * rodrigues(&(rng.unit() * angle));
+        let boundary = BoundaryConditions {
+            start: Endpoint {
+                rotation: r0,
+                position: Vector3::zeros(),
+                angular_velocity: rng.unit() * 1.5,
+                velocity: Vector3::new(1.0, 0.0, 0.0),
+            },
+            end: Endpoint {
+                rotation: r1,
+                position: Vector3::new(1.0, 2.0, 3.0),
+                angular_velocity: rng.unit() * 1.0,
+                velocity: Vector3::zeros(),
+            },
+        };
+        let mut motion = solve(&body, &boundary);
+        assert_boundary_met(&mut motion, &boundary);
+        assert_matches_shooting(&mut motion, &boundary, [2, 101, 10_001][i % 3]);
+    }
+}
+
+/// Spinning at −5 rad/s about z at both ends, asked to end 2.5 rad further
+/// about +z: the long way round (−(2π − 2.5) about z) goes with the spin.
+fn spinning_boundary() -> BoundaryConditions {
+    let spin = Vector3::new(0.0, 0.0, -5.0);
+    BoundaryConditions {
+        start: Endpoint {
+            rotation: Matrix3::identity(),
+            position: Vector3::zeros(),
+            angular_velocity: spin,
+            velocity: Vector3::zeros(),
+        },
+        end: Endpoint {
+            rotation: rodrigues(&Vector3::new(0.0, 0.0, 2.5)),
+            position: Vector3::zeros(),
+            angular_velocity: spin,
+            velocity: Vector3::zeros(),
+        },
+    }
+}
+
+#[test]
+fn long_branch_is_detected_and_cheaper() {
+    let boundary = spinning_boundary();
+    let options = RelaxationOptions::default();
+    let mut best = solve(&cube(), &boundary);
+    assert_eq!(best.branch, Branch::Long);
+    let short = relaxation::solve_branch(
+        Kind::MinimumAcceleration,
+        &cube(),
+        &boundary,
+        &options,
+        Branch::Short,
+    )
+    .unwrap();
+    let long = relaxation::solve_branch(
+        Kind::MinimumAcceleration,
+        &cube(),
+        &boundary,
+        &options,
+        Branch::Long,
+    )
+    .unwrap();
+    assert_eq!(short.branch, Branch::Short);
+    assert_eq!(long.branch, Branch::Long);
+    assert!(
+        long.energy < short.energy,
+        "long {} short {}",
+        long.energy,
+        short.energy
+    );
+    assert!((best.energy - long.energy).abs() < 1e-9 * long.energy);
+    assert_boundary_met(&mut best, &boundary);
+    assert_matches_shooting(&mut best, &boundary, 101);
+    // The long motion turns through −(2π − 2.5) about z: at t = ½ it is near
+    // exp(−(π − 1.25)ẑ), not near exp(1.25ẑ).
+    let mid = best.state(0.5).rotation;
+    let long_mid = rodrigues(&Vector3::new(0.0, 0.0, -(PI - 1.25)));
+    let short_mid = rodrigues(&Vector3::new(0.0, 0.0, 1.25));
+    assert!(angle_between(&mid, &long_mid) < angle_between(&mid, &short_mid));
+}
+
+#[test]
+fn near_half_turn_relative_rotations_work() {
+    let mut rng = Rng(5);
+    for angle in [3.0, 3.1, PI] {
+        let r0 = rng.rotation();
+        let r1 = r0 * rodrigues(&(rng.unit() * angle));
+        let boundary = BoundaryConditions {
+            start: Endpoint {
+                rotation: r0,
+                position: Vector3::zeros(),
+                angular_velocity: Vector3::new(0.3, 0.0, -0.2),
+                velocity: Vector3::zeros(),
+            },
+            end: Endpoint {
+                rotation: r1,
+                position: Vector3::zeros(),
+                angular_velocity: Vector3::new(0.0, 0.4, 0.1),
+                velocity: Vector3::zeros(),
+            },
+        };
+        let mut motion = solve(&cube(), &boundary);
+        assert_boundary_met(&mut motion, &boundary);
+        assert_matches_shooting(&mut motion, &boundary, 101);
+    }
+}
+
+#[test]
+fn absurd_velocities_do_not_converge() {
+    let mut boundary = paper_boundary(Matrix3::identity());
+    boundary.start.angular_velocity = Vector3::new(1e4, -2e4, 3e4);
+    boundary.end.angular_velocity = Vector3::new(-1e4, 1e4, 1e4);
+    match relaxation::solve(
+        Kind::MinimumAcceleration,
+        &cube(),
+        &boundary,
+        &RelaxationOptions::default(),
+    ) {
+        Err(se3_motion::Error::NotConverged {
+            iterations,
+            residual,
+            field,
+            ..
+        }) => {
+            assert!(iterations > 0);
+            assert!(residual > 0.0);
+            assert!(!field.is_empty());
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+}
+
+#[test]
+fn one_iteration_is_not_enough() {
+    let boundary = paper_boundary(Matrix3::identity());
+    let options = RelaxationOptions {
+        max_iterations: 1,
+        ..Default::default()
+    };
+    for (kind, body) in [
+        (Kind::MinimumAcceleration, cube()),
+        (Kind::Geodesic, slab()),
+    ] {
+        match relaxation::solve(kind, &body, &boundary, &options) {
+            Err(se3_motion::Error::NotConverged {
+                iterations,
+                residual,
+                field,
+                ..
+            }) => {
+                assert_eq!(field, "maxIterations");
+                assert!(iterations >= 1);
+                assert!(residual > options.tolerance);
+            }
+            other => panic!("expected NotConverged, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn anisotropic_minimum_acceleration_is_unsupported() {
+    let err = relaxation::solve(
+        Kind::MinimumAcceleration,
+        &slab(),
+        &paper_boundary(Matrix3::identity()),
+        &RelaxationOptions::default(),
+    )
+    .unwrap_err();
+    assert_eq!(err.code(), "unsupported");
+    assert_eq!(err.field(), "method");
+    assert!(err.to_string().contains("projection"));
+}
+
+#[test]
+fn bad_options_are_rejected() {
+    let boundary = paper_boundary(Matrix3::identity());
+    for (options, field) in [
+        (
+            RelaxationOptions {
+                mesh: Some(2),
+                ..Default::default()
+            },
+            "mesh",
+        ),
+        (
+            RelaxationOptions {
+                mesh: Some(0),
+                ..Default::default()
+            },
+            "mesh",
+        ),
+        (
+            RelaxationOptions {
+                tolerance: f64::NAN,
+                ..Default::default()
+            },
+            "tolerance",
+        ),
+        (
+            RelaxationOptions {
+                tolerance: -1.0,
+                ..Default::default()
+            },
+            "tolerance",
+        ),
+        (
+            RelaxationOptions {
+                max_iterations: 0,
+                ..Default::default()
+            },
+            "maxIterations",
+        ),
+    ] {
+        let err = relaxation::solve(Kind::Geodesic, &slab(), &boundary, &options).unwrap_err();
+        assert_eq!(err.code(), "invalid-input");
+        assert_eq!(err.field(), field);
+    }
+    let mut bad = boundary;
+    bad.end.angular_velocity.x = f64::INFINITY;
+    let err = relaxation::solve(
+        Kind::MinimumAcceleration,
+        &cube(),
+        &bad,
+        &RelaxationOptions::default(),
+    )
+    .unwrap_err();
+    assert_eq!(err.field(), "end.angularVelocity");
+}
