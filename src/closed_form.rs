@@ -1,17 +1,87 @@
 //! Closed-form geodesic for G = αI, eqs. (15)–(18).
 //!
-//! CONTRACT STUB: signatures fixed; bodies to be implemented.
+//! With a bi-invariant rotational metric the geodesics of SO(3) are the
+//! one-parameter subgroups, so R(t) = R(0) exp(t ω̂₀) with ω̂₀ = log(R(0)ᵀR(1))
+//! (16), (18), and d(t) is linear (17). The body angular velocity ω₀ is constant.
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
-use crate::error::Result;
-use crate::motion::{State, Trajectory};
-use nalgebra::Vector3;
+use crate::error::{Error, Result};
+use crate::motion::{Branch, State, Trajectory};
+use crate::so3;
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+
+/// Relative rotations within this angle (rad) of π are rejected: at the
+/// half-turn the logarithm (18) is not unique, so neither is the geodesic.
+pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+
+/// Largest entry of |RᵀR − I| accepted for a boundary rotation.
+const ROTATION_TOLERANCE: f64 = 1e-9;
 
 /// The geodesic R(t) = R(0) exp(t ω̂₀), d(t) = d(0) + t (d(1) − d(0)), eqs. (15)–(18).
 #[derive(Debug, Clone)]
 pub struct ClosedFormGeodesic {
-    _private: (),
+    start_rotation: Matrix3<f64>,
+    start_position: Vector3<f64>,
+    /// ω₀ of (18), the principal logarithm, ‖ω₀‖ < π.
+    omega: Vector3<f64>,
+    /// d(1) − d(0), the constant ḋ.
+    displacement: Vector3<f64>,
+    inertia: Vector3<f64>,
+    mass: f64,
+}
+
+/// Rejects non-finite boundary data and end rotations that are not rotation
+/// matrices (to 1e-9), naming the field.
+pub(crate) fn check_boundary(boundary: &BoundaryConditions) -> Result<()> {
+    for (name, end) in [("start", &boundary.start), ("end", &boundary.end)] {
+        let fields: [(&str, &[f64]); 4] = [
+            ("rotation", end.rotation.as_slice()),
+            ("position", end.position.as_slice()),
+            ("angularVelocity", end.angular_velocity.as_slice()),
+            ("velocity", end.velocity.as_slice()),
+        ];
+        for (field, values) in fields {
+            if values.iter().any(|v| !v.is_finite()) {
+                return Err(Error::invalid(
+                    format!("{name}.{field}"),
+                    "expected finite numbers",
+                ));
+            }
+        }
+        let r = &end.rotation;
+        let defect = (r.transpose() * r - Matrix3::identity()).abs().max();
+        if !(defect <= ROTATION_TOLERANCE) || r.determinant() <= 0.0 {
+            return Err(Error::invalid(
+                format!("{name}.rotation"),
+                format!(
+                    "not a rotation matrix (|RᵀR − I| = {defect:.3e}, det = {:.6})",
+                    r.determinant()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The relative rotation R(0)ᵀR(1), checked to be away from the half-turn.
+pub(crate) fn relative_rotation_off_half_turn(
+    boundary: &BoundaryConditions,
+) -> Result<Matrix3<f64>> {
+    let relative = boundary.start.rotation.transpose() * boundary.end.rotation;
+    let theta = so3::angle(&relative);
+    if !(theta <= PI - HALF_TURN_TOLERANCE) {
+        return Err(Error::invalid(
+            "end.rotation",
+            format!(
+                "the rotation from start to end is a half-turn ({theta:.9} rad, within \
+                 {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
+                 move the end rotation off the half-turn"
+            ),
+        ));
+    }
+    Ok(relative)
 }
 
 impl ClosedFormGeodesic {
@@ -21,31 +91,64 @@ impl ClosedFormGeodesic {
     /// (field `end.rotation`) when R(0)ᵀR(1) is a half-turn, where the
     /// geodesic is not unique.
     pub fn new(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
-        let _ = (body, boundary);
-        unimplemented!()
+        if !body.is_isotropic() {
+            let g = body.inertia();
+            return Err(Error::unsupported(
+                "method",
+                format!(
+                    "the closed form (15)-(18) needs an isotropic inertia G = αI, got \
+                     [{}, {}, {}]; use the relaxation (exact) or the projection (approximate)",
+                    g.x, g.y, g.z
+                ),
+            ));
+        }
+        Self::bi_invariant(body, boundary)
     }
 
     /// The same bi-invariant interpolant for any body. For G ≠ αI it is not a
     /// geodesic of metric (8); its energy is still evaluated under the body's metric.
     pub fn bi_invariant(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
-        let _ = (body, boundary);
-        unimplemented!()
+        check_boundary(boundary)?;
+        let relative = relative_rotation_off_half_turn(boundary)?;
+        Ok(ClosedFormGeodesic {
+            start_rotation: boundary.start.rotation,
+            start_position: boundary.start.position,
+            omega: so3::log(&relative),
+            displacement: boundary.end.position - boundary.start.position,
+            inertia: body.inertia(),
+            mass: body.mass(),
+        })
     }
 
     /// ω₀ of eq. (18), constant along the motion.
     pub fn angular_velocity(&self) -> Vector3<f64> {
-        unimplemented!()
+        self.omega
+    }
+
+    /// ḋ = d(1) − d(0), constant along the motion.
+    pub fn velocity(&self) -> Vector3<f64> {
+        self.displacement
+    }
+
+    /// The closed form turns the short way, ‖ω₀‖ < π.
+    pub fn branch(&self) -> Branch {
+        Branch::Short
     }
 
     /// E, eq. (11), exactly: ω₀ᵀGω₀ + m‖d(1) − d(0)‖².
     pub fn energy(&self) -> f64 {
-        unimplemented!()
+        self.omega.component_mul(&self.inertia).dot(&self.omega)
+            + self.mass * self.displacement.norm_squared()
     }
 }
 
 impl Trajectory for ClosedFormGeodesic {
     fn state(&mut self, t: f64) -> State {
-        let _ = t;
-        unimplemented!()
+        State {
+            rotation: self.start_rotation * so3::exp(&(self.omega * t)),
+            angular_velocity: self.omega,
+            position: self.start_position + self.displacement * t,
+            velocity: self.displacement,
+        }
     }
 }
