@@ -52,7 +52,7 @@ pub(crate) fn check_boundary(boundary: &BoundaryConditions) -> Result<()> {
         }
         let r = &end.rotation;
         let defect = (r.transpose() * r - Matrix3::identity()).abs().max();
-        if !(defect <= ROTATION_TOLERANCE) || r.determinant() <= 0.0 {
+        if defect > ROTATION_TOLERANCE || r.determinant() <= 0.0 {
             return Err(Error::invalid(
                 format!("{name}.rotation"),
                 format!(
@@ -71,7 +71,7 @@ pub(crate) fn relative_rotation_off_half_turn(
 ) -> Result<Matrix3<f64>> {
     let relative = boundary.start.rotation.transpose() * boundary.end.rotation;
     let theta = so3::angle(&relative);
-    if !(theta <= PI - HALF_TURN_TOLERANCE) {
+    if theta > PI - HALF_TURN_TOLERANCE {
         return Err(Error::invalid(
             "end.rotation",
             format!(
