@@ -36,4 +36,6 @@ pub use body::Body;
 pub use boundary::{BoundaryConditions, Endpoint};
 pub use error::{Error, Result};
 pub use motion::{Branch, Kind, Method, Motion, State, Trajectory};
+pub use problem::{MethodChoice, Problem};
 pub use relaxation::{Kinematics, RelaxationOptions};
+pub use value::Value;

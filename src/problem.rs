@@ -1,1 +1,975 @@
 //! The problem format: parsing and validation with field paths.
+//!
+//! A [`Problem`] is a validated request: which functional to minimize
+//! ([`Kind`]), by which method ([`MethodChoice`]), for which [`Body`], between
+//! which [`BoundaryConditions`], sampled at how many times, with which
+//! [`RelaxationOptions`]. It is built either from the JSON problem format
+//! ([`Problem::from_json`], [`Problem::from_value`]) or with the builder
+//! ([`Problem::geodesic`], [`Problem::minimum_acceleration`], `with_*`).
+//! Both paths run the same checks, so a `Problem` that exists can be solved
+//! without computing anything from garbage.
+//!
+//! # The problem format (JSON, camelCase)
+//!
+//! ```json
+//! { "kind": "geodesic", "method": "relaxation",
+//!   "body": { "inertia": [52, 4, 52], "mass": 12 },
+//!   "start": { "rotation": [0, 0, 0], "position": [0, 0, 0] },
+//!   "end":   { "quaternion": [0, 0, 0.7071067811865476, 0.7071067811865476],
+//!              "position": [8, 10, 12] },
+//!   "samples": 101 }
+//! ```
+//!
+//! | field | required | meaning |
+//! |---|---|---|
+//! | `kind` | yes | `"geodesic"` (energy, eq. 11) or `"minimum-acceleration"` (eq. 19) |
+//! | `method` | no, `"auto"` | `"auto"`, `"closed-form"`, `"projection"` or `"relaxation"` |
+//! | `body` | yes | `{ "inertia": [Gxx, Gyy, Gzz], "mass": m }` or `{ "box": [a, b, c], "mass": m }` |
+//! | `start`, `end` | yes | `rotation` (rotation vector σ, R = exp(σ̂)) **or** `quaternion` `[x, y, z, w]`; `position`; `angularVelocity` (body frame ω) and `velocity` (fixed frame ḋ) |
+//! | `samples` | no, 101 | output times t_k = k/(samples − 1), an integer in 2..=[`MAX_SAMPLES`] |
+//! | `mesh` | no, solver's choice | relaxation mesh points, an integer in 3..=[`MAX_MESH`] |
+//! | `tolerance` | no, 1e-10 | relaxation Newton tolerance in [[`MIN_TOLERANCE`], [`MAX_TOLERANCE`]] |
+//! | `maxIterations` | no, 50 | relaxation Newton iterations, an integer in 1..=[`MAX_ITERATIONS`] |
+//! | `kinematics` | no, `"exact"` | `"exact"` eq. (7), or `"truncated-series"` eq. (25) to reproduce the paper |
+//!
+//! Rules:
+//! - Unknown fields are rejected at every level, and so are duplicate fields.
+//! - An optional field given as `null` counts as absent (a JS `undefined` arrives as `null`);
+//!   a required field given as `null` is a type error.
+//! - Every number must be finite and at most [`MAX_MAGNITUDE`] in magnitude, which keeps
+//!   every energy and every product in the solvers finite.
+//! - A quaternion within [`QUATERNION_NORM_TOLERANCE`] of unit norm is normalised;
+//!   any other norm, and the zero quaternion, is an error.
+//! - `angularVelocity` and `velocity` are required for minimum-acceleration motions.
+//!   Geodesics ignore them, but when present they are still validated: a malformed
+//!   field signals a malformed request.
+//! - `mesh`, `tolerance`, `maxIterations` and `kinematics` are used only when the
+//!   relaxation runs (explicitly, or chosen by `auto`); they are validated always.
+//! - A geodesic whose relative rotation R(0)ᵀR(1) is a half-turn (within
+//!   [`HALF_TURN_TOLERANCE`] of π) has no unique solution when the body is isotropic
+//!   (both turning directions cost the same), and the closed form and the projection
+//!   (where M(½) is singular) cannot choose either: that is an error on `end.rotation`.
+//!   The relaxation of an anisotropic body compares the candidates and takes the cheaper.
+//! - `closed-form` applies to geodesics of isotropic bodies (G = αI); the relaxation of
+//!   minimum-acceleration motions to isotropic bodies. Other requests are `Unsupported`
+//!   on `method`, naming the method that applies.
+//!
+//! Every error is `field: reason`, the field a dotted path such as
+//! `end.rotation` or `body.inertia[1]`:
+//!
+//! ```
+//! use se3_motion::Problem;
+//! let err = Problem::from_json(r#"{"kind": "geodesic",
+//!     "body": {"inertia": [1, 1, 1], "mass": 1},
+//!     "start": {"rotation": [0, 0, 0], "position": [0, 0, 0]},
+//!     "end": {"rotation": [0, 0], "position": [1, 0, 0]}}"#).unwrap_err();
+//! assert_eq!(err.to_string(), "end.rotation: expected 3 finite numbers, got 2");
+//! ```
+
+use crate::body::Body;
+use crate::boundary::{BoundaryConditions, Endpoint};
+use crate::error::{Error, Result};
+use crate::motion::{Kind, Method};
+use crate::relaxation::{Kinematics, RelaxationOptions};
+use crate::so3;
+use crate::value::{format_number, Value};
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+use std::str::FromStr;
+
+/// Default number of output samples.
+pub const DEFAULT_SAMPLES: usize = 101;
+/// Largest accepted `samples`: 100,000 samples are 28.8 MB of output arrays
+/// (36 numbers per sample), far more than any display or controller needs.
+pub const MAX_SAMPLES: usize = 100_000;
+/// Largest accepted relaxation `mesh`.
+pub const MAX_MESH: usize = 100_000;
+/// Largest accepted `maxIterations`.
+pub const MAX_ITERATIONS: usize = 1_000;
+/// Smallest accepted `tolerance`: below it the collocation residual is rounding noise.
+pub const MIN_TOLERANCE: f64 = 1e-14;
+/// Largest accepted `tolerance`: looser, Newton would stop on motions that are not solutions.
+pub const MAX_TOLERANCE: f64 = 1e-3;
+/// Largest accepted magnitude of any input number (rotation vectors, positions,
+/// velocities, inertia, mass, box edges).
+pub const MAX_MAGNITUDE: f64 = 1e15;
+/// A quaternion whose norm is within this of 1 is normalised; otherwise rejected.
+pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
+/// A relative rotation within this many radians of π counts as a half-turn.
+pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+/// Largest accepted max |RᵀR − I| of a rotation matrix given to the builder; the
+/// matrix is then replaced by the nearest rotation (polar decomposition).
+pub const ORTHONORMALITY_TOLERANCE: f64 = 1e-6;
+
+/// The method requested: a [`Method`], or `auto`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum MethodChoice {
+    /// The closed form for isotropic geodesics, otherwise the relaxation where it
+    /// applies (any geodesic; minimum acceleration with G = αI), otherwise the projection.
+    #[default]
+    Auto,
+    /// [`Method::ClosedForm`].
+    ClosedForm,
+    /// [`Method::Projection`].
+    Projection,
+    /// [`Method::Relaxation`].
+    Relaxation,
+}
+
+impl MethodChoice {
+    /// The name in the problem format: `auto`, `closed-form`, `projection`, `relaxation`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MethodChoice::Auto => "auto",
+            MethodChoice::ClosedForm => "closed-form",
+            MethodChoice::Projection => "projection",
+            MethodChoice::Relaxation => "relaxation",
+        }
+    }
+}
+
+impl From<Method> for MethodChoice {
+    fn from(method: Method) -> Self {
+        match method {
+            Method::ClosedForm => MethodChoice::ClosedForm,
+            Method::Projection => MethodChoice::Projection,
+            Method::Relaxation => MethodChoice::Relaxation,
+        }
+    }
+}
+
+impl std::fmt::Display for MethodChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+const KINDS: [&str; 2] = ["geodesic", "minimum-acceleration"];
+const METHODS: [&str; 4] = ["auto", "closed-form", "projection", "relaxation"];
+const KINEMATICS: [&str; 2] = ["exact", "truncated-series"];
+const TOP_FIELDS: [&str; 10] = [
+    "kind",
+    "method",
+    "body",
+    "start",
+    "end",
+    "samples",
+    "mesh",
+    "tolerance",
+    "maxIterations",
+    "kinematics",
+];
+const BODY_FIELDS: [&str; 3] = ["inertia", "box", "mass"];
+const END_FIELDS: [&str; 5] = [
+    "rotation",
+    "quaternion",
+    "position",
+    "angularVelocity",
+    "velocity",
+];
+
+/// A validated problem: everything a solver needs, checked.
+///
+/// ```
+/// use nalgebra::{Matrix3, Vector3};
+/// use se3_motion::{Body, BoundaryConditions, Endpoint, MethodChoice, Problem};
+/// let boundary = BoundaryConditions {
+///     start: Endpoint::at_rest(Matrix3::identity(), Vector3::zeros()),
+///     end: Endpoint::at_rest(se3_motion::so3::exp(&Vector3::new(0.0, 0.0, 1.0)), Vector3::x()),
+/// };
+/// let problem = Problem::geodesic(Body::from_inertia([52.0, 4.0, 52.0], 12.0)?, boundary)?
+///     .with_method(MethodChoice::Projection)?
+///     .with_samples(11)?;
+/// assert_eq!(problem.samples(), 11);
+/// # Ok::<(), se3_motion::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Problem {
+    kind: Kind,
+    method: MethodChoice,
+    body: Body,
+    boundary: BoundaryConditions,
+    samples: usize,
+    relaxation: RelaxationOptions,
+}
+
+impl Problem {
+    /// A problem of `kind` with method `auto`, [`DEFAULT_SAMPLES`] samples and
+    /// default relaxation options.
+    ///
+    /// Errors if a boundary number is not finite or exceeds [`MAX_MAGNITUDE`], if a
+    /// rotation is not orthonormal with det +1 to [`ORTHONORMALITY_TOLERANCE`] (it is
+    /// otherwise replaced by the nearest rotation), or if the geodesic is not unique.
+    pub fn new(kind: Kind, body: Body, boundary: BoundaryConditions) -> Result<Problem> {
+        check_body(&body)?;
+        let boundary = BoundaryConditions {
+            start: checked_endpoint("start", &boundary.start)?,
+            end: checked_endpoint("end", &boundary.end)?,
+        };
+        let problem = Problem {
+            kind,
+            method: MethodChoice::Auto,
+            body,
+            boundary,
+            samples: DEFAULT_SAMPLES,
+            relaxation: RelaxationOptions::default(),
+        };
+        problem.check_method()?;
+        Ok(problem)
+    }
+
+    /// The minimum-energy motion (11), [`Problem::new`] with [`Kind::Geodesic`].
+    pub fn geodesic(body: Body, boundary: BoundaryConditions) -> Result<Problem> {
+        Problem::new(Kind::Geodesic, body, boundary)
+    }
+
+    /// The minimum-acceleration motion (19), [`Problem::new`] with
+    /// [`Kind::MinimumAcceleration`]; the boundary velocities are used.
+    pub fn minimum_acceleration(body: Body, boundary: BoundaryConditions) -> Result<Problem> {
+        Problem::new(Kind::MinimumAcceleration, body, boundary)
+    }
+
+    /// The same problem solved by `method`. Errors (`Unsupported`, field `method`)
+    /// when the method does not apply, or (field `end.rotation`) at a half-turn.
+    pub fn with_method(self, method: MethodChoice) -> Result<Problem> {
+        let problem = Problem { method, ..self };
+        problem.check_method()?;
+        Ok(problem)
+    }
+
+    /// The same problem sampled at `samples` times; 2 ≤ samples ≤ [`MAX_SAMPLES`].
+    pub fn with_samples(self, samples: usize) -> Result<Problem> {
+        check_samples(samples)?;
+        Ok(Problem { samples, ..self })
+    }
+
+    /// The same problem with these relaxation options (see the module docs for the ranges).
+    pub fn with_relaxation_options(self, options: RelaxationOptions) -> Result<Problem> {
+        check_relaxation_options(&options)?;
+        Ok(Problem {
+            relaxation: options,
+            ..self
+        })
+    }
+
+    /// Parses and validates the JSON problem format. A syntax error is
+    /// reported on field `problem` with its line and column.
+    pub fn from_json(json: &str) -> Result<Problem> {
+        let value: Value = serde_json::from_str(json)
+            .map_err(|e| Error::invalid("problem", format!("invalid JSON: {e}")))?;
+        Problem::from_value(&value)
+    }
+
+    /// Validates a problem given as a [`Value`] tree (from JSON or from a JS object).
+    pub fn from_value(value: &Value) -> Result<Problem> {
+        let top = Fields::new("", "problem", value, &TOP_FIELDS)?;
+
+        let kind = match top.required("kind") {
+            None => return Err(missing("kind", &one_of(&KINDS))),
+            Some(v) => match choice("kind", v, &KINDS)? {
+                0 => Kind::Geodesic,
+                _ => Kind::MinimumAcceleration,
+            },
+        };
+        let method = match top.get("method") {
+            None => MethodChoice::Auto,
+            Some(v) => match choice("method", v, &METHODS)? {
+                0 => MethodChoice::Auto,
+                1 => MethodChoice::ClosedForm,
+                2 => MethodChoice::Projection,
+                _ => MethodChoice::Relaxation,
+            },
+        };
+        let body = match top.required("body") {
+            None => {
+                return Err(missing(
+                    "body",
+                    "an object {\"inertia\": [Gxx, Gyy, Gzz], \"mass\": m} or {\"box\": [a, b, c], \"mass\": m}",
+                ))
+            }
+            Some(v) => parse_body(v)?,
+        };
+        let start = parse_endpoint("start", top.required("start"), kind)?;
+        let end = parse_endpoint("end", top.required("end"), kind)?;
+        let samples = match top.get("samples") {
+            None => DEFAULT_SAMPLES,
+            Some(v) => integer("samples", v, 2, MAX_SAMPLES)?,
+        };
+        let defaults = RelaxationOptions::default();
+        let relaxation = RelaxationOptions {
+            mesh: match top.get("mesh") {
+                None => None,
+                Some(v) => Some(integer("mesh", v, 3, MAX_MESH)?),
+            },
+            tolerance: match top.get("tolerance") {
+                None => defaults.tolerance,
+                Some(v) => {
+                    let tolerance = number("tolerance", v)?;
+                    check_tolerance(tolerance)?;
+                    tolerance
+                }
+            },
+            max_iterations: match top.get("maxIterations") {
+                None => defaults.max_iterations,
+                Some(v) => integer("maxIterations", v, 1, MAX_ITERATIONS)?,
+            },
+            kinematics: match top.get("kinematics") {
+                None => defaults.kinematics,
+                Some(v) => match choice("kinematics", v, &KINEMATICS)? {
+                    0 => Kinematics::Exact,
+                    _ => Kinematics::TruncatedSeries,
+                },
+            },
+        };
+
+        let problem = Problem {
+            kind,
+            method,
+            body,
+            boundary: BoundaryConditions { start, end },
+            samples,
+            relaxation,
+        };
+        problem.check_method()?;
+        Ok(problem)
+    }
+
+    /// The functional to minimize.
+    pub fn kind(&self) -> Kind {
+        self.kind
+    }
+
+    /// The method requested (possibly `auto`); see [`Problem::resolved_method`].
+    pub fn method(&self) -> MethodChoice {
+        self.method
+    }
+
+    /// The method that will run: `auto` resolved as documented on [`MethodChoice::Auto`].
+    pub fn resolved_method(&self) -> Method {
+        match self.method {
+            MethodChoice::ClosedForm => Method::ClosedForm,
+            MethodChoice::Projection => Method::Projection,
+            MethodChoice::Relaxation => Method::Relaxation,
+            MethodChoice::Auto => match (self.kind, self.body.is_isotropic()) {
+                (Kind::Geodesic, true) => Method::ClosedForm,
+                (Kind::Geodesic, false) | (Kind::MinimumAcceleration, true) => Method::Relaxation,
+                (Kind::MinimumAcceleration, false) => Method::Projection,
+            },
+        }
+    }
+
+    /// The body (inertia and mass).
+    pub fn body(&self) -> &Body {
+        &self.body
+    }
+
+    /// Both ends. Rotations are orthonormal; quaternions have been normalised.
+    pub fn boundary(&self) -> &BoundaryConditions {
+        &self.boundary
+    }
+
+    /// The number of output samples.
+    pub fn samples(&self) -> usize {
+        self.samples
+    }
+
+    /// Options of the relaxation (used only when the relaxation runs).
+    pub fn relaxation_options(&self) -> &RelaxationOptions {
+        &self.relaxation
+    }
+
+    /// The checks that involve several fields: method applicability and half-turns.
+    fn check_method(&self) -> Result<()> {
+        let method = self.resolved_method();
+        let isotropic = self.body.is_isotropic();
+        match (method, self.kind) {
+            (Method::ClosedForm, Kind::MinimumAcceleration) => {
+                return Err(Error::unsupported(
+                    "method",
+                    "the closed form (15)-(18) exists for geodesics only; \
+                     use \"relaxation\" (G = αI) or \"projection\"",
+                ))
+            }
+            (Method::ClosedForm, Kind::Geodesic) if !isotropic => {
+                return Err(closed_form_anisotropic(&self.body))
+            }
+            (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
+                return Err(Error::unsupported(
+                    "method",
+                    format!(
+                        "the relaxation solves minimum-acceleration motions (20) for isotropic \
+                         bodies (G = αI) only, got inertia {}; use \"projection\"",
+                        format_vector(&self.body.inertia())
+                    ),
+                ))
+            }
+            _ => {}
+        }
+        if self.kind == Kind::Geodesic
+            && (isotropic || matches!(method, Method::ClosedForm | Method::Projection))
+        {
+            check_not_half_turn(&self.boundary)?;
+        }
+        Ok(())
+    }
+}
+
+impl FromStr for Problem {
+    type Err = Error;
+
+    /// [`Problem::from_json`].
+    fn from_str(json: &str) -> Result<Problem> {
+        Problem::from_json(json)
+    }
+}
+
+/// `Unsupported` on `method`: the closed form asked for with G ≠ αI.
+fn closed_form_anisotropic(body: &Body) -> Error {
+    Error::unsupported(
+        "method",
+        format!(
+            "the closed form (15)-(18) requires an isotropic body (G = αI), got inertia {}; \
+             use \"relaxation\" or \"projection\"",
+            format_vector(&body.inertia())
+        ),
+    )
+}
+
+/// Errors on `end.rotation` when R(0)ᵀR(1) is within [`HALF_TURN_TOLERANCE`] of a half-turn.
+pub fn check_not_half_turn(boundary: &BoundaryConditions) -> Result<()> {
+    let angle = so3::angle_between(&boundary.start.rotation, &boundary.end.rotation);
+    if angle >= PI - HALF_TURN_TOLERANCE {
+        return Err(Error::invalid(
+            "end.rotation",
+            format!(
+                "the relative rotation R(0)ᵀR(1) is a half-turn (angle {angle:.9} rad, within \
+                 {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; move the end \
+                 rotation off the half-turn"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn check_samples(samples: usize) -> Result<()> {
+    if samples < 2 {
+        return Err(Error::invalid(
+            "samples",
+            format!("must be at least 2, got {samples}"),
+        ));
+    }
+    if samples > MAX_SAMPLES {
+        return Err(Error::invalid(
+            "samples",
+            format!("must be at most {MAX_SAMPLES}, got {samples}"),
+        ));
+    }
+    Ok(())
+}
+
+fn check_tolerance(tolerance: f64) -> Result<()> {
+    if !tolerance.is_finite() {
+        return Err(Error::invalid(
+            "tolerance",
+            format!("expected a finite number, got {}", format_number(tolerance)),
+        ));
+    }
+    if tolerance < MIN_TOLERANCE {
+        return Err(Error::invalid(
+            "tolerance",
+            format!(
+                "must be at least {MIN_TOLERANCE:e}, got {}",
+                format_number(tolerance)
+            ),
+        ));
+    }
+    if tolerance > MAX_TOLERANCE {
+        return Err(Error::invalid(
+            "tolerance",
+            format!(
+                "must be at most {MAX_TOLERANCE:e}, got {}",
+                format_number(tolerance)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn check_range(field: &str, value: usize, min: usize, max: usize) -> Result<()> {
+    if value < min {
+        return Err(Error::invalid(
+            field,
+            format!("must be at least {min}, got {value}"),
+        ));
+    }
+    if value > max {
+        return Err(Error::invalid(
+            field,
+            format!("must be at most {max}, got {value}"),
+        ));
+    }
+    Ok(())
+}
+
+fn check_relaxation_options(options: &RelaxationOptions) -> Result<()> {
+    if let Some(mesh) = options.mesh {
+        check_range("mesh", mesh, 3, MAX_MESH)?;
+    }
+    check_tolerance(options.tolerance)?;
+    check_range("maxIterations", options.max_iterations, 1, MAX_ITERATIONS)
+}
+
+fn check_finite(field: &str, x: f64) -> Result<f64> {
+    if !x.is_finite() {
+        return Err(Error::invalid(
+            field,
+            format!("expected a finite number, got {}", format_number(x)),
+        ));
+    }
+    if x.abs() > MAX_MAGNITUDE {
+        return Err(Error::invalid(
+            field,
+            format!(
+                "magnitude must be at most {MAX_MAGNITUDE:e}, got {}",
+                format_number(x)
+            ),
+        ));
+    }
+    Ok(x)
+}
+
+fn check_vector(field: &str, v: &Vector3<f64>) -> Result<()> {
+    for (i, &x) in v.iter().enumerate() {
+        check_finite(&format!("{field}[{i}]"), x)?;
+    }
+    Ok(())
+}
+
+fn check_body(body: &Body) -> Result<()> {
+    check_vector("body.inertia", &body.inertia())?;
+    check_finite("body.mass", body.mass())?;
+    Ok(())
+}
+
+/// Checks an endpoint given through the builder and replaces its rotation by the
+/// nearest rotation matrix.
+fn checked_endpoint(name: &str, end: &Endpoint) -> Result<Endpoint> {
+    let field = format!("{name}.rotation");
+    let r = end.rotation;
+    for (i, &x) in r.iter().enumerate() {
+        if !x.is_finite() {
+            // Column-major storage: element i is at row i % 3, column i / 3.
+            return Err(Error::invalid(
+                field,
+                format!(
+                    "expected a finite rotation matrix, entry ({}, {}) is {}",
+                    i % 3,
+                    i / 3,
+                    format_number(x)
+                ),
+            ));
+        }
+    }
+    let deviation = (r.transpose() * r - Matrix3::identity()).abs().max();
+    if deviation > ORTHONORMALITY_TOLERANCE || r.determinant() <= 0.0 {
+        return Err(Error::invalid(
+            field,
+            format!(
+                "not a rotation matrix: max |RᵀR − I| = {}, det R = {}",
+                format_number(deviation),
+                format_number(r.determinant())
+            ),
+        ));
+    }
+    check_vector(&format!("{name}.position"), &end.position)?;
+    check_vector(&format!("{name}.angularVelocity"), &end.angular_velocity)?;
+    check_vector(&format!("{name}.velocity"), &end.velocity)?;
+    Ok(Endpoint {
+        rotation: nearest_rotation(&r),
+        ..*end
+    })
+}
+
+/// The orthogonal polar factor of a near-rotation R by Newton's iteration
+/// R ← ½(R + R⁻ᵀ), quadratically convergent: a 1e-6 deviation is 1e-24 after two steps.
+fn nearest_rotation(r: &Matrix3<f64>) -> Matrix3<f64> {
+    let mut r = *r;
+    for _ in 0..3 {
+        match r.try_inverse() {
+            Some(inv) => r = (r + inv.transpose()) * 0.5,
+            None => break, // unreachable: det R > 0 was checked
+        }
+    }
+    r
+}
+
+fn format_vector(v: &Vector3<f64>) -> String {
+    format!(
+        "[{}, {}, {}]",
+        format_number(v.x),
+        format_number(v.y),
+        format_number(v.z)
+    )
+}
+
+/// The entries of an object, checked against its allowed field names.
+struct Fields<'a> {
+    entries: &'a [(String, Value)],
+}
+
+impl<'a> Fields<'a> {
+    /// `prefix` is the dotted path of the object ("" at the top), `name` how to
+    /// call the object itself in an error.
+    fn new(prefix: &str, name: &str, value: &'a Value, allowed: &[&str]) -> Result<Fields<'a>> {
+        let entries = match value {
+            Value::Object(entries) => entries.as_slice(),
+            other => {
+                return Err(Error::invalid(
+                    name,
+                    format!("expected an object, got {}", other.describe()),
+                ))
+            }
+        };
+        for (i, (key, _)) in entries.iter().enumerate() {
+            let path = join(prefix, key);
+            if !allowed.contains(&key.as_str()) {
+                let hint = match suggestion(key, allowed) {
+                    Some(s) => format!(" (did you mean \"{s}\"?)"),
+                    None => String::new(),
+                };
+                return Err(Error::invalid(
+                    path,
+                    format!("unknown field{hint}; expected one of {}", quoted(allowed)),
+                ));
+            }
+            if entries[..i].iter().any(|(k, _)| k == key) {
+                return Err(Error::invalid(path, "duplicate field"));
+            }
+        }
+        Ok(Fields { entries })
+    }
+
+    /// The value of a required field, `None` when absent; a `null` is returned
+    /// and then rejected by the type check ("expected …, got null").
+    fn required(&self, key: &str) -> Option<&'a Value> {
+        self.entries.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+
+    /// The value of an optional field, `None` when absent or `null`.
+    fn get(&self, key: &str) -> Option<&'a Value> {
+        self.required(key).filter(|v| !matches!(v, Value::Null))
+    }
+}
+
+fn join(prefix: &str, key: &str) -> String {
+    if prefix.is_empty() {
+        key.to_owned()
+    } else {
+        format!("{prefix}.{key}")
+    }
+}
+
+fn quoted(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("\"{n}\""))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn one_of(names: &[&str]) -> String {
+    format!("one of {}", quoted(names))
+}
+
+fn missing(field: &str, expected: &str) -> Error {
+    Error::invalid(field, format!("missing; expected {expected}"))
+}
+
+/// The allowed name closest to `key` in edit distance, if it is close enough to be a typo.
+fn suggestion<'n>(key: &str, allowed: &[&'n str]) -> Option<&'n str> {
+    let lower = key.to_lowercase();
+    allowed
+        .iter()
+        .map(|&name| (edit_distance(&lower, &name.to_lowercase()), name))
+        .filter(|&(d, name)| d <= 2.max(name.len() / 4))
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, name)| name)
+}
+
+/// Levenshtein distance over chars.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let above = row[j + 1];
+            row[j + 1] = (above + 1)
+                .min(row[j] + 1)
+                .min(diagonal + usize::from(ca != cb));
+            diagonal = above;
+        }
+    }
+    row[b.len()]
+}
+
+/// The index of the string `v` among `names`.
+fn choice(field: &str, v: &Value, names: &[&str]) -> Result<usize> {
+    if let Value::String(s) = v {
+        if let Some(i) = names.iter().position(|n| n == s) {
+            return Ok(i);
+        }
+        let hint = match suggestion(s, names) {
+            Some(n) => format!(" (did you mean \"{n}\"?)"),
+            None => String::new(),
+        };
+        return Err(Error::invalid(
+            field,
+            format!("expected {}, got {}{hint}", one_of(names), v.describe()),
+        ));
+    }
+    Err(Error::invalid(
+        field,
+        format!("expected {}, got {}", one_of(names), v.describe()),
+    ))
+}
+
+fn number(field: &str, v: &Value) -> Result<f64> {
+    match v {
+        Value::Number(x) => check_finite(field, *x),
+        other => Err(Error::invalid(
+            field,
+            format!("expected a finite number, got {}", other.describe()),
+        )),
+    }
+}
+
+/// An integer in `min..=max`. 3.5 is not an integer; 1e300 is one, but too large.
+fn integer(field: &str, v: &Value, min: usize, max: usize) -> Result<usize> {
+    let x = match v {
+        Value::Number(x) if x.is_finite() && x.fract() == 0.0 => *x,
+        other => {
+            return Err(Error::invalid(
+                field,
+                format!("expected an integer, got {}", other.describe()),
+            ))
+        }
+    };
+    if x < min as f64 {
+        return Err(Error::invalid(
+            field,
+            format!("must be at least {min}, got {}", format_number(x)),
+        ));
+    }
+    if x > max as f64 {
+        return Err(Error::invalid(
+            field,
+            format!("must be at most {max}, got {}", format_number(x)),
+        ));
+    }
+    // In range, so the conversion is exact.
+    Ok(x as usize)
+}
+
+/// Exactly `N` finite numbers.
+fn numbers<const N: usize>(field: &str, v: &Value) -> Result<[f64; N]> {
+    let items = match v {
+        Value::Array(items) if items.len() == N => items,
+        Value::Array(items) => {
+            return Err(Error::invalid(
+                field,
+                format!("expected {N} finite numbers, got {}", items.len()),
+            ))
+        }
+        other => {
+            return Err(Error::invalid(
+                field,
+                format!("expected {N} finite numbers, got {}", other.describe()),
+            ))
+        }
+    };
+    let mut out = [0.0; N];
+    for (i, (slot, item)) in out.iter_mut().zip(items).enumerate() {
+        *slot = number(&format!("{field}[{i}]"), item)?;
+    }
+    Ok(out)
+}
+
+fn vector3(field: &str, v: &Value) -> Result<Vector3<f64>> {
+    numbers::<3>(field, v).map(Vector3::from)
+}
+
+fn parse_body(v: &Value) -> Result<Body> {
+    let fields = Fields::new("body", "body", v, &BODY_FIELDS)?;
+    let mass = match fields.required("mass") {
+        None => return Err(missing("body.mass", "a positive number")),
+        Some(v) => number("body.mass", v)?,
+    };
+    match (fields.get("inertia"), fields.get("box")) {
+        (Some(_), Some(_)) => Err(Error::invalid(
+            "body",
+            "expected either \"inertia\" or \"box\", got both",
+        )),
+        (None, None) => Err(missing(
+            "body.inertia",
+            "3 positive numbers [Gxx, Gyy, Gzz] (or \"box\": [a, b, c])",
+        )),
+        (Some(inertia), None) => Body::from_inertia(numbers("body.inertia", inertia)?, mass),
+        (None, Some(size)) => {
+            let body = Body::from_box(numbers("body.box", size)?, mass)?;
+            // The moments of a huge box can exceed the bound although the edges do not.
+            check_body(&body).map_err(|_| {
+                Error::invalid(
+                    "body.box",
+                    format!("the moments of inertia exceed {MAX_MAGNITUDE:e}"),
+                )
+            })?;
+            Ok(body)
+        }
+    }
+}
+
+fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Result<Endpoint> {
+    let Some(v) = v else {
+        return Err(missing(
+            name,
+            "an object with \"rotation\" or \"quaternion\", and \"position\"",
+        ));
+    };
+    let fields = Fields::new(name, name, v, &END_FIELDS)?;
+    let path = |key: &str| format!("{name}.{key}");
+
+    let rotation = match (fields.get("rotation"), fields.get("quaternion")) {
+        (Some(_), Some(_)) => {
+            return Err(Error::invalid(
+                name,
+                "expected either \"rotation\" or \"quaternion\", got both",
+            ))
+        }
+        (None, None) => {
+            return Err(missing(
+                &path("rotation"),
+                "3 finite numbers, a rotation vector (or \"quaternion\": [x, y, z, w])",
+            ))
+        }
+        (Some(sigma), None) => so3::exp(&vector3(&path("rotation"), sigma)?),
+        (None, Some(q)) => so3::from_quaternion(&unit_quaternion(
+            &path("quaternion"),
+            &numbers::<4>(&path("quaternion"), q)?,
+        )?),
+    };
+    let position = match fields.required("position") {
+        None => return Err(missing(&path("position"), "3 finite numbers")),
+        Some(v) => vector3(&path("position"), v)?,
+    };
+    let velocity_field = |key: &str, what: &str| -> Result<Vector3<f64>> {
+        let given = match kind {
+            Kind::MinimumAcceleration => fields.required(key),
+            Kind::Geodesic => fields.get(key),
+        };
+        match given {
+            Some(v) => vector3(&path(key), v),
+            None if kind == Kind::MinimumAcceleration => Err(Error::invalid(
+                path(key),
+                format!(
+                    "missing; required for minimum-acceleration motions: {what}, 3 finite numbers"
+                ),
+            )),
+            None => Ok(Vector3::zeros()),
+        }
+    };
+    let angular_velocity = velocity_field("angularVelocity", "the body-frame angular velocity ω")?;
+    let velocity = velocity_field("velocity", "the fixed-frame velocity ḋ")?;
+    Ok(Endpoint {
+        rotation,
+        position,
+        angular_velocity,
+        velocity,
+    })
+}
+
+/// Normalises a nearly unit quaternion; rejects zero and other norms.
+fn unit_quaternion(field: &str, q: &[f64; 4]) -> Result<[f64; 4]> {
+    // Scale first so that the norm of large finite components cannot overflow.
+    let scale = q.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 {
+        return Err(Error::invalid(
+            field,
+            "the zero quaternion is not a rotation; expected a unit quaternion [x, y, z, w]",
+        ));
+    }
+    let norm = scale * q.iter().map(|x| (x / scale).powi(2)).sum::<f64>().sqrt();
+    if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+        return Err(Error::invalid(
+            field,
+            format!(
+                "expected a unit quaternion [x, y, z, w], got norm {}; norms within \
+                 {QUATERNION_NORM_TOLERANCE:e} of 1 are normalised",
+                format_number(norm)
+            ),
+        ));
+    }
+    Ok(q.map(|x| x / norm))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edit_distance_and_suggestions() {
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(
+            suggestion("angularVelocty", &END_FIELDS),
+            Some("angularVelocity")
+        );
+        assert_eq!(
+            suggestion("max_iterations", &TOP_FIELDS),
+            Some("maxIterations")
+        );
+        assert_eq!(
+            suggestion("maxiterations", &TOP_FIELDS),
+            Some("maxIterations")
+        );
+        assert_eq!(suggestion("zzz", &TOP_FIELDS), None);
+    }
+
+    #[test]
+    fn nearest_rotation_polishes_a_perturbed_matrix() {
+        let r = so3::exp(&Vector3::new(0.3, -0.4, 1.1));
+        let perturbed = r + Matrix3::from_fn(|i, j| 1e-7 * ((i * 3 + j) as f64 - 4.0));
+        let polished = nearest_rotation(&perturbed);
+        let deviation = (polished.transpose() * polished - Matrix3::identity())
+            .abs()
+            .max();
+        assert!(deviation < 1e-15, "deviation {deviation}");
+        assert!((polished - r).abs().max() < 1e-6);
+    }
+
+    #[test]
+    fn auto_resolution() {
+        let boundary = BoundaryConditions {
+            start: Endpoint::at_rest(Matrix3::identity(), Vector3::zeros()),
+            end: Endpoint::at_rest(so3::exp(&Vector3::new(0.0, 1.0, 0.0)), Vector3::x()),
+        };
+        let cube = Body::from_inertia([4.0, 4.0, 4.0], 12.0).expect("valid body");
+        let slab = Body::from_inertia([52.0, 4.0, 52.0], 12.0).expect("valid body");
+        let resolved = |kind, body| {
+            Problem::new(kind, body, boundary)
+                .expect("valid problem")
+                .resolved_method()
+        };
+        assert_eq!(resolved(Kind::Geodesic, cube), Method::ClosedForm);
+        assert_eq!(resolved(Kind::Geodesic, slab), Method::Relaxation);
+        assert_eq!(
+            resolved(Kind::MinimumAcceleration, cube),
+            Method::Relaxation
+        );
+        assert_eq!(
+            resolved(Kind::MinimumAcceleration, slab),
+            Method::Projection
+        );
+    }
+}

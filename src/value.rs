@@ -1,1 +1,284 @@
 //! A JSON-like value tree that keeps NaN and infinities, for precise input errors.
+//!
+//! [`crate::problem::Problem`] is parsed from a [`Value`] rather than by a derived
+//! `Deserialize`, so that every error can name the field path and say what was
+//! expected and what was found. Unlike `serde_json::Value`, a [`Value`] keeps
+//! non-finite numbers (a JS `NaN` arriving through `serde-wasm-bindgen` stays
+//! `NaN` instead of becoming `null`), keeps object keys in input order and keeps
+//! duplicate keys, so that the problem parser can reject them.
+//!
+//! The `Deserialize` implementation only calls `deserialize_any`, so it works
+//! with any self-describing format: `serde_json` and `serde_wasm_bindgen` alike.
+//!
+//! ```
+//! use se3_motion::Value;
+//! let v: Value = serde_json::from_str(r#"{"samples": 3.5, "end": [1, 2]}"#).unwrap();
+//! assert_eq!(v.get("samples").map(Value::describe).as_deref(), Some("3.5"));
+//! assert_eq!(v.get("end").map(Value::describe).as_deref(), Some("an array of 2"));
+//! ```
+
+use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
+use std::fmt;
+
+/// A JSON value, with numbers as `f64` (NaN and ±∞ allowed) and objects as
+/// ordered key–value lists (duplicates kept).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Value {
+    /// `null`, `undefined`, or a unit.
+    #[default]
+    Null,
+    /// `true` or `false`.
+    Bool(bool),
+    /// Any number; integers are converted to `f64`.
+    Number(f64),
+    /// A string.
+    String(String),
+    /// An array.
+    Array(Vec<Value>),
+    /// An object, its entries in input order.
+    Object(Vec<(String, Value)>),
+}
+
+impl Value {
+    /// The value of the first entry named `key`, if `self` is an object.
+    pub fn get(&self, key: &str) -> Option<&Value> {
+        match self {
+            Value::Object(entries) => entries.iter().find(|(k, _)| k == key).map(|(_, v)| v),
+            _ => None,
+        }
+    }
+
+    /// A short English description for error messages: `null`, `true`,
+    /// `3.5`, `NaN`, `Infinity`, `a string "…"`, `an array of 2`, `an object`.
+    pub fn describe(&self) -> String {
+        match self {
+            Value::Null => "null".to_owned(),
+            Value::Bool(b) => b.to_string(),
+            Value::Number(x) => format_number(*x),
+            Value::String(s) => {
+                const MAX: usize = 24;
+                if s.chars().count() > MAX {
+                    let head: String = s.chars().take(MAX).collect();
+                    format!("the string {:?}…", head)
+                } else {
+                    format!("the string {s:?}")
+                }
+            }
+            Value::Array(items) if items.is_empty() => "an empty array".to_owned(),
+            Value::Array(items) => format!("an array of {}", items.len()),
+            Value::Object(_) => "an object".to_owned(),
+        }
+    }
+}
+
+/// Formats a number the way a JSON or JS user would write it: `3.5`, `1e300`,
+/// `NaN`, `Infinity`, `-Infinity`. Rust's `{}` would print 1e300 with 300 digits.
+pub fn format_number(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".to_owned()
+    } else if x.is_infinite() {
+        if x > 0.0 { "Infinity" } else { "-Infinity" }.to_owned()
+    } else if x != 0.0 && (x.abs() >= 1e16 || x.abs() < 1e-6) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.describe())
+    }
+}
+
+impl From<f64> for Value {
+    fn from(x: f64) -> Self {
+        Value::Number(x)
+    }
+}
+
+impl From<&str> for Value {
+    fn from(s: &str) -> Self {
+        Value::String(s.to_owned())
+    }
+}
+
+impl From<bool> for Value {
+    fn from(b: bool) -> Self {
+        Value::Bool(b)
+    }
+}
+
+impl<T: Into<Value>> From<Vec<T>> for Value {
+    fn from(items: Vec<T>) -> Self {
+        Value::Array(items.into_iter().map(Into::into).collect())
+    }
+}
+
+struct ValueVisitor;
+
+impl<'de> Visitor<'de> for ValueVisitor {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
+    }
+
+    fn visit_i128<E: de::Error>(self, v: i128) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
+    }
+
+    fn visit_u128<E: de::Error>(self, v: u128) -> Result<Value, E> {
+        Ok(Value::Number(v as f64))
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Value, E> {
+        Ok(Value::Number(v))
+    }
+
+    fn visit_char<E: de::Error>(self, v: char) -> Result<Value, E> {
+        Ok(Value::String(v.to_string()))
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_owned()))
+    }
+
+    fn visit_string<E: de::Error>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+
+    fn visit_bytes<E: de::Error>(self, v: &[u8]) -> Result<Value, E> {
+        // A typed array of bytes: keep it as the array of numbers it is.
+        Ok(Value::Array(
+            v.iter().map(|&b| Value::Number(f64::from(b))).collect(),
+        ))
+    }
+
+    fn visit_none<E: de::Error>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_unit<E: de::Error>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        Value::deserialize(d)
+    }
+
+    fn visit_newtype_struct<D: Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        Value::deserialize(d)
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        // Cap the pre-allocation: a size hint is not a promise.
+        let mut items = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(4096));
+        while let Some(item) = seq.next_element::<Value>()? {
+            items.push(item);
+        }
+        Ok(Value::Array(items))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut entries = Vec::with_capacity(map.size_hint().unwrap_or(0).min(64));
+        while let Some(key) = map.next_key::<Value>()? {
+            let key = match key {
+                Value::String(s) => s,
+                // Non-string keys (a JS Map, a CBOR map) are named by their description.
+                other => other.describe(),
+            };
+            let value = map.next_value::<Value>()?;
+            entries.push((key, value));
+        }
+        Ok(Value::Object(entries))
+    }
+}
+
+impl<'de> Deserialize<'de> for Value {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Value, D::Error> {
+        deserializer.deserialize_any(ValueVisitor)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde::de::value::{Error as DeError, F64Deserializer, U8Deserializer, UnitDeserializer};
+
+    #[test]
+    fn parses_json_with_order_and_duplicates() {
+        let v: Value = serde_json::from_str(r#"{"b": 1, "a": [true, null, "x"], "b": -2.5}"#)
+            .expect("valid JSON");
+        let Value::Object(entries) = &v else {
+            panic!("expected an object, got {v:?}");
+        };
+        let keys: Vec<&str> = entries.iter().map(|(k, _)| k.as_str()).collect();
+        assert_eq!(keys, ["b", "a", "b"]);
+        assert_eq!(v.get("b"), Some(&Value::Number(1.0)));
+        assert_eq!(
+            v.get("a"),
+            Some(&Value::Array(vec![
+                Value::Bool(true),
+                Value::Null,
+                Value::String("x".into())
+            ]))
+        );
+    }
+
+    #[test]
+    fn keeps_non_finite_numbers() {
+        let nan = Value::deserialize(F64Deserializer::<DeError>::new(f64::NAN)).expect("f64");
+        assert!(matches!(nan, Value::Number(x) if x.is_nan()));
+        assert_eq!(nan.describe(), "NaN");
+        let inf =
+            Value::deserialize(F64Deserializer::<DeError>::new(f64::NEG_INFINITY)).expect("f64");
+        assert_eq!(inf.describe(), "-Infinity");
+        let unit = Value::deserialize(UnitDeserializer::<DeError>::new()).expect("unit");
+        assert_eq!(unit, Value::Null);
+        let int = Value::deserialize(U8Deserializer::<DeError>::new(7)).expect("u8");
+        assert_eq!(int, Value::Number(7.0));
+    }
+
+    #[test]
+    fn large_integers_and_exponents() {
+        let v: Value = serde_json::from_str("[18446744073709551615, -9223372036854775808, 1e300]")
+            .expect("valid JSON");
+        assert_eq!(
+            v,
+            Value::Array(vec![
+                Value::Number(18446744073709551615.0),
+                Value::Number(-9223372036854775808.0),
+                Value::Number(1e300),
+            ])
+        );
+        assert_eq!(Value::Number(1e300).describe(), "1e300");
+        assert_eq!(Value::Number(3.5).describe(), "3.5");
+        assert_eq!(Value::Number(-2.0).describe(), "-2");
+        assert_eq!(Value::Number(0.0).describe(), "0");
+    }
+
+    #[test]
+    fn describes_every_variant() {
+        assert_eq!(Value::Null.describe(), "null");
+        assert_eq!(Value::Bool(false).describe(), "false");
+        assert_eq!(Value::from("auto").describe(), "the string \"auto\"");
+        assert_eq!(Value::Array(vec![]).describe(), "an empty array");
+        assert_eq!(Value::from(vec![1.0, 2.0]).describe(), "an array of 2");
+        assert_eq!(Value::Object(vec![]).describe(), "an object");
+        let long = "x".repeat(100);
+        assert!(Value::from(long.as_str()).describe().ends_with('…'));
+    }
+}
