@@ -1,1 +1,100 @@
-fn main() {}
+//! Relaxation benchmarks (criterion, native only): the paper's slab geodesic
+//! and cube minimum-acceleration motion at the default (automatic) mesh,
+//! fixed meshes of 100, 1,000 and 10,000 points (linear growth), and the same
+//! slab solve with the dense O((MN)³) Newton step of the paper's section 6.
+
+use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+use nalgebra::{Matrix3, Vector3};
+use se3_motion::{relaxation, so3, Body, BoundaryConditions, Endpoint, Kind, RelaxationOptions};
+use std::f64::consts::PI;
+
+fn paper_boundary() -> BoundaryConditions {
+    BoundaryConditions {
+        start: Endpoint {
+            rotation: Matrix3::identity(),
+            position: Vector3::zeros(),
+            angular_velocity: Vector3::new(1.0, 2.0, 3.0),
+            velocity: Vector3::new(1.0, 1.0, 1.0),
+        },
+        end: Endpoint {
+            rotation: so3::exp(&Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0)),
+            position: Vector3::new(8.0, 10.0, 12.0),
+            angular_velocity: Vector3::new(2.0, 1.0, 1.0),
+            velocity: Vector3::new(1.0, 5.0, 3.0),
+        },
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let slab = Body::from_inertia([52.0, 4.0, 52.0], 12.0).unwrap();
+    let cube = Body::from_inertia([4.0, 4.0, 4.0], 12.0).unwrap();
+    let boundary = paper_boundary();
+    let default = RelaxationOptions::default();
+
+    c.bench_function("relaxation/slab-geodesic/default", |b| {
+        b.iter(|| relaxation::solve(Kind::Geodesic, &slab, black_box(&boundary), &default).unwrap())
+    });
+    c.bench_function("relaxation/cube-minimum-acceleration/default", |b| {
+        b.iter(|| {
+            relaxation::solve(
+                Kind::MinimumAcceleration,
+                &cube,
+                black_box(&boundary),
+                &default,
+            )
+            .unwrap()
+        })
+    });
+
+    let mut group = c.benchmark_group("relaxation/slab-geodesic/mesh");
+    group.sample_size(10);
+    for m in [100, 1_000, 10_000] {
+        let options = RelaxationOptions {
+            mesh: Some(m),
+            ..Default::default()
+        };
+        group.bench_with_input(BenchmarkId::from_parameter(m), &options, |b, o| {
+            b.iter(|| relaxation::solve(Kind::Geodesic, &slab, black_box(&boundary), o).unwrap())
+        });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("relaxation/cube-minimum-acceleration/mesh");
+    group.sample_size(10);
+    for m in [100, 1_000, 10_000] {
+        let options = RelaxationOptions {
+            mesh: Some(m),
+            ..Default::default()
+        };
+        group.bench_with_input(BenchmarkId::from_parameter(m), &options, |b, o| {
+            b.iter(|| {
+                relaxation::solve(Kind::MinimumAcceleration, &cube, black_box(&boundary), o)
+                    .unwrap()
+            })
+        });
+    }
+    group.finish();
+
+    // The paper's approach: the same solve, each Newton step by dense Gaussian
+    // elimination on the whole (M−1)N × (M−1)N system.
+    let mut group = c.benchmark_group("relaxation/slab-geodesic/dense-newton");
+    group.sample_size(10);
+    for m in [100, 200] {
+        let options = RelaxationOptions {
+            mesh: Some(m),
+            ..Default::default()
+        };
+        group.bench_with_input(BenchmarkId::new("dense", m), &options, |b, o| {
+            b.iter(|| {
+                relaxation::solve_dense(Kind::Geodesic, &slab, black_box(&boundary), o).unwrap()
+            })
+        });
+        group.bench_with_input(BenchmarkId::new("block-banded", m), &options, |b, o| {
+            b.iter(|| relaxation::solve(Kind::Geodesic, &slab, black_box(&boundary), o).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -19,15 +19,17 @@
 //!   A long-class curve needs ∫‖w‖ ≥ 2π − θ, and ∫‖w‖ ≤ ∫‖w_lin‖ + ∫‖u‖, so
 //!   (19) ≥ α(‖w(1) − w(0)‖² + π² max(0, 2π − θ − ∫‖w_lin‖)²).
 //!
-//! With the automatic mesh, a further candidate is first solved on the initial
-//! mesh only and refined only when its energy there is within
-//! [`SCREEN_MARGIN`] of the best. A candidate whose Newton iteration fails
+//! Every candidate is first solved on the initial mesh; a further candidate
+//! is carried to the final mesh (the requested one, or the automatic
+//! refinement) only when its energy there is within [`SCREEN_MARGIN`] of the best. A candidate whose Newton iteration fails
 //! (also after continuation) is an error unless its class is excluded by the
 //! bound or represented by another candidate that converged.
 
 use super::chart::{branch_of, ChartedProblem};
 use super::continuation::solve_by_continuation;
-use super::mesh::{initial_mesh, refine, solve_fixed, BranchFailure, BranchSolution, Settings};
+use super::mesh::{
+    initial_mesh, refine, solve_fixed, transfer, BranchFailure, BranchSolution, Settings,
+};
 use super::ode::Ode;
 use super::options::Kinematics;
 use crate::boundary::BoundaryConditions;
@@ -104,7 +106,7 @@ impl BranchRequest<'_> {
 
     /// A candidate on the given or initial mesh, Newton from the guess.
     fn coarse(&self, winding: i32) -> Result<BranchSolution, BranchFailure> {
-        let m = self.mesh.unwrap_or_else(|| initial_mesh(self.ode));
+        let m = self.coarse_mesh();
         solve_fixed(
             self.ode,
             self.inertia,
@@ -120,7 +122,7 @@ impl BranchRequest<'_> {
         winding: i32,
         failure: BranchFailure,
     ) -> Result<BranchSolution, BranchFailure> {
-        let m = self.mesh.unwrap_or_else(|| initial_mesh(self.ode));
+        let m = self.coarse_mesh();
         solve_by_continuation(
             self.ode,
             self.inertia,
@@ -131,9 +133,19 @@ impl BranchRequest<'_> {
         )
     }
 
+    /// Candidates are compared on this mesh: the initial mesh, or the
+    /// requested one if that is smaller.
+    fn coarse_mesh(&self) -> usize {
+        let initial = initial_mesh(self.ode);
+        self.mesh.map_or(initial, |m| m.min(initial))
+    }
+
+    /// A screened candidate on its final mesh: the requested one, or the
+    /// automatic refinement.
     fn finish(&self, coarse: BranchSolution) -> Result<BranchSolution, BranchFailure> {
         match self.mesh {
-            Some(_) => Ok(coarse),
+            Some(m) if m == coarse.solution.t.len() => Ok(coarse),
+            Some(m) => transfer(self.ode, self.inertia, coarse, m, &self.settings),
             None => refine(self.ode, self.inertia, coarse, &self.settings),
         }
     }
@@ -186,9 +198,7 @@ impl BranchRequest<'_> {
                     }
                 };
                 if let Some(b) = &best {
-                    if self.mesh.is_none()
-                        && coarse.rotational > b.rotational * (1.0 + SCREEN_MARGIN)
-                    {
+                    if coarse.rotational > b.rotational * (1.0 + SCREEN_MARGIN) {
                         converged[class_index(branch)] = true;
                         continue;
                     }

@@ -20,11 +20,14 @@ pub(crate) struct Collocation {
     pub(crate) t: Vec<f64>,
     /// f(y_k), M × N.
     pub(crate) f: Vec<f64>,
-    /// J(y_k), M × N × N.
+    /// J(y_k) and J(y_{k+1}) of the interval being assembled (N × N each):
+    /// the sweep keeps only these, so memory stays O(M·N²) in a, b alone.
     jac: Vec<f64>,
+    jac_next: Vec<f64>,
     /// Midpoint stages y_m, (M − 1) × N.
     pub(crate) ym: Vec<f64>,
     fm: Vec<f64>,
+    /// J(y_m) of the interval being assembled.
     jm: Vec<f64>,
     /// Residuals r_k, (M − 1) × N.
     pub(crate) r: Vec<f64>,
@@ -49,10 +52,11 @@ impl Collocation {
             n,
             t,
             f: vec![0.0; m * n],
-            jac: vec![0.0; m * n * n],
+            jac: vec![0.0; n * n],
+            jac_next: vec![0.0; n * n],
             ym: vec![0.0; intervals * n],
             fm: vec![0.0; intervals * n],
-            jm: vec![0.0; intervals * n * n],
+            jm: vec![0.0; n * n],
             r: vec![0.0; intervals * n],
             a: vec![0.0; intervals * n * n],
             b: vec![0.0; intervals * n * n],
@@ -88,40 +92,39 @@ impl Collocation {
         let n = N;
         let m = self.t.len();
         let nn = N * N;
-        for k in 0..m {
-            let x = &y[k * n..(k + 1) * n];
-            let f = &mut self.f[k * n..(k + 1) * n];
-            let ok = if jacobian {
-                ode.eval(x, f, Some(&mut self.jac[k * nn..(k + 1) * nn]))
-            } else {
-                ode.eval(x, f, None)
-            };
-            if !ok {
-                return None;
-            }
+        if m < 2 {
+            return None;
+        }
+        if !ode.eval(
+            &y[..n],
+            &mut self.f[..n],
+            jacobian.then_some(&mut self.jac[..]),
+        ) {
+            return None;
         }
         let mut norms = ResidualNorms {
             max: 0.0,
             sum_sq: 0.0,
         };
         for k in 0..m - 1 {
+            // Node k + 1 first: y_m needs f_{k+1}.
+            let (f_done, f_rest) = self.f.split_at_mut((k + 1) * n);
+            if !ode.eval(
+                &y[(k + 1) * n..(k + 2) * n],
+                &mut f_rest[..n],
+                jacobian.then_some(&mut self.jac_next[..]),
+            ) {
+                return None;
+            }
             let h = self.t[k + 1] - self.t[k];
             let (y0, y1) = (&y[k * n..(k + 1) * n], &y[(k + 1) * n..(k + 2) * n]);
-            let (f0, f1) = (
-                &self.f[k * n..(k + 1) * n],
-                &self.f[(k + 1) * n..(k + 2) * n],
-            );
+            let (f0, f1) = (&f_done[k * n..(k + 1) * n], &f_rest[..n]);
             let ym = &mut self.ym[k * n..(k + 1) * n];
             for i in 0..N {
                 ym[i] = 0.5 * (y0[i] + y1[i]) + 0.125 * h * (f0[i] - f1[i]);
             }
             let fm = &mut self.fm[k * n..(k + 1) * n];
-            let ok = if jacobian {
-                ode.eval(ym, fm, Some(&mut self.jm[k * nn..(k + 1) * nn]))
-            } else {
-                ode.eval(ym, fm, None)
-            };
-            if !ok {
+            if !ode.eval(ym, fm, jacobian.then_some(&mut self.jm[..])) {
                 return None;
             }
             let r = &mut self.r[k * n..(k + 1) * n];
@@ -132,9 +135,9 @@ impl Collocation {
                 norms.sum_sq += v * v;
             }
             if jacobian {
-                let jk = &self.jac[k * nn..(k + 1) * nn];
-                let jk1 = &self.jac[(k + 1) * nn..(k + 2) * nn];
-                let jmk = &self.jm[k * nn..(k + 1) * nn];
+                let jk = &self.jac[..nn];
+                let jk1 = &self.jac_next[..nn];
+                let jmk = &self.jm[..nn];
                 let a = &mut self.a[k * nn..(k + 1) * nn];
                 let b = &mut self.b[k * nn..(k + 1) * nn];
                 let c1 = h / 6.0;
@@ -163,6 +166,7 @@ impl Collocation {
                         b[idx] = eye - c1 * jk1[idx] - c2 * jmk[idx] + c3 * pb[j];
                     }
                 }
+                std::mem::swap(&mut self.jac, &mut self.jac_next);
             }
         }
         if norms.max.is_finite() {

@@ -169,6 +169,31 @@ pub(crate) fn solve_fixed(
     solve_on_mesh(ode, inertia, problem, t, y, settings)
 }
 
+/// A converged solution carried to `m` uniform points: Newton from its
+/// interpolant, or from the initial guess should that fail.
+pub(crate) fn transfer(
+    ode: &Ode,
+    inertia: &Vector3<f64>,
+    coarse: BranchSolution,
+    m: usize,
+    settings: &Settings,
+) -> Result<BranchSolution, BranchFailure> {
+    let t = uniform_mesh(m);
+    let start = coarse.solution.resample(&t);
+    match solve_on_mesh(ode, inertia, &coarse.problem, t, start, settings) {
+        Ok(mut s) => {
+            s.iterations += coarse.iterations;
+            Ok(s)
+        }
+        Err(first) => {
+            solve_fixed(ode, inertia, &coarse.problem, m, settings).map_err(|e| BranchFailure {
+                iterations: coarse.iterations + first.iterations + e.iterations,
+                ..e
+            })
+        }
+    }
+}
+
 /// Refines a converged solution until the estimated error meets [`TARGET_ERROR`].
 pub(crate) fn refine(
     ode: &Ode,
