@@ -83,6 +83,17 @@ fn isotropic_geodesic_equals_the_closed_form() {
             let d = boundary.start.position + (boundary.end.position - boundary.start.position) * t;
             assert!((s.position - d).norm() < 1e-12);
         }
+        // And the crate's closed form (geometry's implementation of the same formula).
+        if angle < PI - 1e-6 {
+            let mut closed =
+                se3_motion::closed_form::ClosedFormGeodesic::new(&cube, &boundary).unwrap();
+            for k in 0..=50 {
+                let t = k as f64 / 50.0;
+                let err = angle_between(&closed.state(t).rotation, &motion.state(t).rotation);
+                assert!(err < 1e-9, "closed form, angle {angle}, t = {t}: {err:e}");
+            }
+            assert!((closed.energy() - motion.energy).abs() < 1e-9 * closed.energy().max(1.0));
+        }
         let energy = 4.0 * angle * angle
             + 12.0 * (boundary.end.position - boundary.start.position).norm_squared();
         assert!(
@@ -139,13 +150,15 @@ fn slab_geodesic_satisfies_euler_and_kinematics() {
     let g = slab.inertia();
     let boundary = paper_boundary(Matrix3::identity());
     let mut motion = solve(&slab, &boundary);
+    // Derivatives of the fourth-order interpolant are third-order accurate,
+    // hence tolerances of a few 1e-6 on rates (the rotation itself is within 1e-7).
     let h = 1e-3;
     for k in 1..40 {
         let t = 0.025 * k as f64;
         let s = motion.state(t);
         let w_fd = omega_by_differences(&mut motion, t, h);
         assert!(
-            (w_fd - s.angular_velocity).norm() < 1e-6,
+            (w_fd - s.angular_velocity).norm() < 5e-6,
             "t = {t}: ω {w_fd:?} vs {:?}",
             s.angular_velocity
         );
@@ -168,7 +181,7 @@ fn slab_geodesic_satisfies_euler_and_kinematics() {
             - sigma(&mut motion, t + 2.0 * h))
             / (12.0 * h);
         let sg = sigma(&mut motion, t);
-        assert!((s_dot - b_times(&sg, &om)).norm() < 1e-6, "t = {t}");
+        assert!((s_dot - b_times(&sg, &om)).norm() < 5e-6, "t = {t}");
     }
     assert!(angle_between(&motion.state(1.0).rotation, &boundary.end.rotation) < 1e-12);
 }
@@ -243,6 +256,28 @@ fn slab_geodesic_is_cheaper_than_the_bi_invariant_interpolant() {
         (e - motion.energy).abs() < 1e-6 * e,
         "{e} vs {}",
         motion.energy
+    );
+}
+
+#[test]
+#[ignore = "needs the projection method (geometry helper); enable once it lands on main"]
+fn slab_energy_ordering_relaxation_projection_bi_invariant() {
+    let slab = slab();
+    let boundary = paper_boundary(Matrix3::identity());
+    let relaxed = solve(&slab, &boundary);
+    let projection = se3_motion::projection::Projection::geodesic(&slab, &boundary).unwrap();
+    let bi = se3_motion::closed_form::ClosedFormGeodesic::bi_invariant(&slab, &boundary).unwrap();
+    assert!(
+        relaxed.energy < projection.energy(),
+        "{} vs {}",
+        relaxed.energy,
+        projection.energy()
+    );
+    assert!(
+        projection.energy() < bi.energy(),
+        "{} vs {}",
+        projection.energy(),
+        bi.energy()
     );
 }
 

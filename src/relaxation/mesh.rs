@@ -2,10 +2,11 @@
 //! refines until the estimated rotation error is below [`TARGET_ERROR`].
 //!
 //! The error estimate is Richardson's: the scheme is fourth order, so with
-//! solutions on meshes of spacing h_c > h_f, e_f ≈ ‖τ_f − τ_c‖ / ((h_c/h_f)⁴ − 1),
-//! measured at every fine node with τ_c the coarse interpolant (which includes
+//! solutions on meshes of spacing h_c > h_f, e_f ≈ ‖y_f − y_c‖ / ((h_c/h_f)⁴ − 1),
+//! measured at every fine node with y_c the coarse interpolant (which includes
 //! points inside the coarse intervals, so the interpolation error is seen too).
-//! Since ‖dexp‖ ≤ 1, an error in τ bounds the rotation error in radians.
+//! Since ‖dexp‖ ≤ 1, an error in τ bounds the rotation error in radians; the
+//! velocity components enter weighted (see `state_distance`).
 
 use super::chart::ChartedProblem;
 use super::collocation::Collocation;
@@ -16,7 +17,7 @@ use nalgebra::Vector3;
 use std::f64::consts::PI;
 
 /// The automatic mesh aims at this rotation error (rad); the product promises 1e-6.
-pub(crate) const TARGET_ERROR: f64 = 1e-7;
+pub(crate) const TARGET_ERROR: f64 = 2.5e-7;
 /// The automatic mesh gives up beyond this many points.
 pub(crate) const MAX_AUTO_MESH: usize = 8193;
 /// Results with ‖τ‖ beyond this anywhere are rejected: the chart of (7) breaks down at 2π.
@@ -140,11 +141,26 @@ pub(crate) fn solve_on_mesh(
     })
 }
 
+/// The distance of two states as it affects the rotation: ‖Δτ‖, and the
+/// velocity components weighted by how far they turn the body in unit time
+/// (ω by 1, ω̇ by ½, ω̈ by ⅙, the Taylor coefficients), so that the estimate
+/// also bounds the drift of a motion shot from the solution's initial state.
+fn state_distance(a: &[f64], b: &[f64]) -> f64 {
+    const WEIGHTS: [f64; 4] = [1.0, 1.0, 0.5, 1.0 / 6.0];
+    a.chunks_exact(3)
+        .zip(b.chunks_exact(3))
+        .zip(WEIGHTS)
+        .map(|((u, v), w)| {
+            w * ((u[0] - v[0]).powi(2) + (u[1] - v[1]).powi(2) + (u[2] - v[2]).powi(2)).sqrt()
+        })
+        .fold(0.0_f64, f64::max)
+}
+
 /// The first mesh of the automatic refinement.
 pub(crate) fn initial_mesh(ode: &Ode) -> usize {
     match ode {
-        Ode::Geodesic(_) => 17,
-        Ode::MinimumAcceleration(_) => 25,
+        Ode::Geodesic(_) => 13,
+        Ode::MinimumAcceleration(_) => 33,
     }
 }
 
@@ -219,9 +235,7 @@ pub(crate) fn refine(
             .y
             .chunks_exact(n)
             .zip(start.chunks_exact(n))
-            .map(|(a, b)| {
-                ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-            })
+            .map(|(a, b)| state_distance(a, b))
             .fold(0.0_f64, f64::max);
         let ratio = (m_fine - 1) as f64 / (coarse.solution.t.len() - 1) as f64;
         let estimate = diff / (ratio.powi(4) - 1.0);

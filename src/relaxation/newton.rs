@@ -109,7 +109,8 @@ pub(crate) fn newton(
             for ((t, yi), di) in trial.iter_mut().zip(y.iter()).zip(dy.iter()) {
                 *t = yi + lambda * di;
             }
-            match colloc.evaluate(ode, &trial, true) {
+            // Residual only: the Jacobian is needed only if Newton goes on.
+            match colloc.evaluate(ode, &trial, false) {
                 Some(new)
                     if 0.5 * new.sum_sq <= (1.0 - 1e-4 * lambda) * phi || new.max <= tolerance =>
                 {
@@ -122,7 +123,7 @@ pub(crate) fn newton(
             lambda *= 0.5;
             if lambda < MIN_STEP {
                 // Restore the residual state of the last accepted iterate.
-                let _ = colloc.evaluate(ode, y, true);
+                let _ = colloc.evaluate(ode, y, false);
                 return NewtonReport {
                     iterations,
                     residual: norms.max,
@@ -136,5 +137,18 @@ pub(crate) fn newton(
         }
         y.swap_with_slice(&mut trial);
         last_correction = lambda * correction;
+        let done = norms.max <= tolerance && last_correction <= SMALL_CORRECTION;
+        if !done && iterations < max_iterations {
+            match colloc.evaluate(ode, y, true) {
+                Some(n) => norms = n,
+                None => {
+                    return NewtonReport {
+                        iterations,
+                        residual: norms.max,
+                        failure: Some(FailureReason::Chart),
+                    }
+                }
+            }
+        }
     }
 }
