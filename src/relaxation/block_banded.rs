@@ -22,6 +22,8 @@ pub(crate) struct BlockBandedSolver {
     work: Vec<f64>,
     carry: Vec<f64>,
     x: Vec<f64>,
+    /// A zero pivot met in the current forward sweep.
+    singular: bool,
 }
 
 /// Unknowns of node k: the p free components at the ends, all N inside.
@@ -59,95 +61,140 @@ impl BlockBandedSolver {
             work: vec![0.0; (n + p) * stride],
             carry: vec![0.0; p * (n + 1)],
             x: vec![0.0; m * n],
+            singular: false,
         }
     }
 
-    /// Solves Σ blocks · Δy = −r for Δy (M × N, fixed components 0).
-    /// `false` when the system is singular.
+    /// Solves Σ blocks · Δy = −r for Δy (M × N, fixed components 0), with
+    /// the blocks of all intervals given (a, b: (M − 1) × N × N; r: (M − 1) × N).
+    /// `false` when the system is singular. (The Newton iteration streams the
+    /// blocks instead; this entry point serves the tests.)
+    #[cfg(test)]
     pub(crate) fn solve(&mut self, a: &[f64], b: &[f64], r: &[f64], dy: &mut [f64]) -> bool {
+        let (n, m) = (self.n, self.m);
+        let nn = n * n;
+        self.begin();
+        for k in 0..m.saturating_sub(1) {
+            self.eliminate(
+                k,
+                &a[k * nn..(k + 1) * nn],
+                &b[k * nn..(k + 1) * nn],
+                &r[k * n..(k + 1) * n],
+            );
+        }
+        self.finish(dy)
+    }
+
+    /// Starts a new system (the forward sweep goes k = 0, 1, …, M − 2).
+    pub(crate) fn begin(&mut self) {
+        self.singular = false;
+    }
+
+    /// Forward elimination of interval k, given its blocks ∂r_k/∂y_k = a,
+    /// ∂r_k/∂y_{k+1} = b (row-major N × N) and its residual r_k. The caller
+    /// assembles and hands over one interval at a time, in order, so the
+    /// blocks need not be stored (the collocation sweep feeds them directly).
+    #[inline]
+    pub(crate) fn eliminate(&mut self, k: usize, a: &[f64], b: &[f64], r: &[f64]) {
         match (self.n, self.p) {
-            (6, 3) => self.solve_n::<6, 3>(a, b, r, dy),
-            (12, 6) => self.solve_n::<12, 6>(a, b, r, dy),
+            (6, 3) => self.eliminate_n::<6, 3>(k, a, b, r),
+            (12, 6) => self.eliminate_n::<12, 6>(k, a, b, r),
+            _ => self.singular = true,
+        }
+    }
+
+    /// Solves the last node and back-substitutes into `dy` (M × N).
+    /// `false` when the system was singular.
+    pub(crate) fn finish(&mut self, dy: &mut [f64]) -> bool {
+        match (self.n, self.p) {
+            (6, 3) => self.finish_n::<6, 3>(dy),
+            (12, 6) => self.finish_n::<12, 6>(dy),
             _ => false,
         }
     }
 
-    /// [`Self::solve`] for compile-time N and p = N/2.
-    fn solve_n<const N: usize, const P: usize>(
+    fn eliminate_n<const N: usize, const P: usize>(
         &mut self,
+        k: usize,
         a: &[f64],
         b: &[f64],
         r: &[f64],
-        dy: &mut [f64],
-    ) -> bool {
+    ) {
         let (n, p, m) = (N, P, self.m);
-        if m < 2 {
+        if self.singular || k + 1 >= m {
+            self.singular = true;
+            return;
+        }
+        let stride = 2 * n + 1;
+        let wc = width(n, p, m, k);
+        let wn = width(n, p, m, k + 1);
+        let (oc, on) = (offset(p, m, k), offset(p, m, k + 1));
+        let cols = wc + wn + 1;
+        let carry_rows = if k == 0 { 0 } else { p };
+        let rows = carry_rows + n;
+        let w = &mut self.work;
+        // Carry rows: coefficients of Δy_k, zeros for Δy_{k+1}, right-hand side.
+        for i in 0..carry_rows {
+            let row = &mut w[i * stride..i * stride + cols];
+            row[..wc].copy_from_slice(&self.carry[i * (n + 1)..i * (n + 1) + wc]);
+            row[wc..wc + wn].fill(0.0);
+            row[wc + wn] = self.carry[i * (n + 1) + wc];
+        }
+        for i in 0..n {
+            let row = &mut w[(carry_rows + i) * stride..(carry_rows + i) * stride + cols];
+            let ar = &a[i * n..(i + 1) * n];
+            let br = &b[i * n..(i + 1) * n];
+            row[..wc].copy_from_slice(&ar[oc..oc + wc]);
+            row[wc..wc + wn].copy_from_slice(&br[on..on + wn]);
+            row[wc + wn] = -r[i];
+        }
+        // Eliminate the wc columns of Δy_k.
+        for j in 0..wc {
+            let mut piv = j;
+            let mut best = w[j * stride + j].abs();
+            for i in j + 1..rows {
+                let v = w[i * stride + j].abs();
+                if v > best {
+                    best = v;
+                    piv = i;
+                }
+            }
+            if best.is_nan() || best <= SINGULAR {
+                self.singular = true;
+                return;
+            }
+            if piv != j {
+                for c in j..cols {
+                    w.swap(j * stride + c, piv * stride + c);
+                }
+            }
+            let inv = 1.0 / w[j * stride + j];
+            for i in j + 1..rows {
+                let factor = w[i * stride + j] * inv;
+                if factor != 0.0 {
+                    for c in j + 1..cols {
+                        w[i * stride + c] -= factor * w[j * stride + c];
+                    }
+                }
+            }
+        }
+        let st = &mut self.store[k * n * stride..];
+        st[..wc * stride].copy_from_slice(&w[..wc * stride]);
+        // The p rows left form the next carry (columns of Δy_{k+1} and rhs).
+        for i in 0..p {
+            let src = (wc + i) * stride;
+            let dst = i * (n + 1);
+            self.carry[dst..dst + wn].copy_from_slice(&w[src + wc..src + wc + wn]);
+            self.carry[dst + wn] = w[src + wc + wn];
+        }
+    }
+
+    fn finish_n<const N: usize, const P: usize>(&mut self, dy: &mut [f64]) -> bool {
+        let (n, p, m) = (N, P, self.m);
+        if self.singular || m < 2 {
             return false;
         }
         let stride = 2 * n + 1;
-        let nn = n * n;
-        for k in 0..m - 1 {
-            let wc = width(n, p, m, k);
-            let wn = width(n, p, m, k + 1);
-            let (oc, on) = (offset(p, m, k), offset(p, m, k + 1));
-            let cols = wc + wn + 1;
-            let carry_rows = if k == 0 { 0 } else { p };
-            let rows = carry_rows + n;
-            let w = &mut self.work;
-            // Carry rows: coefficients of Δy_k, zeros for Δy_{k+1}, right-hand side.
-            for i in 0..carry_rows {
-                let row = &mut w[i * stride..i * stride + cols];
-                row[..wc].copy_from_slice(&self.carry[i * (n + 1)..i * (n + 1) + wc]);
-                row[wc..wc + wn].fill(0.0);
-                row[wc + wn] = self.carry[i * (n + 1) + wc];
-            }
-            for i in 0..n {
-                let row = &mut w[(carry_rows + i) * stride..(carry_rows + i) * stride + cols];
-                let ar = &a[k * nn + i * n..k * nn + (i + 1) * n];
-                let br = &b[k * nn + i * n..k * nn + (i + 1) * n];
-                row[..wc].copy_from_slice(&ar[oc..oc + wc]);
-                row[wc..wc + wn].copy_from_slice(&br[on..on + wn]);
-                row[wc + wn] = -r[k * n + i];
-            }
-            // Eliminate the wc columns of Δy_k.
-            for j in 0..wc {
-                let mut piv = j;
-                let mut best = w[j * stride + j].abs();
-                for i in j + 1..rows {
-                    let v = w[i * stride + j].abs();
-                    if v > best {
-                        best = v;
-                        piv = i;
-                    }
-                }
-                if best.is_nan() || best <= SINGULAR {
-                    return false;
-                }
-                if piv != j {
-                    for c in j..cols {
-                        w.swap(j * stride + c, piv * stride + c);
-                    }
-                }
-                let inv = 1.0 / w[j * stride + j];
-                for i in j + 1..rows {
-                    let factor = w[i * stride + j] * inv;
-                    if factor != 0.0 {
-                        for c in j + 1..cols {
-                            w[i * stride + c] -= factor * w[j * stride + c];
-                        }
-                    }
-                }
-            }
-            let st = &mut self.store[k * n * stride..];
-            st[..wc * stride].copy_from_slice(&w[..wc * stride]);
-            // The p rows left form the next carry (columns of Δy_{k+1} and rhs).
-            for i in 0..p {
-                let src = (wc + i) * stride;
-                let dst = i * (n + 1);
-                self.carry[dst..dst + wn].copy_from_slice(&w[src + wc..src + wc + wn]);
-                self.carry[dst + wn] = w[src + wc + wn];
-            }
-        }
         // Last node: p × p system in the free components of Δy_{M−1}.
         let last = m - 1;
         let wl = width(n, p, m, last);
@@ -215,5 +262,61 @@ impl BlockBandedSolver {
         }
         dy.copy_from_slice(&x[..m * n]);
         dy.iter().all(|v| v.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::relaxation::dense::DenseSolver;
+
+    /// Block elimination and dense Gaussian elimination agree on random
+    /// staircase systems, and the solution satisfies every block equation.
+    #[test]
+    fn agrees_with_dense_elimination() {
+        let mut state = 12345u64;
+        let mut rand = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (n, m) in [(6, 3), (6, 9), (12, 4), (12, 17)] {
+            let nn = n * n;
+            let intervals = m - 1;
+            let mut a = vec![0.0; intervals * nn];
+            let mut b = vec![0.0; intervals * nn];
+            let mut r = vec![0.0; intervals * n];
+            for k in 0..intervals {
+                for i in 0..n {
+                    for j in 0..n {
+                        a[k * nn + i * n + j] = rand() + if i == j { -1.0 } else { 0.0 };
+                        b[k * nn + i * n + j] = rand() + if i == j { 1.0 } else { 0.0 };
+                    }
+                    r[k * n + i] = rand();
+                }
+            }
+            let mut banded = BlockBandedSolver::new(n, m);
+            let mut dense = DenseSolver::new(n, m);
+            let (mut x1, mut x2) = (vec![0.0; m * n], vec![0.0; m * n]);
+            assert!(banded.solve(&a, &b, &r, &mut x1));
+            assert!(dense.solve(&a, &b, &r, &mut x2));
+            for (u, v) in x1.iter().zip(&x2) {
+                assert!((u - v).abs() < 1e-9 * (1.0 + v.abs()), "{u} vs {v}");
+            }
+            for k in 0..intervals {
+                for i in 0..n {
+                    let mut s = r[k * n + i];
+                    for j in 0..n {
+                        s += a[k * nn + i * n + j] * x1[k * n + j]
+                            + b[k * nn + i * n + j] * x1[(k + 1) * n + j];
+                    }
+                    assert!(s.abs() < 1e-9, "interval {k} row {i}: {s}");
+                }
+            }
+            for k in [0, m - 1] {
+                assert!(x1[k * n..k * n + n / 2].iter().all(|&v| v == 0.0));
+            }
+        }
     }
 }

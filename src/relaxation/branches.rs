@@ -65,7 +65,9 @@ impl BranchRequest<'_> {
 
     /// The windings to consider for a class (`None`: both classes).
     fn windings(&self, class: Option<Branch>) -> Vec<i32> {
-        let long_ok = self.short.norm() >= LONG_MIN_ANGLE;
+        // The paper's truncated series (25) is kept only to reproduce the
+        // paper, which solved the short branch alone.
+        let long_ok = self.short.norm() >= LONG_MIN_ANGLE && self.kinematics == Kinematics::Exact;
         let long: &[i32] = match self.ode {
             Ode::Geodesic(_) => &[-1],
             Ode::MinimumAcceleration(_) => &[-1, 1],

@@ -10,6 +10,7 @@
 //! ∂r_k/∂y_k = −I − h/6 J_k − h/3 J_m − h²/12 J_m J_k,
 //! ∂r_k/∂y_{k+1} = I − h/6 J_{k+1} − h/3 J_m + h²/12 J_m J_{k+1}.
 
+use super::block_banded::BlockBandedSolver;
 use super::ode::Ode;
 
 /// Workspace of one mesh: node derivatives, midpoint stages, residuals and
@@ -31,10 +32,13 @@ pub(crate) struct Collocation {
     jm: Vec<f64>,
     /// Residuals r_k, (M − 1) × N.
     pub(crate) r: Vec<f64>,
-    /// ∂r_k/∂y_k, (M − 1) × N × N, row-major.
+    /// ∂r_k/∂y_k, (M − 1) × N × N, row-major, when the blocks are stored
+    /// (dense reference solver); otherwise one N × N block, handed to the
+    /// block-banded solver as soon as it is assembled.
     pub(crate) a: Vec<f64>,
-    /// ∂r_k/∂y_{k+1}, (M − 1) × N × N, row-major.
+    /// ∂r_k/∂y_{k+1}, laid out as `a`.
     pub(crate) b: Vec<f64>,
+    store_blocks: bool,
 }
 
 /// Norms of the residual vector.
@@ -45,9 +49,12 @@ pub(crate) struct ResidualNorms {
 }
 
 impl Collocation {
-    pub(crate) fn new(n: usize, t: Vec<f64>) -> Self {
+    /// Workspace for the mesh `t`; `store_blocks` keeps every Jacobian block
+    /// (for the dense solver) instead of streaming them to the banded one.
+    pub(crate) fn new(n: usize, t: Vec<f64>, store_blocks: bool) -> Self {
         let m = t.len();
         let intervals = m.saturating_sub(1);
+        let blocks = if store_blocks { intervals } else { 1 };
         Collocation {
             n,
             t,
@@ -58,8 +65,9 @@ impl Collocation {
             fm: vec![0.0; intervals * n],
             jm: vec![0.0; n * n],
             r: vec![0.0; intervals * n],
-            a: vec![0.0; intervals * n * n],
-            b: vec![0.0; intervals * n * n],
+            a: vec![0.0; blocks * n * n],
+            b: vec![0.0; blocks * n * n],
+            store_blocks,
         }
     }
 
@@ -67,17 +75,20 @@ impl Collocation {
         self.t.len()
     }
 
-    /// Residuals at `y` (M × N); with `jacobian`, also the blocks a, b.
+    /// Residuals at `y` (M × N); with `jacobian`, also the blocks a, b,
+    /// stored or, with `solver`, eliminated interval by interval as they are
+    /// assembled (then `solver.finish` gives the Newton step).
     /// `None` when some node or stage leaves the chart.
     pub(crate) fn evaluate(
         &mut self,
         ode: &Ode,
         y: &[f64],
         jacobian: bool,
+        solver: Option<&mut BlockBandedSolver>,
     ) -> Option<ResidualNorms> {
         match self.n {
-            6 => self.evaluate_n::<6>(ode, y, jacobian),
-            12 => self.evaluate_n::<12>(ode, y, jacobian),
+            6 => self.evaluate_n::<6>(ode, y, jacobian, solver),
+            12 => self.evaluate_n::<12>(ode, y, jacobian, solver),
             _ => None,
         }
     }
@@ -88,12 +99,16 @@ impl Collocation {
         ode: &Ode,
         y: &[f64],
         jacobian: bool,
+        mut solver: Option<&mut BlockBandedSolver>,
     ) -> Option<ResidualNorms> {
         let n = N;
         let m = self.t.len();
         let nn = N * N;
         if m < 2 {
             return None;
+        }
+        if let Some(s) = solver.as_deref_mut() {
+            s.begin();
         }
         if !ode.eval(
             &y[..n],
@@ -138,8 +153,9 @@ impl Collocation {
                 let jk = &self.jac[..nn];
                 let jk1 = &self.jac_next[..nn];
                 let jmk = &self.jm[..nn];
-                let a = &mut self.a[k * nn..(k + 1) * nn];
-                let b = &mut self.b[k * nn..(k + 1) * nn];
+                let base = if self.store_blocks { k * nn } else { 0 };
+                let a = &mut self.a[base..base + nn];
+                let b = &mut self.b[base..base + nn];
                 let c1 = h / 6.0;
                 let c2 = h / 3.0;
                 let c3 = h * h / 12.0;
@@ -165,6 +181,9 @@ impl Collocation {
                         a[idx] = -eye - c1 * jk[idx] - c2 * jmk[idx] - c3 * pa[j];
                         b[idx] = eye - c1 * jk1[idx] - c2 * jmk[idx] + c3 * pb[j];
                     }
+                }
+                if let Some(s) = solver.as_deref_mut() {
+                    s.eliminate(k, a, b, r);
                 }
                 std::mem::swap(&mut self.jac, &mut self.jac_next);
             }

@@ -83,7 +83,7 @@ pub(crate) fn solve_on_mesh(
 ) -> Result<BranchSolution, BranchFailure> {
     let n = ode.dim();
     problem.impose_boundary(&mut y, n);
-    let mut colloc = Collocation::new(n, t);
+    let mut colloc = Collocation::new(n, t, settings.solver == LinearSolver::Dense);
     let report = newton(
         ode,
         &mut colloc,

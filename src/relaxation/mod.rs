@@ -64,8 +64,9 @@ use std::f64::consts::PI;
 /// isotropic geodesics, where the two half-turn geodesics tie.
 pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
 
-/// Largest mesh accepted in `options.mesh`.
-pub const MAX_MESH: usize = 1_000_000;
+/// Largest mesh accepted in `options.mesh` (memory grows as M·N², about
+/// 5 kB per point for minimum acceleration).
+pub const MAX_MESH: usize = 20_000;
 
 /// Largest entry of |RᵀR − I| accepted for a boundary rotation.
 const ROTATION_TOLERANCE: f64 = 1e-9;

@@ -64,7 +64,7 @@ pub(crate) fn newton(
     }
     let mut dy = vec![0.0; y.len()];
     let mut trial = vec![0.0; y.len()];
-    let Some(mut norms) = colloc.evaluate(ode, y, true) else {
+    let Some(mut norms) = colloc.evaluate(ode, y, true, banded.as_mut()) else {
         return NewtonReport {
             iterations: 0,
             residual: f64::INFINITY,
@@ -90,7 +90,8 @@ pub(crate) fn newton(
         }
         iterations += 1;
         let ok = match (&mut banded, &mut dense) {
-            (Some(s), _) => s.solve(&colloc.a, &colloc.b, &colloc.r, &mut dy),
+            // The forward sweep ran inside `evaluate`.
+            (Some(s), _) => s.finish(&mut dy),
             (_, Some(s)) => s.solve(&colloc.a, &colloc.b, &colloc.r, &mut dy),
             _ => false,
         };
@@ -110,7 +111,7 @@ pub(crate) fn newton(
                 *t = yi + lambda * di;
             }
             // Residual only: the Jacobian is needed only if Newton goes on.
-            match colloc.evaluate(ode, &trial, false) {
+            match colloc.evaluate(ode, &trial, false, None) {
                 Some(new)
                     if 0.5 * new.sum_sq <= (1.0 - 1e-4 * lambda) * phi || new.max <= tolerance =>
                 {
@@ -123,7 +124,7 @@ pub(crate) fn newton(
             lambda *= 0.5;
             if lambda < MIN_STEP {
                 // Restore the residual state of the last accepted iterate.
-                let _ = colloc.evaluate(ode, y, false);
+                let _ = colloc.evaluate(ode, y, false, None);
                 return NewtonReport {
                     iterations,
                     residual: norms.max,
@@ -139,7 +140,7 @@ pub(crate) fn newton(
         last_correction = lambda * correction;
         let done = norms.max <= tolerance && last_correction <= SMALL_CORRECTION;
         if !done && iterations < max_iterations {
-            match colloc.evaluate(ode, y, true) {
+            match colloc.evaluate(ode, y, true, banded.as_mut()) {
                 Some(n) => norms = n,
                 None => {
                     return NewtonReport {
