@@ -357,3 +357,41 @@ fn bad_options_are_rejected() {
     .unwrap_err();
     assert_eq!(err.field(), "end.angularVelocity");
 }
+
+#[test]
+fn left_invariance_of_minimum_acceleration() {
+    // Premultiplying both ends by A₀ = (R_a, d_a) rotates the fixed-frame
+    // velocities ḋ and leaves the body-frame ω alone; the motion must be A₀·A(t).
+    let mut rng = Rng(31);
+    let boundary = paper_boundary(rng.rotation());
+    let mut m1 = solve(&cube(), &boundary);
+    for _ in 0..4 {
+        let r_a = rng.rotation();
+        let d_a = rng.unit() * 7.0;
+        let moved = BoundaryConditions {
+            start: Endpoint {
+                rotation: r_a * boundary.start.rotation,
+                position: r_a * boundary.start.position + d_a,
+                velocity: r_a * boundary.start.velocity,
+                ..boundary.start
+            },
+            end: Endpoint {
+                rotation: r_a * boundary.end.rotation,
+                position: r_a * boundary.end.position + d_a,
+                velocity: r_a * boundary.end.velocity,
+                ..boundary.end
+            },
+        };
+        let mut m2 = solve(&cube(), &moved);
+        assert_eq!(m1.branch, m2.branch);
+        assert!((m1.energy - m2.energy).abs() < 1e-7 * m1.energy);
+        for k in 0..=20 {
+            let t = k as f64 / 20.0;
+            let (s1, s2) = (m1.state(t), m2.state(t));
+            assert!(angle_between(&(r_a * s1.rotation), &s2.rotation) < 1e-7);
+            assert!((r_a * s1.position + d_a - s2.position).norm() < 1e-9);
+            assert!((r_a * s1.velocity - s2.velocity).norm() < 1e-9);
+            assert!((s1.angular_velocity - s2.angular_velocity).norm() < 1e-6);
+        }
+    }
+}
