@@ -89,6 +89,94 @@ pub fn integrate(mut f: impl FnMut(f64) -> f64) -> f64 {
     gauss_nodes().map(|(t, w)| w * f(t)).sum()
 }
 
+/// The 8-point Gauss–Legendre rule on [a, b].
+fn gauss_panel(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
+    let mid = 0.5 * (a + b);
+    let half = 0.5 * (b - a);
+    let mut sum = 0.0;
+    for i in (0..4).rev() {
+        sum += GAUSS_WEIGHTS[i] * f(mid - half * GAUSS_NODES[i]);
+    }
+    for i in 0..4 {
+        sum += GAUSS_WEIGHTS[i] * f(mid + half * GAUSS_NODES[i]);
+    }
+    half * sum
+}
+
+/// Deepest bisection of [`integrate_adaptive`] (panels down to 2⁻⁴⁴).
+const MAX_BISECTIONS: u32 = 40;
+
+/// ∫₀¹ f(t) dt to a relative accuracy of about `tolerance` (of ∫|f|): the
+/// 16 panels of [`integrate`] first, then adaptive bisection of every panel
+/// whose 8-point result disagrees with that of its halves by more than its
+/// share of the tolerance. Integrands with sharp peaks (a projection passing
+/// near a singular M(t)W) are resolved; smooth ones cost 24 evaluations per
+/// panel. `f` is evaluated in two left-to-right sweeps, not monotonically.
+pub fn integrate_adaptive(mut f: impl FnMut(f64) -> f64, tolerance: f64) -> f64 {
+    let h = 1.0 / GAUSS_PANELS as f64;
+    let panel = |p: usize| (p as f64 * h, (p + 1) as f64 * h);
+    let mut coarse = [0.0; GAUSS_PANELS];
+    for (p, c) in coarse.iter_mut().enumerate() {
+        let (a, b) = panel(p);
+        *c = gauss_panel(&mut f, a, b);
+    }
+    let scale: f64 = coarse.iter().map(|c| c.abs()).sum();
+    let density_tolerance = tolerance.abs() * scale.max(f64::MIN_POSITIVE);
+    let mut budget = MAX_REFINEMENTS;
+    let mut total = 0.0;
+    for (p, &c) in coarse.iter().enumerate() {
+        let (a, b) = panel(p);
+        let panel_tolerance = Tolerance {
+            relative: tolerance.abs(),
+            density: density_tolerance,
+        };
+        total += refine(
+            &mut f,
+            a,
+            b,
+            c,
+            &panel_tolerance,
+            MAX_BISECTIONS,
+            &mut budget,
+        );
+    }
+    total
+}
+
+/// At most this many bisections in all (16 evaluations each), so that noise or a
+/// non-integrable singularity cannot make [`integrate_adaptive`] run away.
+const MAX_REFINEMENTS: usize = 4096;
+
+struct Tolerance {
+    relative: f64,
+    density: f64,
+}
+
+/// The integral over [a, b] from its coarse estimate, bisecting until the
+/// halves agree with it relative to the panel's value or to its share
+/// `density`·(b − a) of the whole.
+fn refine(
+    f: &mut impl FnMut(f64) -> f64,
+    a: f64,
+    b: f64,
+    coarse: f64,
+    tolerance: &Tolerance,
+    depth: u32,
+    budget: &mut usize,
+) -> f64 {
+    let m = 0.5 * (a + b);
+    let left = gauss_panel(f, a, m);
+    let right = gauss_panel(f, m, b);
+    let fine = left + right;
+    let allowed = (tolerance.relative * fine.abs()).max(tolerance.density * (b - a));
+    if depth == 0 || *budget == 0 || !fine.is_finite() || (fine - coarse).abs() <= allowed {
+        return fine;
+    }
+    *budget -= 1;
+    refine(f, a, m, left, tolerance, depth - 1, budget)
+        + refine(f, m, b, right, tolerance, depth - 1, budget)
+}
+
 /// E (11) of a sampled motion: composite Simpson (on non-uniform times too) of
 /// ωᵀGω + m‖ḋ‖². `angular_velocities` (body frame) and `velocities` are flat,
 /// stride 3, one triple per entry of `times`. Needs at least 2 samples (with 2,
@@ -307,6 +395,39 @@ mod tests {
             let approx: f64 = (0..5).map(|j| w[j] * f(x[j])).sum();
             assert!((approx - df(z)).abs() < 1e-11, "{approx} vs {}", df(z));
         }
+    }
+
+    #[test]
+    fn adaptive_quadrature_resolves_a_narrow_peak() {
+        // ∫₀¹ ε/((t − ½)² + ε²) dt = 2 atan(1/(2ε)): a Lorentzian of width 1e-6.
+        let eps = 1e-6;
+        let f = |t: f64| eps / ((t - 0.5) * (t - 0.5) + eps * eps);
+        let exact = 2.0 * (0.5 / eps).atan();
+        assert!(
+            (integrate(f) - exact).abs() > 0.1,
+            "the fixed rule misses it"
+        );
+        let mut calls = 0;
+        let value = integrate_adaptive(
+            |t| {
+                calls += 1;
+                f(t)
+            },
+            1e-12,
+        );
+        assert!((value - exact).abs() < 1e-9 * exact, "{value} vs {exact}");
+        assert!(calls < 20_000, "{calls}");
+        // Smooth: exact to rounding, 24 evaluations per panel.
+        let mut calls = 0;
+        let v = integrate_adaptive(
+            |t| {
+                calls += 1;
+                (3.0 * t).exp()
+            },
+            1e-12,
+        );
+        assert!((v - ((3f64).exp() - 1.0) / 3.0).abs() < 1e-13);
+        assert_eq!(calls, 24 * GAUSS_PANELS);
     }
 
     #[test]

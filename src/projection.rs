@@ -1,48 +1,580 @@
 //! The projection method (section 4.2).
 //!
-//! CONTRACT STUB: signatures fixed; bodies to be implemented.
+//! An optimal curve M(t) is built in the affine group GA(3), where the metric is
+//! constant and optimal curves are polynomials: a line for the geodesic, the
+//! cubic Hermite for the minimum-acceleration motion. It is projected onto SO(3)
+//! by R(t) = UVᵀ from the SVD M(t)W = UΣVᵀ, W = ½tr(G)I − G, with the sign fix of
+//! the special orthogonal Procrustes problem: R(t) maximizes tr(RᵀA) over SO(3)
+//! for A = M(t)W. The translation is the polynomial (13) or (21) itself.
+//!
+//! Sampling is fast: instead of an SVD per pose, the rotation is warm-started
+//! from the previous sample (advanced by its angular velocity) and refined by
+//! Newton's method for tr(RᵀA) on SO(3), which converges quadratically to the
+//! same Procrustes maximizer. The full SVD is the fallback.
+//!
+//! The body angular velocity is exact, not a finite difference: with
+//! P = RᵀA symmetric (the optimality of R), differentiating A = RP gives
+//! (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR).
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
+use crate::closed_form::{check_boundary, relative_rotation_off_half_turn};
 use crate::error::Result;
-use crate::motion::{State, Trajectory};
+use crate::functionals;
+use crate::motion::{Kind, State, Trajectory};
+use crate::so3;
+use nalgebra::{Matrix3, Vector3, SVD};
+
+/// Newton steps allowed per pose before falling back to the SVD.
+const MAX_NEWTON_STEPS: usize = 8;
+
+/// A Newton step of this norm (rad) or less ends the iteration: by quadratic
+/// convergence the remaining error is of order its square, below 1e-15.
+const NEWTON_STEP_TOLERANCE: f64 = 1e-8;
+
+/// The LDLᵀ pivots of tr(P)I − P must exceed this fraction of its trace for the
+/// warm start to be trusted: below it the Procrustes maximizer is nearly
+/// non-unique and the SVD decides.
+const DEFINITENESS_TOLERANCE: f64 = 1e-10;
+
+/// Relative tolerance of the energy quadrature.
+const ENERGY_TOLERANCE: f64 = 1e-12;
+
+/// Poses between re-orthonormalizations of the warm start (rounding drift).
+const REORTHONORMALIZE_EVERY: u32 = 32;
 
 /// An optimal curve M(t) in GA(3) projected onto SE(3): R(t) = UVᵀ from the
 /// SVD M(t)W = UΣVᵀ, W = ½tr(G)I − G.
 #[derive(Debug, Clone)]
 pub struct Projection {
-    _private: (),
+    kind: Kind,
+    body: Body,
+    curve: Curve,
+    warm: WarmStart,
+    min_singular_value: f64,
+}
+
+/// A(t) = M(t)W = Σ A_k t^k and d(t) = Σ d_k t^k, of degree 1 or 3.
+#[derive(Debug, Clone)]
+struct Curve {
+    a: [Matrix3<f64>; 4],
+    d: [Vector3<f64>; 4],
+    cubic: bool,
+}
+
+/// The previous pose, from which the next one starts.
+#[derive(Debug, Clone, Default)]
+struct WarmStart {
+    previous: Option<(f64, Matrix3<f64>, Vector3<f64>)>,
+    since_reorthonormalized: u32,
+}
+
+/// The projection of A at one time, with what the derivatives need.
+struct Polar {
+    rotation: Matrix3<f64>,
+    /// P = RᵀA, symmetrized.
+    p: Matrix3<f64>,
+    /// tr(P)I − P, factored; `None` where the Procrustes maximizer is not unique.
+    h: Option<Ldl>,
+}
+
+impl Polar {
+    /// (tr(P)I − P)⁻¹ b; the least-norm solution where the factor is missing.
+    #[inline]
+    fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
+        match &self.h {
+            Some(h) => h.solve(b),
+            None => least_norm_solve(&hessian(&self.p), b),
+        }
+    }
+}
+
+impl Curve {
+    #[inline]
+    fn a(&self, t: f64) -> Matrix3<f64> {
+        if self.cubic {
+            ((self.a[3] * t + self.a[2]) * t + self.a[1]) * t + self.a[0]
+        } else {
+            self.a[1] * t + self.a[0]
+        }
+    }
+
+    #[inline]
+    fn a_dot(&self, t: f64) -> Matrix3<f64> {
+        if self.cubic {
+            (self.a[3] * (3.0 * t) + self.a[2] * 2.0) * t + self.a[1]
+        } else {
+            self.a[1]
+        }
+    }
+
+    #[inline]
+    fn a_ddot(&self, t: f64) -> Matrix3<f64> {
+        if self.cubic {
+            self.a[3] * (6.0 * t) + self.a[2] * 2.0
+        } else {
+            Matrix3::zeros()
+        }
+    }
+
+    #[inline]
+    fn d(&self, t: f64) -> Vector3<f64> {
+        ((self.d[3] * t + self.d[2]) * t + self.d[1]) * t + self.d[0]
+    }
+
+    #[inline]
+    fn d_dot(&self, t: f64) -> Vector3<f64> {
+        (self.d[3] * (3.0 * t) + self.d[2] * 2.0) * t + self.d[1]
+    }
+
+    #[inline]
+    fn d_ddot(&self, t: f64) -> Vector3<f64> {
+        self.d[3] * (6.0 * t) + self.d[2] * 2.0
+    }
+}
+
+/// LDLᵀ of a symmetric 3×3 matrix, positive definite by construction.
+#[derive(Debug, Clone, Copy)]
+struct Ldl {
+    d: [f64; 3],
+    l21: f64,
+    l31: f64,
+    l32: f64,
+}
+
+impl Ldl {
+    /// The factorization, if every pivot exceeds `DEFINITENESS_TOLERANCE`·tr(H).
+    #[inline]
+    fn new(h: &Matrix3<f64>) -> Option<Ldl> {
+        let floor = DEFINITENESS_TOLERANCE * h.trace().abs();
+        let d1 = h[(0, 0)];
+        if d1.is_nan() || d1 <= floor {
+            return None;
+        }
+        let l21 = h[(1, 0)] / d1;
+        let l31 = h[(2, 0)] / d1;
+        let d2 = h[(1, 1)] - l21 * l21 * d1;
+        if d2.is_nan() || d2 <= floor {
+            return None;
+        }
+        let l32 = (h[(2, 1)] - l31 * l21 * d1) / d2;
+        let d3 = h[(2, 2)] - l31 * l31 * d1 - l32 * l32 * d2;
+        if d3.is_nan() || d3 <= floor {
+            return None;
+        }
+        Some(Ldl {
+            d: [d1, d2, d3],
+            l21,
+            l31,
+            l32,
+        })
+    }
+
+    #[inline]
+    fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
+        let y1 = b.x;
+        let y2 = b.y - self.l21 * y1;
+        let y3 = b.z - self.l31 * y1 - self.l32 * y2;
+        let z3 = y3 / self.d[2];
+        let z2 = y2 / self.d[1] - self.l32 * z3;
+        let z1 = y1 / self.d[0] - self.l21 * z2 - self.l31 * z3;
+        Vector3::new(z1, z2, z3)
+    }
+}
+
+/// tr(S)I − sym(S), the Hessian of −tr(RᵀA) in R exp(φ̂) at S = RᵀA.
+#[inline]
+fn hessian(s: &Matrix3<f64>) -> Matrix3<f64> {
+    let tr = s.trace();
+    let o01 = -0.5 * (s[(0, 1)] + s[(1, 0)]);
+    let o02 = -0.5 * (s[(0, 2)] + s[(2, 0)]);
+    let o12 = -0.5 * (s[(1, 2)] + s[(2, 1)]);
+    Matrix3::new(
+        tr - s[(0, 0)],
+        o01,
+        o02,
+        o01,
+        tr - s[(1, 1)],
+        o12,
+        o02,
+        o12,
+        tr - s[(2, 2)],
+    )
+}
+
+/// The rotation of the quaternion (φ/2, 1): exp(φ̂) to second order, exactly orthonormal.
+#[inline]
+fn cayley(phi: &Vector3<f64>) -> Matrix3<f64> {
+    let (x, y, z) = (0.5 * phi.x, 0.5 * phi.y, 0.5 * phi.z);
+    let s = 2.0 / (1.0 + x * x + y * y + z * z);
+    Matrix3::new(
+        1.0 - s * (y * y + z * z),
+        s * (x * y - z),
+        s * (x * z + y),
+        s * (x * y + z),
+        1.0 - s * (x * x + z * z),
+        s * (y * z - x),
+        s * (x * z - y),
+        s * (y * z + x),
+        1.0 - s * (x * x + y * y),
+    )
+}
+
+/// The special orthogonal Procrustes solution by SVD: R = U diag(1, 1, det(UVᵀ)) Vᵀ,
+/// negating the column of U of the smallest singular value when det(UVᵀ) < 0.
+/// `None` if the SVD fails (non-finite input).
+pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let svd = SVD::try_new(*a, true, true, f64::EPSILON, 200)?;
+    let mut u = svd.u?;
+    let v_t = svd.v_t?;
+    if (u * v_t).determinant() < 0.0 {
+        let sv = svd.singular_values;
+        let smallest = if sv[0] <= sv[1] && sv[0] <= sv[2] {
+            0
+        } else if sv[1] <= sv[2] {
+            1
+        } else {
+            2
+        };
+        u.column_mut(smallest).neg_mut();
+    }
+    Some(u * v_t)
+}
+
+/// Newton's method for max tr(RᵀA) on SO(3) from `r`: with S = RᵀA,
+/// φ = (tr(S)I − sym S)⁻¹ vee(S − Sᵀ), R ← R exp(φ̂) (here its Cayley form).
+/// Returns false if the Hessian is not safely positive definite or the
+/// iteration does not settle.
+#[inline]
+fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> bool {
+    for _ in 0..MAX_NEWTON_STEPS {
+        let s = r.tr_mul(a);
+        let Some(h) = Ldl::new(&hessian(&s)) else {
+            return false;
+        };
+        let phi = h.solve(&(so3::vee(&s) * 2.0));
+        *r *= cayley(&phi);
+        if phi.norm_squared() <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
+            return true;
+        }
+    }
+    false
+}
+
+/// R ← R (3I − RᵀR)/2: one Newton–Schulz step back onto O(3).
+#[inline]
+fn reorthonormalize(r: &mut Matrix3<f64>) {
+    let rtr = r.tr_mul(r);
+    *r *= Matrix3::identity() * 1.5 - rtr * 0.5;
+}
+
+/// The smallest singular value of A from the eigenvalues of P = RᵀA: the
+/// Procrustes sign fix leaves at most the smallest-magnitude eigenvalue
+/// negative, so σ_min = |λ_min(P)|.
+fn smallest_singular_value(p: &Matrix3<f64>) -> f64 {
+    smallest_eigenvalue(p).abs()
+}
+
+/// λ_min of a symmetric 3×3 matrix to an absolute error of a few ε‖P‖.
+///
+/// The trigonometric solution of the characteristic cubic, λ = q + 2ρ cos(φ + 2πk/3)
+/// with cos 3φ = r, is accurate for the eigenvalue that stands apart, but loses
+/// half the digits on a nearly double pair (near r = 1 for the two smallest, as in
+/// the slab, W = diag(2, 50, 2)). There the largest eigenvalue, which stands
+/// apart, is deflated: its eigenvector from a cross product of two rows of
+/// P − λ_max I, then the symmetric 2×2 compression on its orthogonal complement
+/// gives the pair stably.
+fn smallest_eigenvalue(p: &Matrix3<f64>) -> f64 {
+    let q = p.trace() / 3.0;
+    let (b00, b11, b22) = (p[(0, 0)] - q, p[(1, 1)] - q, p[(2, 2)] - q);
+    let (b01, b02, b12) = (
+        0.5 * (p[(0, 1)] + p[(1, 0)]),
+        0.5 * (p[(0, 2)] + p[(2, 0)]),
+        0.5 * (p[(1, 2)] + p[(2, 1)]),
+    );
+    let norm2 = b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (b01 * b01 + b02 * b02 + b12 * b12);
+    let radius = (norm2 / 6.0).sqrt();
+    if radius.is_nan() || radius <= f64::MIN_POSITIVE {
+        return q;
+    }
+    let det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02)
+        + b02 * (b01 * b12 - b11 * b02);
+    let r = (0.5 * det / (radius * radius * radius)).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    if r <= 0.5 {
+        return q + 2.0 * radius * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    }
+    let lambda_max = q + 2.0 * radius * phi.cos();
+    let m = [
+        Vector3::new(b00 + q - lambda_max, b01, b02),
+        Vector3::new(b01, b11 + q - lambda_max, b12),
+        Vector3::new(b02, b12, b22 + q - lambda_max),
+    ];
+    let candidates = [m[0].cross(&m[1]), m[0].cross(&m[2]), m[1].cross(&m[2])];
+    let mut v = candidates[0];
+    for c in &candidates[1..] {
+        if c.norm_squared() > v.norm_squared() {
+            v = *c;
+        }
+    }
+    let n2 = v.norm_squared();
+    if !n2.is_finite() || n2 <= 0.0 {
+        return q - radius;
+    }
+    let v = v / n2.sqrt();
+    // An orthonormal basis (e1, e2) of v⊥, from the axis least aligned with v.
+    let axis = if v.x.abs() <= v.y.abs() && v.x.abs() <= v.z.abs() {
+        Vector3::x()
+    } else if v.y.abs() <= v.z.abs() {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let e1 = v.cross(&axis).normalize();
+    let e2 = v.cross(&e1);
+    let sym = Matrix3::new(b00 + q, b01, b02, b01, b11 + q, b12, b02, b12, b22 + q);
+    let pe1 = sym * e1;
+    let pe2 = sym * e2;
+    let (c11, c22, c12) = (e1.dot(&pe1), e2.dot(&pe2), e1.dot(&pe2));
+    0.5 * (c11 + c22) - (0.5 * (c11 - c22)).hypot(c12)
+}
+
+/// The least-norm solution of a singular (or non-finite) symmetric system; zero if
+/// even that fails, so that a degenerate pose never produces NaN from finite data.
+fn least_norm_solve(h: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
+    if h.iter().chain(b.iter()).any(|x| !x.is_finite()) {
+        return Vector3::zeros();
+    }
+    let scale = h.abs().max().max(f64::MIN_POSITIVE);
+    SVD::try_new(*h, true, true, f64::EPSILON, 200)
+        .and_then(|svd| svd.solve(b, 1e-10 * scale).ok())
+        .filter(|x| x.iter().all(|v| v.is_finite()))
+        .unwrap_or_else(Vector3::zeros)
+}
+
+impl WarmStart {
+    /// The projection of A(t), warm-started when possible.
+    fn project(&mut self, t: f64, a: &Matrix3<f64>) -> Polar {
+        let mut rotation = None;
+        if let Some((t_prev, r_prev, w_prev)) = self.previous {
+            // Advance the previous pose by its angular velocity (a first-order predictor).
+            let step = w_prev * (t - t_prev);
+            let mut r = if step.norm_squared() < 1.0 {
+                r_prev * cayley(&step)
+            } else {
+                r_prev
+            };
+            self.since_reorthonormalized += 1;
+            if self.since_reorthonormalized >= REORTHONORMALIZE_EVERY {
+                reorthonormalize(&mut r);
+                self.since_reorthonormalized = 0;
+            }
+            if newton_polar(&mut r, a) {
+                rotation = Some(r);
+            }
+        }
+        let rotation = match rotation {
+            Some(r) => r,
+            None => {
+                self.since_reorthonormalized = 0;
+                match procrustes_svd(a) {
+                    Some(r) => {
+                        // The SVD leaves a residual of order ε·σ₁/(σ_i − σ_j) when the
+                        // singular values cluster (at t = 0, M(0)W = R(0)W); Newton
+                        // from it removes that. Where Newton cannot run, the SVD stands.
+                        let mut polished = r;
+                        if newton_polar(&mut polished, a) {
+                            polished
+                        } else {
+                            r
+                        }
+                    }
+                    None => {
+                        return Polar {
+                            rotation: Matrix3::repeat(f64::NAN),
+                            p: Matrix3::repeat(f64::NAN),
+                            h: None,
+                        }
+                    }
+                }
+            }
+        };
+        let s = rotation.tr_mul(a);
+        let p = (s + s.transpose()) * 0.5;
+        let h = Ldl::new(&hessian(&p));
+        Polar { rotation, p, h }
+    }
 }
 
 impl Projection {
     /// Approximate geodesic: M(t) and d(t) linear, eq. (13).
+    ///
+    /// Errors: `InvalidInput` on the offending field for non-finite data or a
+    /// boundary rotation that is not a rotation matrix; on `end.rotation` when
+    /// R(0)ᵀR(1) is within 1e-6 rad of a half-turn. M(t) = R(0)((1 − t)I + tR(0)ᵀR(1))
+    /// is singular exactly when that rotation is a half-turn (at t = ½, rank 1),
+    /// and nowhere else.
     pub fn geodesic(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
-        let _ = (body, boundary);
-        unimplemented!()
+        check_boundary(boundary)?;
+        relative_rotation_off_half_turn(boundary)?;
+        let r0 = boundary.start.rotation;
+        let r1 = boundary.end.rotation;
+        let w = body.projection_weight();
+        let z = Matrix3::zeros();
+        let d0 = boundary.start.position;
+        let d1 = boundary.end.position - d0;
+        Ok(Self::with_curve(
+            Kind::Geodesic,
+            body,
+            Curve {
+                a: [r0 * w, (r1 - r0) * w, z, z],
+                d: [d0, d1, Vector3::zeros(), Vector3::zeros()],
+                cubic: false,
+            },
+        ))
     }
 
     /// Approximate minimum-acceleration motion: M(t) the cubic with
     /// Ṁ(0) = R(0)ω̂(0), Ṁ(1) = R(1)ω̂(1); d(t) the cubic Hermite, eq. (21).
+    ///
+    /// Errors as [`Projection::geodesic`] (the half-turn is rejected for both kinds).
+    /// Large boundary velocities can make M(t)W singular inside (0, 1); that is
+    /// not an error: [`Projection::min_singular_value`] reports it.
     pub fn minimum_acceleration(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
-        let _ = (body, boundary);
-        unimplemented!()
+        check_boundary(boundary)?;
+        relative_rotation_off_half_turn(boundary)?;
+        let (s, e) = (&boundary.start, &boundary.end);
+        let (r0, r1) = (s.rotation, e.rotation);
+        let v0 = r0 * so3::hat(&s.angular_velocity);
+        let v1 = r1 * so3::hat(&e.angular_velocity);
+        let m2 = (r1 - r0) * 3.0 - v0 * 2.0 - v1;
+        let m3 = (r0 - r1) * 2.0 + v0 + v1;
+        let w = body.projection_weight();
+        let (d0, d1) = (s.position, e.position);
+        let (dd0, dd1) = (s.velocity, e.velocity);
+        Ok(Self::with_curve(
+            Kind::MinimumAcceleration,
+            body,
+            Curve {
+                a: [r0 * w, v0 * w, m2 * w, m3 * w],
+                d: [
+                    d0,
+                    dd0,
+                    (d1 - d0) * 3.0 - dd0 * 2.0 - dd1,
+                    (d0 - d1) * 2.0 + dd0 + dd1,
+                ],
+                cubic: true,
+            },
+        ))
+    }
+
+    fn with_curve(kind: Kind, body: &Body, curve: Curve) -> Self {
+        // At both ends M W = R W, whose singular values are W's diagonal.
+        let w = body.projection_weight();
+        let end_value = w[(0, 0)].min(w[(1, 1)]).min(w[(2, 2)]).abs();
+        Projection {
+            kind,
+            body: *body,
+            curve,
+            warm: WarmStart::default(),
+            min_singular_value: end_value,
+        }
+    }
+
+    /// Which functional the underlying M(t) is optimal for in GA(3).
+    pub fn kind(&self) -> Kind {
+        self.kind
     }
 
     /// The functional of the kind, (11) or (19), by quadrature independent of the samples.
+    ///
+    /// Evaluated by [`functionals::integrate_adaptive`] (relative tolerance 1e-12,
+    /// so that a peak near a nearly singular M(t)W is resolved) over the exact ω(t), and for (19)
+    /// the exact ω̇(t): differentiating (tr(P)I − P)ω = vee(RᵀȦ − ȦᵀR) once more.
+    /// Does not change the warm start or [`Projection::min_singular_value`].
     pub fn energy(&self) -> f64 {
-        unimplemented!()
+        let mut warm = WarmStart::default();
+        let body = &self.body;
+        match self.kind {
+            Kind::Geodesic => functionals::integrate_adaptive(
+                |t| {
+                    let (w, _) = self.angular_motion(&mut warm, t);
+                    functionals::energy_density(body, &w, &self.curve.d_dot(t))
+                },
+                ENERGY_TOLERANCE,
+            ),
+            Kind::MinimumAcceleration => functionals::integrate_adaptive(
+                |t| {
+                    let (w, w_dot) = self.angular_motion(&mut warm, t);
+                    functionals::acceleration_density(body, &w, &w_dot, &self.curve.d_ddot(t))
+                },
+                ENERGY_TOLERANCE,
+            ),
+        }
+    }
+
+    /// ω(t) and ω̇(t) in the body frame, exactly.
+    ///
+    /// With H = tr(P)I − P and b = vee(RᵀȦ − ȦᵀR): Hω = b, and
+    /// Hω̇ = ḃ − Ḣω where Ṗ = sym(RᵀȦ − ω̂P), ḃ = vee(X − Xᵀ), X = RᵀÄ − ω̂RᵀȦ.
+    fn angular_motion(&self, warm: &mut WarmStart, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let a = self.curve.a(t);
+        let polar = warm.project(t, &a);
+        let r = polar.rotation;
+        let rt_a_dot = r.tr_mul(&self.curve.a_dot(t));
+        let w = polar.solve(&(so3::vee(&rt_a_dot) * 2.0));
+        let w_hat = so3::hat(&w);
+        let p_dot = rt_a_dot - w_hat * polar.p;
+        let h_dot = hessian(&p_dot);
+        let x = r.tr_mul(&self.curve.a_ddot(t)) - w_hat * rt_a_dot;
+        let w_dot = polar.solve(&(so3::vee(&x) * 2.0 - h_dot * w));
+        warm.previous = polar.h.map(|_| (t, r, w));
+        (w, w_dot)
+    }
+
+    /// ω̇(t) in the body frame, exactly (see [`Projection::energy`]). Does not
+    /// change the warm start of [`Trajectory::state`].
+    pub fn angular_acceleration(&self, t: f64) -> Vector3<f64> {
+        let mut warm = WarmStart::default();
+        self.angular_motion(&mut warm, t).1
+    }
+
+    /// d̈(t), fixed frame.
+    pub fn acceleration(&self, t: f64) -> Vector3<f64> {
+        self.curve.d_ddot(t)
     }
 
     /// The smallest singular value of M(t)W over the times evaluated so far
     /// (and the two ends). Near 0 the projection degenerates.
     pub fn min_singular_value(&self) -> f64 {
-        unimplemented!()
+        self.min_singular_value
     }
 }
 
 impl Trajectory for Projection {
     fn state(&mut self, t: f64) -> State {
-        let _ = t;
-        unimplemented!()
+        let a = self.curve.a(t);
+        let polar = self.warm.project(t, &a);
+        let sigma = smallest_singular_value(&polar.p);
+        // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
+        // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
+        // undefined: it is the least-norm solution and the next pose restarts by SVD.
+        let rt_a_dot = polar.rotation.tr_mul(&self.curve.a_dot(t));
+        let angular_velocity = polar.solve(&(so3::vee(&rt_a_dot) * 2.0));
+        self.warm.previous = polar.h.map(|_| (t, polar.rotation, angular_velocity));
+        if sigma.is_nan() || polar.h.is_none() {
+            self.min_singular_value = 0.0;
+        } else if sigma < self.min_singular_value {
+            self.min_singular_value = sigma;
+        }
+        State {
+            rotation: polar.rotation,
+            angular_velocity,
+            position: self.curve.d(t),
+            velocity: self.curve.d_dot(t),
+        }
     }
 }

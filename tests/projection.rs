@@ -1,0 +1,517 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! The projection method (section 4.2), checked against an SVD computed here
+//! from the paper's M(t), finite differences, the closed form, and invariance.
+
+use nalgebra::{Matrix3, Vector3, SVD};
+use proptest::prelude::*;
+use se3_motion::closed_form::ClosedFormGeodesic;
+use se3_motion::functionals;
+use se3_motion::projection::Projection;
+use se3_motion::{so3, Body, BoundaryConditions, Endpoint, Error, Kind, Trajectory};
+use std::f64::consts::PI;
+
+fn cube() -> Body {
+    Body::from_inertia([4.0, 4.0, 4.0], 12.0).unwrap()
+}
+
+fn slab() -> Body {
+    Body::from_inertia([52.0, 4.0, 52.0], 12.0).unwrap()
+}
+
+fn paper_boundary() -> BoundaryConditions {
+    BoundaryConditions {
+        start: Endpoint {
+            rotation: Matrix3::identity(),
+            position: Vector3::zeros(),
+            angular_velocity: Vector3::new(1.0, 2.0, 3.0),
+            velocity: Vector3::new(1.0, 1.0, 1.0),
+        },
+        end: Endpoint {
+            rotation: so3::exp(&Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0)),
+            position: Vector3::new(8.0, 10.0, 12.0),
+            angular_velocity: Vector3::new(2.0, 1.0, 1.0),
+            velocity: Vector3::new(1.0, 5.0, 3.0),
+        },
+    }
+}
+
+fn build(kind: Kind, body: &Body, bc: &BoundaryConditions) -> se3_motion::Result<Projection> {
+    match kind {
+        Kind::Geodesic => Projection::geodesic(body, bc),
+        Kind::MinimumAcceleration => Projection::minimum_acceleration(body, bc),
+    }
+}
+
+/// M(t) of section 4.2, written out from the paper.
+fn paper_m(kind: Kind, bc: &BoundaryConditions, t: f64) -> Matrix3<f64> {
+    let (r0, r1) = (bc.start.rotation, bc.end.rotation);
+    match kind {
+        Kind::Geodesic => r0 + (r1 - r0) * t,
+        Kind::MinimumAcceleration => {
+            let m1 = r0 * so3::hat(&bc.start.angular_velocity);
+            let rd1 = r1 * so3::hat(&bc.end.angular_velocity);
+            let m2 = r0 * -3.0 + r1 * 3.0 - m1 * 2.0 - rd1;
+            let m3 = r0 * 2.0 - r1 * 2.0 + m1 + rd1;
+            r0 + m1 * t + m2 * (t * t) + m3 * (t * t * t)
+        }
+    }
+}
+
+/// The special orthogonal Procrustes solution by a plain SVD, and the singular values.
+fn svd_polar(a: &Matrix3<f64>) -> (Matrix3<f64>, Vector3<f64>) {
+    let svd = SVD::new(*a, true, true);
+    let mut u = svd.u.unwrap();
+    let v_t = svd.v_t.unwrap();
+    let sv = svd.singular_values;
+    if (u * v_t).determinant() < 0.0 {
+        let i = sv.imin();
+        u.column_mut(i).neg_mut();
+    }
+    let r = u * v_t;
+    (polish(r, a), sv)
+}
+
+/// One Newton step for max tr(RᵀA) on SO(3), written here: the SVD's rotation
+/// carries a rounding residual of order ε·σ₁/(σ_i − σ_j) when the singular values
+/// cluster (about 1e-12 at the ends of the cube's cubic); the SVD picks the
+/// maximizer, the step removes its rounding.
+fn polish(r: Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
+    let s = r.transpose() * a;
+    let sym = (s + s.transpose()) * 0.5;
+    let h = Matrix3::identity() * sym.trace() - sym;
+    let b = Vector3::new(
+        s[(2, 1)] - s[(1, 2)],
+        s[(0, 2)] - s[(2, 0)],
+        s[(1, 0)] - s[(0, 1)],
+    );
+    match h.try_inverse() {
+        Some(h_inv) if h.determinant() > 0.0 && h.trace() > 0.0 => r * so3::exp(&(h_inv * b)),
+        _ => r,
+    }
+}
+
+fn times(samples: usize) -> impl Iterator<Item = f64> {
+    (0..samples).map(move |k| k as f64 / (samples - 1) as f64)
+}
+
+fn rotation_error(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    so3::angle_between(a, b)
+}
+
+#[test]
+fn meets_all_boundary_conditions() {
+    let bc = paper_boundary();
+    for body in [cube(), slab()] {
+        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+            let mut p = build(kind, &body, &bc).unwrap();
+            let s0 = p.state(0.0);
+            let s1 = p.state(1.0);
+            assert!(rotation_error(&s0.rotation, &bc.start.rotation) < 1e-14);
+            assert!(rotation_error(&s1.rotation, &bc.end.rotation) < 1e-13);
+            assert!((s0.position - bc.start.position).norm() < 1e-14);
+            assert!((s1.position - bc.end.position).norm() < 1e-13);
+            if kind == Kind::MinimumAcceleration {
+                // With Ṁ(0) = R(0)ω̂(0), the projected ω(0) is ω(0) exactly:
+                // (tr W I − W)ω = vee(ω̂W + Wω̂).
+                assert!((s0.angular_velocity - bc.start.angular_velocity).norm() < 1e-12);
+                assert!((s1.angular_velocity - bc.end.angular_velocity).norm() < 1e-12);
+                assert!((s0.velocity - bc.start.velocity).norm() < 1e-14);
+                assert!((s1.velocity - bc.end.velocity).norm() < 1e-13);
+            } else {
+                let dd = bc.end.position - bc.start.position;
+                assert!((p.state(1.0).velocity - dd).norm() < 1e-14);
+            }
+        }
+    }
+}
+
+#[test]
+fn warm_started_polar_equals_the_svd_polar_on_the_paper_cases() {
+    let bc = paper_boundary();
+    for body in [cube(), slab()] {
+        let w = body.projection_weight();
+        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+            for samples in [2, 3, 101, 1001, 10001] {
+                let mut p = build(kind, &body, &bc).unwrap();
+                let mut min_sv = w.diagonal().min();
+                for t in times(samples) {
+                    let s = p.state(t);
+                    let (r, sv) = svd_polar(&(paper_m(kind, &bc, t) * w));
+                    min_sv = min_sv.min(sv.min());
+                    assert!(
+                        (s.rotation - r).abs().max() < 1e-12,
+                        "{kind:?} samples {samples} t {t}: {:e}",
+                        (s.rotation - r).abs().max()
+                    );
+                    assert!(
+                        (s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-13
+                    );
+                    assert!((s.rotation.determinant() - 1.0).abs() < 1e-13);
+                }
+                let reported = p.min_singular_value();
+                assert!(
+                    (reported - min_sv).abs() < 1e-12 * min_sv.max(1.0),
+                    "{kind:?} {samples}: {reported} vs {min_sv}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn angular_velocity_matches_finite_differences_of_the_rotation() {
+    let bc = paper_boundary();
+    let h = 1e-5;
+    for body in [
+        cube(),
+        slab(),
+        Body::from_inertia([1.0, 2.0, 2.5], 3.0).unwrap(),
+    ] {
+        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+            let mut p = build(kind, &body, &bc).unwrap();
+            let mut fresh = build(kind, &body, &bc).unwrap();
+            for k in 0..=20 {
+                let t = k as f64 / 20.0;
+                let s = p.state(t);
+                // Fourth-order central difference of R, then ω̂ = RᵀṘ.
+                let mut r = |x: f64| fresh.state(x).rotation;
+                let rdot = (r(t - 2.0 * h) * (1.0 / 12.0) - r(t - h) * (2.0 / 3.0)
+                    + r(t + h) * (2.0 / 3.0)
+                    - r(t + 2.0 * h) * (1.0 / 12.0))
+                    / h;
+                let w_fd = so3::vee(&(s.rotation.transpose() * rdot));
+                assert!(
+                    (s.angular_velocity - w_fd).norm() < 1e-8 * (1.0 + w_fd.norm()),
+                    "{kind:?} t {t}: {:?} vs {:?}",
+                    s.angular_velocity,
+                    w_fd
+                );
+                // ω̇ against a central difference of the exact ω.
+                let mut w = |x: f64| fresh.state(x).angular_velocity;
+                let w_dot_fd = (w(t - 2.0 * h) * (1.0 / 12.0) - w(t - h) * (2.0 / 3.0)
+                    + w(t + h) * (2.0 / 3.0)
+                    - w(t + 2.0 * h) * (1.0 / 12.0))
+                    / h;
+                let w_dot = p.angular_acceleration(t);
+                assert!(
+                    (w_dot - w_dot_fd).norm() < 1e-7 * (1.0 + w_dot_fd.norm()),
+                    "{kind:?} t {t}: {w_dot:?} vs {w_dot_fd:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Composite Simpson on a uniform grid, written here.
+fn simpson_uniform(f: &[f64]) -> f64 {
+    let n = f.len() - 1;
+    assert!(n % 2 == 0);
+    let h = 1.0 / n as f64;
+    let inner: f64 = (1..n)
+        .map(|i| if i % 2 == 1 { 4.0 * f[i] } else { 2.0 * f[i] })
+        .sum();
+    h / 3.0 * (f[0] + f[n] + inner)
+}
+
+#[test]
+fn energy_matches_an_independent_quadrature() {
+    // E (11) from ω by finite differences of R(t) and Simpson on 2001 points.
+    let bc = paper_boundary();
+    let h = 1e-5;
+    for body in [cube(), slab()] {
+        let mut p = Projection::geodesic(&body, &bc).unwrap();
+        let g = body.inertia_matrix();
+        let dd = bc.end.position - bc.start.position;
+        let density: Vec<f64> = times(2001)
+            .map(|t| {
+                let r = p.state(t).rotation;
+                let lo = (t - h).max(0.0);
+                let hi = (t + h).min(1.0);
+                let rdot = (p.state(hi).rotation - p.state(lo).rotation) / (hi - lo);
+                // One-sided at the ends is only first order: refine with the exact ω there.
+                let w = if t == 0.0 || t == 1.0 {
+                    p.state(t).angular_velocity
+                } else {
+                    so3::vee(&(r.transpose() * rdot))
+                };
+                w.dot(&(g * w)) + body.mass() * dd.norm_squared()
+            })
+            .collect();
+        let reference = simpson_uniform(&density);
+        let e = p.energy();
+        assert!(
+            (e - reference).abs() < 1e-7 * reference,
+            "{e} vs {reference}"
+        );
+    }
+}
+
+#[test]
+fn acceleration_functional_matches_the_sampled_one() {
+    let bc = paper_boundary();
+    for body in [cube(), slab()] {
+        let p = Projection::minimum_acceleration(&body, &bc).unwrap();
+        let mut q = p.clone();
+        let ts: Vec<f64> = times(4001).collect();
+        let mut w = Vec::new();
+        let mut v = Vec::new();
+        for &t in &ts {
+            let s = q.state(t);
+            w.extend_from_slice(s.angular_velocity.as_slice());
+            v.extend_from_slice(s.velocity.as_slice());
+        }
+        let sampled = functionals::acceleration_of_samples(&body, &ts, &w, &v).unwrap();
+        let e = p.energy();
+        assert!((e - sampled).abs() < 1e-8 * e, "{e} vs {sampled}");
+    }
+}
+
+#[test]
+fn slab_projection_geodesic_beats_the_bi_invariant_curve() {
+    // The bi-invariant curve ignores the anisotropy of G; the projection uses W.
+    let bc = paper_boundary();
+    let body = slab();
+    let projection = Projection::geodesic(&body, &bc).unwrap().energy();
+    let bi = ClosedFormGeodesic::bi_invariant(&body, &bc)
+        .unwrap()
+        .energy();
+    assert!(projection < bi, "{projection} vs {bi}");
+}
+
+#[test]
+fn isotropic_projection_geodesic_is_the_closed_form_path_reparameterized() {
+    // For G = αI, polar((1 − t)I + tQ) = exp(ψ(t) n̂) with
+    // ψ(t) = atan2(t sin θ, 1 − t + t cos θ): the same path as the closed form
+    // R(0)exp(tθn̂), traversed at a different rate except at t = 0, ½, 1. This is
+    // the paper's "no noticeable difference"; the closed form has the lower energy.
+    let base = so3::exp(&Vector3::new(0.4, -1.0, 2.0));
+    let n = Vector3::new(1.0, 2.0, 2.0) / 3.0;
+    for theta in [1e-9, 0.3, PI * 14f64.sqrt() / 6.0, 3.0, PI - 1e-5] {
+        let bc = BoundaryConditions {
+            start: Endpoint::at_rest(base, Vector3::zeros()),
+            end: Endpoint::at_rest(base * so3::exp(&(n * theta)), Vector3::new(1.0, 2.0, 3.0)),
+        };
+        let mut p = Projection::geodesic(&cube(), &bc).unwrap();
+        let mut c = ClosedFormGeodesic::new(&cube(), &bc).unwrap();
+        for t in times(41) {
+            let psi = (t * theta.sin()).atan2(1.0 - t + t * theta.cos());
+            let expected = base * so3::exp(&(n * psi));
+            let s = p.state(t);
+            assert!(
+                rotation_error(&s.rotation, &expected) < 1e-9,
+                "θ {theta} t {t}"
+            );
+            if t == 0.5 {
+                assert!(rotation_error(&s.rotation, &c.state(t).rotation) < 1e-9);
+            }
+        }
+        // At t = ½, M(½)W = (α/2)... W = 2I: singular values 2·{1, cos(θ/2), cos(θ/2)}.
+        assert!((p.min_singular_value() - 2.0 * (0.5 * theta).cos()).abs() < 1e-10);
+        let (ep, ec) = (p.energy(), c.energy());
+        assert!(ep >= ec * (1.0 - 1e-12), "θ {theta}: {ep} < {ec}");
+        if theta > 1.0 {
+            assert!(ep > ec * 1.001, "θ {theta}: {ep} vs {ec}");
+        }
+    }
+}
+
+#[test]
+fn half_turn_is_rejected_for_both_kinds() {
+    let axis = Vector3::new(-2.0, 1.0, 2.0) / 3.0;
+    for angle in [PI, PI - 1e-7] {
+        let mut bc = paper_boundary();
+        bc.end.rotation = bc.start.rotation * so3::exp(&(axis * angle));
+        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+            match build(kind, &slab(), &bc) {
+                Err(e @ Error::InvalidInput { .. }) => assert_eq!(e.field(), "end.rotation"),
+                other => panic!("expected end.rotation error, got {other:?}"),
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_boundary_data_is_rejected_with_its_field() {
+    let mut bc = paper_boundary();
+    bc.start.angular_velocity.z = f64::NAN;
+    let e = Projection::minimum_acceleration(&slab(), &bc).unwrap_err();
+    assert_eq!(e.field(), "start.angularVelocity");
+    let mut bc = paper_boundary();
+    bc.end.velocity.x = f64::INFINITY;
+    assert_eq!(
+        Projection::geodesic(&slab(), &bc).unwrap_err().field(),
+        "end.velocity"
+    );
+    let mut bc = paper_boundary();
+    bc.end.rotation[(2, 2)] += 1e-3;
+    assert_eq!(
+        Projection::geodesic(&slab(), &bc).unwrap_err().field(),
+        "end.rotation"
+    );
+}
+
+#[test]
+fn near_half_turn_geodesic_reports_its_near_singularity() {
+    // θ = π − 1e-5: M(½) = ½(I + Q) has singular values 1, cos(θ/2), cos(θ/2).
+    let axis = Vector3::new(0.0, 0.6, 0.8);
+    let theta = PI - 1e-5;
+    let bc = BoundaryConditions {
+        start: Endpoint::at_rest(Matrix3::identity(), Vector3::zeros()),
+        end: Endpoint::at_rest(so3::exp(&(axis * theta)), Vector3::zeros()),
+    };
+    let body = slab();
+    let w = body.projection_weight();
+    let mut p = Projection::geodesic(&body, &bc).unwrap();
+    let mut expected = w.diagonal().min();
+    for t in times(101) {
+        let s = p.state(t);
+        let (r, sv) = svd_polar(&(paper_m(Kind::Geodesic, &bc, t) * w));
+        expected = expected.min(sv.min());
+        assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
+        assert!(rotation_error(&s.rotation, &r) < 1e-7, "t {t}");
+    }
+    assert!(expected < 1e-4);
+    assert!((p.min_singular_value() - expected).abs() < 1e-12);
+}
+
+#[test]
+fn rank_one_interior_pose_is_survived_and_reported() {
+    // Planar case: R(1) = rot(z, π/2), ω(0) = ω(1) = (0, 0, −4 cot(π/4)). The xy
+    // block of M(½) is ½(1 + e^{iθ}) + (ik/8)(1 − e^{iθ}) = 0 for k = −4 cot(θ/2),
+    // so M(½) has rank 1 and the projection is undefined there.
+    let w0 = Vector3::new(0.0, 0.0, -4.0);
+    let bc = BoundaryConditions {
+        start: Endpoint {
+            angular_velocity: w0,
+            ..Endpoint::at_rest(Matrix3::identity(), Vector3::zeros())
+        },
+        end: Endpoint {
+            angular_velocity: w0,
+            ..Endpoint::at_rest(so3::exp(&Vector3::new(0.0, 0.0, PI / 2.0)), Vector3::x())
+        },
+    };
+    let m = paper_m(Kind::MinimumAcceleration, &bc, 0.5);
+    let (_, sv) = svd_polar(&m);
+    assert!(sv.min() < 1e-15 && sv.max() > 0.5, "{sv:?}");
+    for body in [cube(), slab()] {
+        let mut p = Projection::minimum_acceleration(&body, &bc).unwrap();
+        for t in times(11) {
+            let s = p.state(t);
+            assert!(s.rotation.iter().all(|x| x.is_finite()));
+            assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
+            assert!((s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-12);
+        }
+        assert!(p.min_singular_value() < 1e-12, "{}", p.min_singular_value());
+        assert!(p.energy().is_finite());
+    }
+}
+
+#[test]
+fn state_survives_non_finite_times() {
+    let mut p = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
+    let _ = p.state(f64::NAN);
+    let _ = p.state(f64::INFINITY);
+    let s = p.state(0.5);
+    let mut fresh = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
+    assert!((s.rotation - fresh.state(0.5).rotation).abs().max() < 1e-12);
+}
+
+fn rotation_strategy() -> impl Strategy<Value = Matrix3<f64>> {
+    (-3.0..3.0f64, -3.0..3.0f64, -3.0..3.0f64)
+        .prop_map(|(x, y, z)| so3::exp(&Vector3::new(x, y, z)))
+}
+
+fn vector_strategy(scale: f64) -> impl Strategy<Value = Vector3<f64>> {
+    (-scale..scale, -scale..scale, -scale..scale).prop_map(|(x, y, z)| Vector3::new(x, y, z))
+}
+
+/// A valid rigid body: a box with random edges.
+fn body_strategy() -> impl Strategy<Value = Body> {
+    (0.2..5.0f64, 0.2..5.0f64, 0.2..5.0f64, 0.5..20.0f64)
+        .prop_map(|(a, b, c, m)| Body::from_box([a, b, c], m).unwrap())
+}
+
+fn endpoint_strategy() -> impl Strategy<Value = Endpoint> {
+    (
+        rotation_strategy(),
+        vector_strategy(10.0),
+        vector_strategy(3.0),
+        vector_strategy(5.0),
+    )
+        .prop_map(
+            |(rotation, position, angular_velocity, velocity)| Endpoint {
+                rotation,
+                position,
+                angular_velocity,
+                velocity,
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The warm start lands on the SVD's Procrustes solution wherever that is
+    /// well conditioned (σ₂ + sign(det)σ₃ bounded away from 0).
+    #[test]
+    fn warm_started_polar_equals_the_svd_polar(
+        body in body_strategy(), start in endpoint_strategy(), end in endpoint_strategy(),
+        cubic in any::<bool>(),
+    ) {
+        let bc = BoundaryConditions { start, end };
+        prop_assume!(so3::angle_between(&start.rotation, &end.rotation) < PI - 1e-3);
+        let kind = if cubic { Kind::MinimumAcceleration } else { Kind::Geodesic };
+        let w = body.projection_weight();
+        let ts: Vec<f64> = times(201).collect();
+        let reference: Vec<(Matrix3<f64>, Vector3<f64>, f64)> = ts.iter().map(|&t| {
+            let a = paper_m(kind, &bc, t) * w;
+            let (r, sv) = svd_polar(&a);
+            let mut sorted = [sv[0], sv[1], sv[2]];
+            sorted.sort_by(|x, y| y.total_cmp(x));
+            let gap = sorted[1] + a.determinant().signum() * sorted[2];
+            (r, sv, gap / sorted[0])
+        }).collect();
+        prop_assume!(reference.iter().all(|x| x.2 > 1e-2));
+        let mut p = build(kind, &body, &bc).unwrap();
+        for (t, (r, _, _)) in ts.iter().zip(&reference) {
+            let s = p.state(*t);
+            prop_assert!((s.rotation - r).abs().max() < 1e-12,
+                "t {}: {:e}", t, (s.rotation - r).abs().max());
+        }
+        let min_sv = reference.iter().map(|x| x.1.min()).fold(w.diagonal().min(), f64::min);
+        prop_assert!((p.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv));
+    }
+
+    /// Premultiplying both ends by A₀ = (R₀, d₀) premultiplies the motion; ω is unchanged.
+    #[test]
+    fn left_invariance(
+        body in body_strategy(), start in endpoint_strategy(), end in endpoint_strategy(),
+        ra in rotation_strategy(), da in vector_strategy(10.0), cubic in any::<bool>(),
+    ) {
+        prop_assume!(so3::angle_between(&start.rotation, &end.rotation) < PI - 1e-2);
+        let bc = BoundaryConditions { start, end };
+        let moved_end = |e: &Endpoint| Endpoint {
+            rotation: ra * e.rotation,
+            position: ra * e.position + da,
+            angular_velocity: e.angular_velocity,
+            velocity: ra * e.velocity,
+        };
+        let moved = BoundaryConditions { start: moved_end(&start), end: moved_end(&end) };
+        let kind = if cubic { Kind::MinimumAcceleration } else { Kind::Geodesic };
+        let mut p = build(kind, &body, &bc).unwrap();
+        let mut q = build(kind, &body, &moved).unwrap();
+        for t in times(33) {
+            let a = p.state(t);
+            let b = q.state(t);
+            let scale = 1.0 + a.angular_velocity.norm();
+            prop_assume!(a.angular_velocity.norm() < 1e6);
+            prop_assert!(rotation_error(&(ra * a.rotation), &b.rotation) < 1e-9);
+            prop_assert!((ra * a.position + da - b.position).norm() < 1e-10);
+            prop_assert!((ra * a.velocity - b.velocity).norm() < 1e-10);
+            prop_assert!((a.angular_velocity - b.angular_velocity).norm() < 1e-8 * scale);
+        }
+        prop_assert!((p.min_singular_value() - q.min_singular_value()).abs() < 1e-9);
+        let (ep, eq) = (p.energy(), q.energy());
+        prop_assert!((ep - eq).abs() < 1e-8 * (1.0 + ep), "{} vs {}", ep, eq);
+    }
+}
