@@ -35,7 +35,7 @@ mod wasm;
 pub use body::Body;
 pub use boundary::{BoundaryConditions, Endpoint};
 pub use error::{Error, Result};
-pub use motion::{Branch, Kind, Method, Motion, State, Trajectory};
+pub use motion::{Branch, Kind, Method, Motion, MotionSummary, State, Trajectory};
 pub use problem::{MethodChoice, Problem};
 pub use relaxation::{Kinematics, RelaxationOptions};
 pub use value::Value;

@@ -6,6 +6,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+mod json;
+mod sampling;
+
+pub use sampling::sample_poses_into;
+
 /// Which functional the motion minimizes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Kind {
@@ -13,6 +18,16 @@ pub enum Kind {
     Geodesic,
     /// Minimum covariant acceleration, eq. (19); satisfies (20) and (21) when G = αI.
     MinimumAcceleration,
+}
+
+impl Kind {
+    /// The name in the problem format: `geodesic` or `minimum-acceleration`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Kind::Geodesic => "geodesic",
+            Kind::MinimumAcceleration => "minimum-acceleration",
+        }
+    }
 }
 
 /// The method that produced a motion.
@@ -26,6 +41,17 @@ pub enum Method {
     Relaxation,
 }
 
+impl Method {
+    /// The name in the problem format: `closed-form`, `projection` or `relaxation`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::ClosedForm => "closed-form",
+            Method::Projection => "projection",
+            Method::Relaxation => "relaxation",
+        }
+    }
+}
+
 /// Which branch of the rotation logarithm the motion follows from R(0) to R(1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Branch {
@@ -34,6 +60,27 @@ pub enum Branch {
     /// The rotation turns the other way round, through 2π − θ.
     Long,
 }
+
+impl Branch {
+    /// The name in the result format: `short` or `long`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Branch::Short => "short",
+            Branch::Long => "long",
+        }
+    }
+}
+
+macro_rules! display_as_str {
+    ($($t:ty),*) => {$(
+        impl std::fmt::Display for $t {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    )*};
+}
+display_as_str!(Kind, Method, Branch);
 
 /// The state of the body at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,4 +144,44 @@ pub struct Motion {
     /// Projection only: the smallest singular value of M(t)W over the samples.
     /// At the ends it equals the smallest eigenvalue of W; near 0 the projection degenerates.
     pub min_singular_value: Option<f64>,
+}
+
+/// The scalar fields of a [`Motion`]: everything but the sampled arrays.
+///
+/// Returned by [`crate::solve_poses_into`], which writes the poses only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotionSummary {
+    /// The functional minimized.
+    pub kind: Kind,
+    /// The method actually used.
+    pub method: Method,
+    /// See [`Motion::energy`].
+    pub energy: f64,
+    /// See [`Motion::iterations`].
+    pub iterations: usize,
+    /// See [`Motion::residual`].
+    pub residual: f64,
+    /// See [`Motion::mesh`].
+    pub mesh: Option<usize>,
+    /// See [`Motion::branch`].
+    pub branch: Option<Branch>,
+    /// See [`Motion::min_singular_value`].
+    pub min_singular_value: Option<f64>,
+}
+
+impl MotionSummary {
+    /// A summary with no solver figures: zero energy, iterations and residual,
+    /// no mesh, branch or singular value. The solvers fill in what they have.
+    pub fn new(kind: Kind, method: Method) -> Self {
+        MotionSummary {
+            kind,
+            method,
+            energy: 0.0,
+            iterations: 0,
+            residual: 0.0,
+            mesh: None,
+            branch: None,
+            min_singular_value: None,
+        }
+    }
 }

@@ -120,6 +120,25 @@ fn the_paper_problem_is_valid() {
 }
 
 #[test]
+fn numbers_parse_correctly_rounded() {
+    // The same f64 as JSON.parse in JS, so the CLI and the wasm API agree bit for bit.
+    let digits = ["0.1", "2.2250738585072014e-308", "1.000000000000000222"];
+    let text = PAPER.replace(
+        "\"position\": [8, 10, 12]",
+        &format!(
+            "\"position\": [{}, {}, {}]",
+            digits[0], digits[1], digits[2]
+        ),
+    );
+    let p = Problem::from_json(&text).expect("valid");
+    let parsed: Vec<f64> = digits
+        .iter()
+        .map(|d| d.parse().expect("a number"))
+        .collect();
+    assert_eq!(p.boundary().end.position.as_slice(), &parsed[..3]);
+}
+
+#[test]
 fn the_example_message_of_the_issue() {
     let e = error(&with(base(), "end.rotation", json("[0, 0]")));
     assert_eq!(

@@ -1,0 +1,200 @@
+//! Output sampling: a [`Trajectory`] evaluated at t_k = k/(samples − 1) and laid
+//! out as flat, sample-major arrays (issue item 6).
+
+use super::{Motion, MotionSummary, State, Trajectory};
+use crate::error::{Error, Result};
+use crate::problem::MAX_SAMPLES;
+use crate::so3;
+use nalgebra::{Matrix3, Vector3};
+
+/// Numbers per sample in [`Motion::poses`].
+pub const POSE_STRIDE: usize = 16;
+
+fn check_samples(samples: usize) -> Result<()> {
+    if samples < 2 {
+        return Err(Error::invalid(
+            "samples",
+            format!("must be at least 2, got {samples}"),
+        ));
+    }
+    if samples > MAX_SAMPLES {
+        return Err(Error::invalid(
+            "samples",
+            format!("must be at most {MAX_SAMPLES}, got {samples}"),
+        ));
+    }
+    Ok(())
+}
+
+/// t_k = k/(samples − 1): exactly 0 at k = 0 and exactly 1 at k = samples − 1
+/// (x/x rounds to 1 in IEEE arithmetic), and non-decreasing in k.
+#[inline]
+fn time(k: usize, last: f64) -> f64 {
+    k as f64 / last
+}
+
+/// The homogeneous 4×4 matrix [R d; 0 1] in column-major order, the layout of
+/// three.js `Matrix4.fromArray` and of WebGL uniforms.
+#[inline]
+fn write_pose(out: &mut [f64], r: &Matrix3<f64>, d: &Vector3<f64>) {
+    // nalgebra stores matrices column-major, so its slice is already R's columns.
+    let c = r.as_slice();
+    let pose = [
+        c[0], c[1], c[2], 0.0, //
+        c[3], c[4], c[5], 0.0, //
+        c[6], c[7], c[8], 0.0, //
+        d.x, d.y, d.z, 1.0,
+    ];
+    out.copy_from_slice(&pose);
+}
+
+/// Whether every number of the state is finite. Adding them is cheap, and a
+/// NaN or an infinity anywhere makes the sum non-finite (∞ − ∞ is NaN).
+#[inline]
+fn is_finite(s: &State) -> bool {
+    (s.rotation.sum() + s.position.sum() + s.angular_velocity.sum() + s.velocity.sum()).is_finite()
+}
+
+fn not_finite(summary: &MotionSummary, t: f64) -> Error {
+    Error::unsupported(
+        "method",
+        format!(
+            "the {} produced a non-finite state at t = {t}; try another method",
+            summary.method
+        ),
+    )
+}
+
+impl Motion {
+    /// Evaluates `trajectory` at t_k = k/(samples − 1), k = 0..samples, in
+    /// increasing order, and records, per sample:
+    /// - the pose A(t_k) as a column-major 4×4 matrix;
+    /// - d(t_k), ω(t_k) (body frame) and ḋ(t_k);
+    /// - R(t_k) as a unit quaternion [x, y, z, w]: w ≥ 0 at k = 0, then the sign
+    ///   that keeps q_k · q_{k−1} ≥ 0, so that the quaternions are continuous;
+    /// - exponential coordinates σ(t_k): the principal logarithm at k = 0 (at
+    ///   exactly π, the branch documented on [`so3::log`]), then the equivalent
+    ///   σ + 2πj·σ/‖σ‖ nearest to σ(t_{k−1}), so that σ is continuous even when
+    ///   the motion turns through π or beyond.
+    ///
+    /// The scalar fields are taken from `summary`. Errors on `samples` outside
+    /// 2..=[`MAX_SAMPLES`], and on `method` if the trajectory yields a
+    /// non-finite state (a solver breakdown is never passed on as numbers).
+    pub fn sample(
+        trajectory: &mut impl Trajectory,
+        samples: usize,
+        summary: MotionSummary,
+    ) -> Result<Motion> {
+        check_samples(samples)?;
+        let n = samples;
+        let mut motion = Motion {
+            kind: summary.kind,
+            method: summary.method,
+            times: Vec::with_capacity(n),
+            poses: vec![0.0; POSE_STRIDE * n],
+            positions: Vec::with_capacity(3 * n),
+            quaternions: Vec::with_capacity(4 * n),
+            rotation_vectors: Vec::with_capacity(3 * n),
+            angular_velocities: Vec::with_capacity(3 * n),
+            velocities: Vec::with_capacity(3 * n),
+            energy: summary.energy,
+            iterations: summary.iterations,
+            residual: summary.residual,
+            mesh: summary.mesh,
+            branch: summary.branch,
+            min_singular_value: summary.min_singular_value,
+        };
+        let last = (n - 1) as f64;
+        let mut previous_q = [0.0, 0.0, 0.0, 1.0];
+        let mut previous_sigma = Vector3::zeros();
+        for (k, pose) in motion.poses.chunks_exact_mut(POSE_STRIDE).enumerate() {
+            let t = time(k, last);
+            let s = trajectory.state(t);
+            if !is_finite(&s) {
+                return Err(not_finite(&summary, t));
+            }
+            write_pose(pose, &s.rotation, &s.position);
+
+            let mut q = so3::to_quaternion(&s.rotation);
+            let sigma = if k == 0 {
+                so3::log(&s.rotation)
+            } else {
+                let dot: f64 = q.iter().zip(&previous_q).map(|(a, b)| a * b).sum();
+                if dot < 0.0 {
+                    q = q.map(|x| -x);
+                }
+                // The principal logarithm from the quaternion (accurate at every
+                // angle, cheaper than from the matrix), moved onto the previous branch.
+                so3::nearest_equivalent(&so3::quaternion_to_rotation_vector(&q), &previous_sigma)
+            };
+            previous_q = q;
+            previous_sigma = sigma;
+
+            motion.times.push(t);
+            motion.positions.extend_from_slice(s.position.as_slice());
+            motion.quaternions.extend_from_slice(&q);
+            motion.rotation_vectors.extend_from_slice(sigma.as_slice());
+            motion
+                .angular_velocities
+                .extend_from_slice(s.angular_velocity.as_slice());
+            motion.velocities.extend_from_slice(s.velocity.as_slice());
+        }
+        Ok(motion)
+    }
+
+    /// The number of samples.
+    pub fn samples(&self) -> usize {
+        self.times.len()
+    }
+
+    /// The scalar fields.
+    pub fn summary(&self) -> MotionSummary {
+        MotionSummary {
+            kind: self.kind,
+            method: self.method,
+            energy: self.energy,
+            iterations: self.iterations,
+            residual: self.residual,
+            mesh: self.mesh,
+            branch: self.branch,
+            min_singular_value: self.min_singular_value,
+        }
+    }
+}
+
+/// The poses only: writes A(t_k), t_k = k/(samples − 1), column-major, into
+/// `out[16k..16k + 16]`, with no allocation (the fast path of the JS `solveInto`).
+///
+/// Errors on `samples` outside 2..=[`MAX_SAMPLES`], on `out` unless
+/// `out.len() == 16 · samples`, and on `method` if a state is not finite (then
+/// `out` holds the poses before it and is otherwise unspecified).
+pub fn sample_poses_into(
+    trajectory: &mut impl Trajectory,
+    samples: usize,
+    out: &mut [f64],
+) -> Result<()> {
+    check_samples(samples)?;
+    let expected = POSE_STRIDE * samples;
+    if out.len() != expected {
+        return Err(Error::invalid(
+            "out",
+            format!(
+                "expected a buffer of 16 × {samples} = {expected} numbers, got {}",
+                out.len()
+            ),
+        ));
+    }
+    let last = (samples - 1) as f64;
+    for (k, pose) in out.chunks_exact_mut(POSE_STRIDE).enumerate() {
+        let t = time(k, last);
+        let s = trajectory.state(t);
+        if !(s.rotation.sum() + s.position.sum()).is_finite() {
+            return Err(Error::unsupported(
+                "method",
+                format!("the motion produced a non-finite pose at t = {t}; try another method"),
+            ));
+        }
+        write_pose(pose, &s.rotation, &s.position);
+    }
+    Ok(())
+}
