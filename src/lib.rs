@@ -38,4 +38,5 @@ pub use error::{Error, Result};
 pub use motion::{Branch, Kind, Method, Motion, MotionSummary, State, Trajectory};
 pub use problem::{MethodChoice, Problem};
 pub use relaxation::{Kinematics, RelaxationOptions};
+pub use solve::{solve, solve_poses_into};
 pub use value::Value;

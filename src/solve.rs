@@ -1,1 +1,133 @@
 //! Dispatch of a problem to its method.
+//!
+//! [`solve`] runs the method [`Problem::resolved_method`] names (the closed
+//! form (15)–(18), the projection of section 4.2 or the relaxation of section
+//! 4.1) and samples its trajectory with [`Motion::sample`]. [`solve_poses_into`]
+//! is the allocation-free twin that writes the poses only.
+
+use crate::closed_form::ClosedFormGeodesic;
+use crate::error::{Error, Result};
+use crate::motion::{self, Branch, Kind, Method, Motion, MotionSummary, State, Trajectory};
+use crate::problem::Problem;
+use crate::projection::Projection;
+use crate::relaxation::{self, RelaxedMotion};
+
+/// A solved motion of whichever method ran, before sampling.
+enum Solved {
+    ClosedForm(ClosedFormGeodesic),
+    Projection(Projection),
+    Relaxation(RelaxedMotion),
+}
+
+impl Solved {
+    fn new(problem: &Problem) -> Result<Solved> {
+        let (body, boundary) = (problem.body(), problem.boundary());
+        Ok(match (problem.resolved_method(), problem.kind()) {
+            (Method::ClosedForm, Kind::Geodesic) => {
+                Solved::ClosedForm(ClosedFormGeodesic::new(body, boundary)?)
+            }
+            (Method::ClosedForm, Kind::MinimumAcceleration) => {
+                // Problem rejects this combination; kept total rather than trusting it.
+                return Err(Error::unsupported(
+                    "method",
+                    "the closed form (15)-(18) exists for geodesics only; \
+                     use \"relaxation\" (G = αI) or \"projection\"",
+                ));
+            }
+            (Method::Projection, Kind::Geodesic) => {
+                Solved::Projection(Projection::geodesic(body, boundary)?)
+            }
+            (Method::Projection, Kind::MinimumAcceleration) => {
+                Solved::Projection(Projection::minimum_acceleration(body, boundary)?)
+            }
+            (Method::Relaxation, kind) => Solved::Relaxation(relaxation::solve(
+                kind,
+                body,
+                boundary,
+                problem.relaxation_options(),
+            )?),
+        })
+    }
+
+    /// The scalar figures. Call after sampling: the projection's smallest
+    /// singular value covers the times evaluated so far.
+    fn summary(&self, kind: Kind) -> MotionSummary {
+        match self {
+            Solved::ClosedForm(g) => MotionSummary {
+                energy: g.energy(),
+                // ω₀ of (18) comes from the principal logarithm: the short way round.
+                branch: Some(Branch::Short),
+                ..MotionSummary::new(kind, Method::ClosedForm)
+            },
+            Solved::Projection(p) => MotionSummary {
+                energy: p.energy(),
+                min_singular_value: Some(p.min_singular_value()),
+                ..MotionSummary::new(kind, Method::Projection)
+            },
+            Solved::Relaxation(r) => MotionSummary {
+                energy: r.energy,
+                iterations: r.iterations,
+                residual: r.residual,
+                mesh: Some(r.mesh),
+                branch: Some(r.branch),
+                ..MotionSummary::new(kind, Method::Relaxation)
+            },
+        }
+    }
+}
+
+impl Trajectory for Solved {
+    #[inline]
+    fn state(&mut self, t: f64) -> State {
+        match self {
+            Solved::ClosedForm(g) => g.state(t),
+            Solved::Projection(p) => p.state(t),
+            Solved::Relaxation(r) => r.state(t),
+        }
+    }
+}
+
+/// Solves `problem` and samples the motion at its `samples` times.
+///
+/// ```no_run
+/// let problem = se3_motion::Problem::from_json(
+///     &std::fs::read_to_string("examples/paper-fig3-slab.json").unwrap(),
+/// )?;
+/// let motion = se3_motion::solve(&problem)?;
+/// println!("{} after {} Newton iterations", motion.energy, motion.iterations);
+/// # Ok::<(), se3_motion::Error>(())
+/// ```
+///
+/// Errors: those of the method (`NotConverged` when Newton does not reach the
+/// tolerance, e.g. for extreme boundary velocities), and a non-finite state
+/// (`method`), which is reported rather than returned as numbers.
+pub fn solve(problem: &Problem) -> Result<Motion> {
+    let mut solved = Solved::new(problem)?;
+    let kind = problem.kind();
+    let summary = solved.summary(kind);
+    let mut motion = Motion::sample(&mut solved, problem.samples(), summary)?;
+    motion.min_singular_value = solved.summary(kind).min_singular_value;
+    Ok(motion)
+}
+
+/// Solves `problem` and writes only its poses, column-major 4×4 (stride 16),
+/// into `out`, which must hold exactly `16 · problem.samples()` numbers.
+/// Returns the scalar figures. Allocates nothing per sample: the fast path of
+/// the JS `solveInto`.
+pub fn solve_poses_into(problem: &Problem, out: &mut [f64]) -> Result<MotionSummary> {
+    let expected = 16 * problem.samples();
+    if out.len() != expected {
+        // Checked before solving: a wrong buffer should not cost a relaxation.
+        return Err(Error::invalid(
+            "out",
+            format!(
+                "expected a buffer of 16 × {} = {expected} numbers, got {}",
+                problem.samples(),
+                out.len()
+            ),
+        ));
+    }
+    let mut solved = Solved::new(problem)?;
+    motion::sample_poses_into(&mut solved, problem.samples(), out)?;
+    Ok(solved.summary(problem.kind()))
+}
