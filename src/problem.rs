@@ -68,13 +68,13 @@
 
 use crate::body::Body;
 use crate::boundary::{BoundaryConditions, Endpoint};
+use crate::closed_form::{self, ClosedFormGeodesic};
 use crate::error::{Error, Result};
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::so3;
 use crate::value::{format_number, Value};
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::PI;
 use std::str::FromStr;
 
 /// Default number of output samples.
@@ -95,8 +95,9 @@ pub const MAX_TOLERANCE: f64 = 1e-3;
 pub const MAX_MAGNITUDE: f64 = 1e15;
 /// A quaternion whose norm is within this of 1 is normalised; otherwise rejected.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
-/// A relative rotation within this many radians of π counts as a half-turn.
-pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+/// A relative rotation within this many radians of π counts as a half-turn
+/// (the closed form's constant: both report the same error).
+pub use crate::closed_form::HALF_TURN_TOLERANCE;
 /// Largest accepted max |RᵀR − I| of a rotation matrix given to the builder; the
 /// matrix is then replaced by the nearest rotation (polar decomposition).
 pub const ORTHONORMALITY_TOLERANCE: f64 = 1e-6;
@@ -390,8 +391,10 @@ impl Problem {
                      use \"relaxation\" (G = αI) or \"projection\"",
                 ))
             }
-            (Method::ClosedForm, Kind::Geodesic) if !isotropic => {
-                return Err(closed_form_anisotropic(&self.body))
+            (Method::ClosedForm, Kind::Geodesic) => {
+                // The closed form's own checks (G = αI, half-turn): one logarithm,
+                // and the same messages as when it runs.
+                ClosedFormGeodesic::new(&self.body, &self.boundary)?;
             }
             (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
                 return Err(Error::unsupported(
@@ -423,32 +426,10 @@ impl FromStr for Problem {
     }
 }
 
-/// `Unsupported` on `method`: the closed form asked for with G ≠ αI.
-fn closed_form_anisotropic(body: &Body) -> Error {
-    Error::unsupported(
-        "method",
-        format!(
-            "the closed form (15)-(18) requires an isotropic body (G = αI), got inertia {}; \
-             use \"relaxation\" or \"projection\"",
-            format_vector(&body.inertia())
-        ),
-    )
-}
-
-/// Errors on `end.rotation` when R(0)ᵀR(1) is within [`HALF_TURN_TOLERANCE`] of a half-turn.
-pub fn check_not_half_turn(boundary: &BoundaryConditions) -> Result<()> {
-    let angle = so3::angle_between(&boundary.start.rotation, &boundary.end.rotation);
-    if angle >= PI - HALF_TURN_TOLERANCE {
-        return Err(Error::invalid(
-            "end.rotation",
-            format!(
-                "the relative rotation R(0)ᵀR(1) is a half-turn (angle {angle:.9} rad, within \
-                 {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; move the end \
-                 rotation off the half-turn"
-            ),
-        ));
-    }
-    Ok(())
+/// Errors on `end.rotation` when R(0)ᵀR(1) is within [`HALF_TURN_TOLERANCE`] of a
+/// half-turn, with the closed form's message.
+fn check_not_half_turn(boundary: &BoundaryConditions) -> Result<()> {
+    closed_form::relative_rotation_off_half_turn(boundary).map(|_| ())
 }
 
 fn check_samples(samples: usize) -> Result<()> {

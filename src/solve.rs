@@ -7,7 +7,7 @@
 
 use crate::closed_form::ClosedFormGeodesic;
 use crate::error::{Error, Result};
-use crate::motion::{self, Branch, Kind, Method, Motion, MotionSummary, State, Trajectory};
+use crate::motion::{self, Kind, Method, Motion, MotionSummary, State, Trajectory};
 use crate::problem::Problem;
 use crate::projection::Projection;
 use crate::relaxation::{self, RelaxedMotion};
@@ -55,8 +55,7 @@ impl Solved {
         match self {
             Solved::ClosedForm(g) => MotionSummary {
                 energy: g.energy(),
-                // ω₀ of (18) comes from the principal logarithm: the short way round.
-                branch: Some(Branch::Short),
+                branch: Some(g.branch()),
                 ..MotionSummary::new(kind, Method::ClosedForm)
             },
             Solved::Projection(p) => MotionSummary {
