@@ -1,0 +1,193 @@
+#![cfg(not(target_arch = "wasm32"))]
+//! `solve` and `solve_poses_into` end to end: the method `auto` picks, the
+//! boundary conditions at the first and last samples, independence of the
+//! output sampling, the poses-only path, and errors the solvers report.
+
+use nalgebra::{Matrix3, Vector3};
+use se3_motion::closed_form::ClosedFormGeodesic;
+use se3_motion::{so3, solve, solve_poses_into, Error, Kind, Method, Motion, Problem};
+
+fn paper(kind: &str, inertia: &str, method: &str, samples: usize) -> Problem {
+    let json = format!(
+        r#"{{ "kind": "{kind}", "method": "{method}",
+  "body": {{ "inertia": {inertia}, "mass": 12 }},
+  "start": {{ "rotation": [0, 0, 0], "position": [0, 0, 0],
+             "angularVelocity": [1, 2, 3], "velocity": [1, 1, 1] }},
+  "end": {{ "rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966],
+           "position": [8, 10, 12], "angularVelocity": [2, 1, 1], "velocity": [1, 5, 3] }},
+  "samples": {samples} }}"#
+    );
+    Problem::from_json(&json).unwrap_or_else(|e| panic!("valid problem: {e}"))
+}
+
+const CUBE: &str = "[4, 4, 4]";
+const SLAB: &str = "[52, 4, 52]";
+
+fn solved(p: &Problem) -> Motion {
+    solve(p).unwrap_or_else(|e| panic!("solves: {e}"))
+}
+
+fn rotation(m: &Motion, k: usize) -> Matrix3<f64> {
+    let p = &m.poses[16 * k..16 * k + 16];
+    Matrix3::new(p[0], p[4], p[8], p[1], p[5], p[9], p[2], p[6], p[10])
+}
+
+fn vec3(v: &[f64], k: usize) -> Vector3<f64> {
+    Vector3::from_column_slice(&v[3 * k..3 * k + 3])
+}
+
+#[test]
+fn auto_picks_the_documented_method() {
+    let cases = [
+        ("geodesic", CUBE, Method::ClosedForm),
+        ("geodesic", SLAB, Method::Relaxation),
+        ("minimum-acceleration", CUBE, Method::Relaxation),
+        ("minimum-acceleration", SLAB, Method::Projection),
+    ];
+    for (kind, inertia, method) in cases {
+        let m = solved(&paper(kind, inertia, "auto", 11));
+        assert_eq!(m.method, method, "{kind} {inertia}");
+        assert_eq!(m.mesh.is_some(), method == Method::Relaxation);
+        assert_eq!(m.min_singular_value.is_some(), method == Method::Projection);
+        assert_eq!(m.branch.is_some(), method != Method::Projection);
+        assert!(
+            m.energy.is_finite() && m.energy > 0.0,
+            "energy {}",
+            m.energy
+        );
+    }
+}
+
+#[test]
+fn every_method_meets_the_boundary_conditions() {
+    let cases = [
+        ("geodesic", CUBE, "closed-form"),
+        ("geodesic", CUBE, "relaxation"),
+        ("geodesic", SLAB, "relaxation"),
+        ("geodesic", SLAB, "projection"),
+        ("minimum-acceleration", CUBE, "relaxation"),
+        ("minimum-acceleration", CUBE, "projection"),
+        ("minimum-acceleration", SLAB, "projection"),
+    ];
+    for (kind, inertia, method) in cases {
+        let p = paper(kind, inertia, method, 21);
+        let m = solved(&p);
+        let (a, b) = (&p.boundary().start, &p.boundary().end);
+        let last = 20;
+        assert!(
+            so3::angle_between(&rotation(&m, 0), &a.rotation) < 1e-9,
+            "{method}"
+        );
+        assert!(
+            so3::angle_between(&rotation(&m, last), &b.rotation) < 1e-9,
+            "{method}"
+        );
+        assert!((vec3(&m.positions, 0) - a.position).norm() < 1e-9);
+        assert!((vec3(&m.positions, last) - b.position).norm() < 1e-9);
+        if p.kind() == Kind::MinimumAcceleration {
+            let w0 = vec3(&m.angular_velocities, 0);
+            let w1 = vec3(&m.angular_velocities, last);
+            assert!(
+                (w0 - a.angular_velocity).norm() < 1e-6,
+                "{method} ω(0) = {w0}"
+            );
+            assert!(
+                (w1 - b.angular_velocity).norm() < 1e-6,
+                "{method} ω(1) = {w1}"
+            );
+            assert!((vec3(&m.velocities, 0) - a.velocity).norm() < 1e-9);
+            assert!((vec3(&m.velocities, last) - b.velocity).norm() < 1e-9);
+        }
+    }
+}
+
+#[test]
+fn the_motion_does_not_depend_on_the_number_of_samples() {
+    // t = k/10 and t = 10k/100 are the same double, so the coarse samples are
+    // exactly a subset of the fine ones.
+    for (kind, inertia) in [
+        ("geodesic", SLAB),
+        ("minimum-acceleration", CUBE),
+        ("minimum-acceleration", SLAB),
+    ] {
+        let coarse = solved(&paper(kind, inertia, "auto", 11));
+        let fine = solved(&paper(kind, inertia, "auto", 101));
+        for k in 0..11 {
+            assert_eq!(coarse.times[k], fine.times[10 * k]);
+            let d = so3::angle_between(&rotation(&coarse, k), &rotation(&fine, 10 * k));
+            assert!(
+                d < 1e-12,
+                "{kind} {inertia}: {d} rad at t = {}",
+                coarse.times[k]
+            );
+        }
+        assert!((coarse.energy - fine.energy).abs() <= 1e-12 * fine.energy);
+    }
+}
+
+#[test]
+fn poses_only_path_matches_solve() {
+    for (kind, inertia, method) in [
+        ("geodesic", CUBE, "closed-form"),
+        ("geodesic", SLAB, "relaxation"),
+        ("minimum-acceleration", SLAB, "projection"),
+    ] {
+        let p = paper(kind, inertia, method, 33);
+        let m = solved(&p);
+        let mut out = vec![f64::NAN; 16 * 33];
+        let summary = solve_poses_into(&p, &mut out).expect("solves");
+        assert_eq!(out, m.poses, "{method}");
+        assert_eq!(summary, m.summary(), "{method}");
+    }
+    let p = paper("geodesic", SLAB, "relaxation", 33);
+    let e = solve_poses_into(&p, &mut [0.0; 16]).expect_err("short buffer");
+    assert_eq!(e.field(), "out");
+}
+
+#[test]
+fn relaxation_of_an_isotropic_geodesic_is_the_closed_form() {
+    let exact = solved(&paper("geodesic", CUBE, "closed-form", 51));
+    let relaxed = solved(&paper("geodesic", CUBE, "relaxation", 51));
+    for k in 0..51 {
+        let d = so3::angle_between(&rotation(&exact, k), &rotation(&relaxed, k));
+        assert!(d < 1e-9, "{d} rad at sample {k}");
+    }
+    assert!((exact.energy - relaxed.energy).abs() < 1e-9 * exact.energy);
+}
+
+#[test]
+fn slab_energies_are_ordered() {
+    // energy(relaxation) < energy(projection) < energy(bi-invariant closed form)
+    let relaxed = solved(&paper("geodesic", SLAB, "relaxation", 11));
+    let projected = solved(&paper("geodesic", SLAB, "projection", 11));
+    let p = paper("geodesic", SLAB, "relaxation", 11);
+    let bi_invariant = ClosedFormGeodesic::bi_invariant(p.body(), p.boundary())
+        .expect("off the half-turn")
+        .energy();
+    assert!(
+        relaxed.energy < projected.energy && projected.energy < bi_invariant,
+        "{} < {} < {}",
+        relaxed.energy,
+        projected.energy,
+        bi_invariant
+    );
+}
+
+#[test]
+fn a_relaxation_that_cannot_converge_is_an_error_not_a_motion() {
+    let json = r#"{ "kind": "minimum-acceleration", "method": "relaxation",
+      "body": { "inertia": [4, 4, 4], "mass": 12 },
+      "start": { "rotation": [0, 0, 0], "position": [0, 0, 0],
+                 "angularVelocity": [300, -200, 250], "velocity": [1, 1, 1] },
+      "end": { "rotation": [0.5, 1, 1.5], "position": [8, 10, 12],
+               "angularVelocity": [-250, 300, 200], "velocity": [1, 5, 3] },
+      "maxIterations": 1 }"#;
+    let p = Problem::from_json(json).expect("valid problem");
+    match solve(&p) {
+        Err(e @ Error::NotConverged { .. }) => {
+            assert_eq!(e.code(), "not-converged");
+            assert!(e.to_string().contains("iterations"), "{e}");
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+}
