@@ -69,6 +69,10 @@ impl Trajectory for Screw {
     }
 }
 
+fn vec3(v: &[f64], k: usize) -> Vector3<f64> {
+    Vector3::from_column_slice(&v[3 * k..3 * k + 3])
+}
+
 fn summary() -> MotionSummary {
     MotionSummary {
         energy: 12.5,
@@ -230,6 +234,17 @@ fn first_rotation_vector_is_the_principal_log() {
     .expect("valid samples");
     let sigma0 = Vector3::from_column_slice(&m.rotation_vectors[0..3]);
     assert_eq!(sigma0, so3::log(&r0));
+    // And continuous from that branch on, whichever sign the quaternion took.
+    let m = Motion::sample(
+        &mut Screw::new(r0, Vector3::new(0.3, 0.4, 1.0), 0.5),
+        101,
+        summary(),
+    )
+    .expect("valid samples");
+    for k in 1..101 {
+        let step = (vec3(&m.rotation_vectors, k) - vec3(&m.rotation_vectors, k - 1)).norm();
+        assert!(step < 0.02, "step {step} at sample {k}");
+    }
     assert!((sigma0.norm() - PI).abs() < 1e-15);
     assert!(m.quaternions[3].abs() < 1e-15 && m.quaternions[3] >= 0.0);
 }

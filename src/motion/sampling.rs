@@ -65,6 +65,36 @@ fn not_finite(summary: &MotionSummary, t: f64) -> Error {
     )
 }
 
+/// Steps closer than this are accepted without searching the other equivalents:
+/// distinct equivalents of one rotation are 2π apart (away from the 2π shell).
+const CONTINUITY_STEP: f64 = 0.5 * std::f64::consts::PI;
+
+/// The exponential coordinates of the sign-continuous quaternion `q` nearest to
+/// `previous`.
+///
+/// 2·atan2(‖v‖, w) with the sign of w kept is already continuous through angle π
+/// (where the principal logarithm flips the axis), so along most motions it is
+/// the answer and the search of [`so3::nearest_equivalent`] is skipped; that
+/// search runs when the step is large (beyond 2π, or after a branch choice at
+/// exactly π) or when ‖v‖ vanishes with w < 0 (angle 2π, axis undefined).
+#[inline]
+fn continuous_rotation_vector(q: &[f64; 4], previous: &Vector3<f64>) -> Vector3<f64> {
+    let v = Vector3::new(q[0], q[1], q[2]);
+    let s = v.norm();
+    let w = q[3];
+    let candidate = if w > 0.0 || s < 1e-6 {
+        // The principal value (series near the identity), ‖σ‖ ≤ π.
+        so3::quaternion_to_rotation_vector(q)
+    } else {
+        v * (2.0 * s.atan2(w) / s)
+    };
+    if (candidate - previous).norm_squared() < CONTINUITY_STEP * CONTINUITY_STEP {
+        candidate
+    } else {
+        so3::nearest_equivalent(&candidate, previous)
+    }
+}
+
 impl Motion {
     /// Evaluates `trajectory` at t_k = k/(samples − 1), k = 0..samples, in
     /// increasing order, and records, per sample:
@@ -123,9 +153,7 @@ impl Motion {
                 if dot < 0.0 {
                     q = q.map(|x| -x);
                 }
-                // The principal logarithm from the quaternion (accurate at every
-                // angle, cheaper than from the matrix), moved onto the previous branch.
-                so3::nearest_equivalent(&so3::quaternion_to_rotation_vector(&q), &previous_sigma)
+                continuous_rotation_vector(&q, &previous_sigma)
             };
             previous_q = q;
             previous_sigma = sigma;
