@@ -417,6 +417,83 @@ impl Problem {
     }
 }
 
+impl Problem {
+    /// The problem in the problem format, compact JSON. Rotations are written as
+    /// principal rotation vectors (so3::log), a box body as its inertia, and
+    /// every field explicitly, so that [`Problem::from_json`] reads back the same
+    /// problem (rotations to rounding, ~1e-16).
+    pub fn to_json(&self) -> String {
+        // Serializing numbers and strings into a String cannot fail.
+        serde_json::to_string(self).unwrap_or_default()
+    }
+}
+
+#[derive(serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+struct EndpointJson {
+    rotation: [f64; 3],
+    position: [f64; 3],
+    angular_velocity: [f64; 3],
+    velocity: [f64; 3],
+}
+
+impl From<&Endpoint> for EndpointJson {
+    fn from(e: &Endpoint) -> Self {
+        EndpointJson {
+            rotation: so3::log(&e.rotation).into(),
+            position: e.position.into(),
+            angular_velocity: e.angular_velocity.into(),
+            velocity: e.velocity.into(),
+        }
+    }
+}
+
+#[derive(serde::Serialize)]
+struct BodyJson {
+    inertia: [f64; 3],
+    mass: f64,
+}
+
+#[derive(serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+struct ProblemJson {
+    kind: &'static str,
+    method: &'static str,
+    body: BodyJson,
+    start: EndpointJson,
+    end: EndpointJson,
+    samples: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mesh: Option<usize>,
+    tolerance: f64,
+    max_iterations: usize,
+    kinematics: &'static str,
+}
+
+impl serde::Serialize for Problem {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        ProblemJson {
+            kind: self.kind.as_str(),
+            method: self.method.as_str(),
+            body: BodyJson {
+                inertia: self.body.inertia().into(),
+                mass: self.body.mass(),
+            },
+            start: (&self.boundary.start).into(),
+            end: (&self.boundary.end).into(),
+            samples: self.samples,
+            mesh: self.relaxation.mesh,
+            tolerance: self.relaxation.tolerance,
+            max_iterations: self.relaxation.max_iterations,
+            kinematics: match self.relaxation.kinematics {
+                Kinematics::Exact => KINEMATICS[0],
+                Kinematics::TruncatedSeries => KINEMATICS[1],
+            },
+        }
+        .serialize(serializer)
+    }
+}
+
 impl FromStr for Problem {
     type Err = Error;
 
@@ -927,6 +1004,34 @@ mod tests {
             .max();
         assert!(deviation < 1e-15, "deviation {deviation}");
         assert!((polished - r).abs().max() < 1e-6);
+    }
+
+    #[test]
+    fn to_json_reads_back_as_the_same_problem() {
+        let json = r#"{"kind": "minimum-acceleration", "method": "projection",
+            "body": {"box": [0.4, 0.2, 0.1], "mass": 2},
+            "start": {"quaternion": [0, 0, 0.6, 0.8], "position": [1, 2, 3],
+                      "angularVelocity": [0.1, 0.2, 0.3], "velocity": [1, 0, 0]},
+            "end": {"rotation": [3.0, -0.5, 0.25], "position": [0, 0, 1],
+                    "angularVelocity": [0, 0, 1], "velocity": [0, 1, 0]},
+            "samples": 7, "mesh": 30, "tolerance": 1e-9, "maxIterations": 20,
+            "kinematics": "truncated-series"}"#;
+        let p = Problem::from_json(json).expect("valid");
+        let q = Problem::from_json(&p.to_json()).expect("reads back");
+        assert_eq!(
+            (q.kind, q.method, q.body, q.samples, q.relaxation),
+            (p.kind, p.method, p.body, p.samples, p.relaxation)
+        );
+        for (a, b) in [
+            (&p.boundary.start, &q.boundary.start),
+            (&p.boundary.end, &q.boundary.end),
+        ] {
+            assert!((a.rotation - b.rotation).abs().max() < 1e-15);
+            assert_eq!(
+                (a.position, a.angular_velocity, a.velocity),
+                (b.position, b.angular_velocity, b.velocity)
+            );
+        }
     }
 
     #[test]
