@@ -30,7 +30,8 @@ mod solve;
 pub mod value;
 
 #[cfg(target_arch = "wasm32")]
-mod wasm;
+#[doc(hidden)]
+pub mod wasm;
 
 pub use body::Body;
 pub use boundary::{BoundaryConditions, Endpoint};

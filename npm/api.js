@@ -1,0 +1,65 @@
+// The public API over the wasm-bindgen glue, shared by the Node and browser entries.
+import * as wasm from './dist/se3_motion.js';
+
+/**
+ * Every error se3-motion throws. `message` is `field: reason`, as the CLI prints it.
+ * `field` is the dotted path in the problem (e.g. `end.rotation`), `code` one of
+ * `invalid-input`, `unsupported`, `not-converged`, `not-initialized`.
+ */
+export class Se3MotionError extends Error {
+  constructor(message, { field, code, iterations, residual } = {}) {
+    super(message);
+    this.name = 'Se3MotionError';
+    this.field = field;
+    this.code = code;
+    if (iterations !== undefined) this.iterations = iterations;
+    if (residual !== undefined) this.residual = residual;
+  }
+}
+
+let ready = false;
+
+/** Called by an entry point once the wasm module is instantiated. */
+export function markReady() {
+  ready = true;
+}
+
+function notReady() {
+  return new Se3MotionError(
+    'init: the WebAssembly module is not loaded yet; call `await init()` once before solve() or solveInto()',
+    { field: 'init', code: 'not-initialized' },
+  );
+}
+
+// The bindings throw plain Errors named Se3MotionError with field/code properties;
+// rethrow them as the exported class so that `instanceof Se3MotionError` works.
+function rethrow(error) {
+  if (error instanceof Error && error.name === 'Se3MotionError' && !(error instanceof Se3MotionError)) {
+    const wrapped = new Se3MotionError(error.message, error);
+    throw wrapped;
+  }
+  throw error;
+}
+
+/** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
+export function solve(problem) {
+  if (!ready) throw notReady();
+  try {
+    return wasm.solve(problem);
+  } catch (error) {
+    return rethrow(error);
+  }
+}
+
+/**
+ * Solves a problem and writes only the poses (16 numbers per sample, column-major)
+ * into `poses`, a Float64Array of length 16·samples; returns the scalar fields.
+ */
+export function solveInto(problem, poses) {
+  if (!ready) throw notReady();
+  try {
+    return wasm.solveInto(problem, poses);
+  } catch (error) {
+    return rethrow(error);
+  }
+}

@@ -1,0 +1,26 @@
+// Browser entry (plain ESM or a bundler such as Vite): `await init()` once, then solve().
+import initWasm from './dist/se3_motion.js';
+import { markReady } from './api.js';
+
+export { Se3MotionError, solve, solveInto } from './api.js';
+
+let loading;
+
+/**
+ * Loads the WebAssembly module; idempotent (later calls return the same promise).
+ * `input` optionally overrides where the .wasm comes from: a URL, a Response,
+ * bytes or a WebAssembly.Module. By default it is fetched next to this file.
+ */
+export function init(input) {
+  if (loading === undefined) {
+    const source = input ?? new URL('./dist/se3_motion_bg.wasm', import.meta.url);
+    loading = initWasm({ module_or_path: source }).then(
+      () => markReady(),
+      (error) => {
+        loading = undefined; // a failed load (e.g. a network error) may be retried
+        throw error;
+      },
+    );
+  }
+  return loading;
+}

@@ -1,0 +1,126 @@
+// Types of the se3-motion npm package. Equation numbers refer to Belta & Kumar,
+// "On the Computation of Rigid Body Motion".
+
+/** Three numbers: a plain array or a typed array. */
+export type Vector3 = readonly [number, number, number] | Float64Array | Float32Array;
+/** A quaternion [x, y, z, w]. */
+export type Quaternion = readonly [number, number, number, number] | Float64Array | Float32Array;
+
+/** The functional minimized: kinetic energy (11), or covariant acceleration (19). */
+export type Kind = 'geodesic' | 'minimum-acceleration';
+/** The method asked for; `auto` (the default) picks the best one that applies. */
+export type MethodOption = 'auto' | 'closed-form' | 'projection' | 'relaxation';
+/** The method actually used. */
+export type Method = Exclude<MethodOption, 'auto'>;
+/** Which way round the rotation turns from start to end. */
+export type Branch = 'short' | 'long';
+/** Stable codes of {@link Se3MotionError}. */
+export type ErrorCode = 'invalid-input' | 'unsupported' | 'not-converged' | 'not-initialized';
+
+/**
+ * The rigid body: its principal inertia [Gxx, Gyy, Gzz] and mass, or a solid box
+ * a × b × c and its mass (physical moments m(b² + c²)/12, …).
+ */
+export type Body =
+  | { inertia: Vector3; mass: number; box?: never }
+  | { box: Vector3; mass: number; inertia?: never };
+
+/** One end of the motion. The rotation is a rotation vector σ (R = exp(σ̂)) or a quaternion, not both. */
+export type Endpoint = (
+  | { rotation: Vector3; quaternion?: never }
+  | { quaternion: Quaternion; rotation?: never }
+) & {
+  /** d, the centroid in the fixed frame. */
+  position: Vector3;
+  /** ω in the body frame; required for minimum acceleration, ignored for geodesics. */
+  angularVelocity?: Vector3;
+  /** ḋ in the fixed frame; required for minimum acceleration, ignored for geodesics. */
+  velocity?: Vector3;
+};
+
+/** A problem, in the same JSON format as the native CLI's. Unknown fields are rejected. */
+export interface Problem {
+  kind: Kind;
+  method?: MethodOption;
+  body: Body;
+  start: Endpoint;
+  end: Endpoint;
+  /** Output samples at t_k = k/(samples − 1); an integer ≥ 2. */
+  samples: number;
+  /** Relaxation: number of mesh points. */
+  mesh?: number;
+  /** Relaxation: Newton tolerance on the collocation residual. */
+  tolerance?: number;
+  /** Relaxation: most Newton iterations. */
+  maxIterations?: number;
+}
+
+/** The scalar fields of a result (all that {@link solveInto} returns). */
+export interface MotionSummary {
+  kind: Kind;
+  method: Method;
+  samples: number;
+  /** The minimized functional: E (11) for geodesics, L_a (19) for minimum acceleration. */
+  energy: number;
+  /** Newton iterations (relaxation); 0 otherwise. */
+  iterations: number;
+  /** Final max-norm collocation residual (relaxation); 0 otherwise. */
+  residual: number;
+  /** Mesh points used (relaxation only). */
+  mesh?: number;
+  /** The branch of the logarithm followed (closed form and relaxation). */
+  branch?: Branch;
+  /**
+   * Projection only: the smallest singular value of M(t)W over the motion; near 0
+   * the projection degenerates.
+   */
+  minSingularValue?: number;
+}
+
+/** A solved motion. Every array is sample-major; sample k of `poses` is `poses.subarray(16 * k, 16 * k + 16)`. */
+export interface Motion extends MotionSummary {
+  /** t_k = k/(samples − 1). */
+  times: Float64Array;
+  /** 16 per sample: the 4×4 pose, column-major (`new THREE.Matrix4().fromArray(poses, 16 * k)`). */
+  poses: Float64Array;
+  /** 3 per sample: d(t_k). */
+  positions: Float64Array;
+  /** 4 per sample: R(t_k) as [x, y, z, w], sign-continuous along the motion. */
+  quaternions: Float64Array;
+  /** 3 per sample: exponential coordinates σ(t_k), continuous along the motion. */
+  rotationVectors: Float64Array;
+  /** 3 per sample: ω(t_k) in the body frame. */
+  angularVelocities: Float64Array;
+  /** 3 per sample: ḋ(t_k) in the fixed frame. */
+  velocities: Float64Array;
+}
+
+/** Every error the package throws. `message` is `field: reason`, as the CLI prints it. */
+export class Se3MotionError extends Error {
+  readonly name: 'Se3MotionError';
+  /** Dotted path of the offending field, e.g. `end.rotation` (`poses` for solveInto's buffer, `init` before init). */
+  readonly field: string;
+  readonly code: ErrorCode;
+  /** `not-converged` only: Newton iterations performed. */
+  readonly iterations?: number;
+  /** `not-converged` only: the final residual. */
+  readonly residual?: number;
+}
+
+/** Solves a problem. Throws {@link Se3MotionError} on bad input or when the solver cannot converge. */
+export function solve(problem: Problem): Motion;
+
+/**
+ * Solves a problem and writes only the poses into `poses` (length 16 · samples),
+ * without allocating result arrays; returns the scalar fields.
+ */
+export function solveInto(problem: Problem, poses: Float64Array): MotionSummary;
+
+/**
+ * Loads the WebAssembly module. Required once in browsers before {@link solve}; idempotent;
+ * a no-op in Node, where the module loads at import. `input` optionally gives the .wasm's
+ * URL, a Response, its bytes or a compiled WebAssembly.Module.
+ */
+export function init(
+  input?: string | URL | Request | Response | BufferSource | WebAssembly.Module | Promise<Response>,
+): Promise<void>;

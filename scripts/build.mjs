@@ -1,0 +1,87 @@
+// Builds the npm package (npm/dist: wasm-bindgen `--target web` glue + optimized .wasm),
+// then the demo site when its build script exists.
+//   node scripts/build.mjs [--force]      (npm run build)
+// From a fresh machine: installs the wasm32 target, wasm-bindgen-cli at Cargo.lock's
+// version and the npm packages (wasm-opt comes from `binaryen`) when they are missing.
+import { existsSync, mkdirSync, readdirSync, rmSync, statSync } from 'node:fs';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { ensureNodeModules, ensureWasmToolchain, root, run } from './setup.mjs';
+
+export const distDir = join(root, 'npm', 'dist');
+export const wasmFile = join(distDir, 'se3_motion_bg.wasm');
+export const glueFile = join(distDir, 'se3_motion.js');
+/** The issue's size budget for the shipped .wasm. */
+export const maxWasmBytes = 200 * 1024;
+
+// wasm-opt must accept what rustc's wasm32 target emits by default
+// (`rustc --print cfg --target wasm32-unknown-unknown`).
+const wasmFeatures = [
+  '--enable-bulk-memory',
+  '--enable-mutable-globals',
+  '--enable-nontrapping-float-to-int',
+  '--enable-sign-ext',
+  '--enable-reference-types',
+  '--enable-multivalue',
+];
+
+function log(message) {
+  console.log(`[build] ${message}`);
+}
+
+function newestMtime(path) {
+  if (!existsSync(path)) return 0;
+  const stat = statSync(path);
+  if (!stat.isDirectory()) return stat.mtimeMs;
+  let newest = stat.mtimeMs;
+  for (const entry of readdirSync(path)) newest = Math.max(newest, newestMtime(join(path, entry)));
+  return newest;
+}
+
+/** True when npm/dist is newer than every input of the wasm build. */
+function upToDate() {
+  if (!existsSync(wasmFile) || !existsSync(glueFile)) return false;
+  const inputs = ['src', 'Cargo.toml', 'Cargo.lock', 'scripts/build.mjs'].map((p) => newestMtime(join(root, p)));
+  const built = Math.min(statSync(wasmFile).mtimeMs, statSync(glueFile).mtimeMs);
+  return built > Math.max(...inputs);
+}
+
+/**
+ * Builds npm/dist: cargo (release, wasm32) → wasm-bindgen --target web → wasm-opt -O3.
+ * Skips the work when npm/dist is newer than src/**, Cargo.toml, Cargo.lock and this script.
+ */
+export async function buildPackage({ force = false } = {}) {
+  ensureWasmToolchain();
+  ensureNodeModules();
+  if (!force && upToDate()) {
+    log('npm/dist is up to date');
+    return;
+  }
+  log('cargo build --release --lib --target wasm32-unknown-unknown');
+  run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown']);
+  const raw = join(root, 'target', 'wasm32-unknown-unknown', 'release', 'se3_motion.wasm');
+  rmSync(distDir, { recursive: true, force: true });
+  mkdirSync(distDir, { recursive: true });
+  log('wasm-bindgen --target web');
+  run('wasm-bindgen', [raw, '--target', 'web', '--out-dir', distDir, '--out-name', 'se3_motion', '--no-typescript']);
+  // -O3 rather than -Oz: measured on the bench, -Oz saves ~15% size and costs speed.
+  log('wasm-opt -O3');
+  const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
+  run(wasmOpt, [wasmFile, '-O3', '--strip-debug', '--strip-producers', ...wasmFeatures, '-o', wasmFile]);
+  const size = statSync(wasmFile).size;
+  log(`se3_motion_bg.wasm: ${(size / 1024).toFixed(1)} KiB`);
+  if (size > maxWasmBytes) {
+    throw new Error(`se3_motion_bg.wasm is ${size} bytes, over the ${maxWasmBytes}-byte budget`);
+  }
+}
+
+/** `npm run build`: the package, then the demo site if the demo's build script exists. */
+export async function build({ force = false } = {}) {
+  await buildPackage({ force });
+  const site = join(root, 'scripts', 'build-site.mjs');
+  if (existsSync(site)) await (await import('./build-site.mjs')).buildSite();
+}
+
+if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
+  await build({ force: process.argv.includes('--force') });
+}

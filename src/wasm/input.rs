@@ -1,0 +1,209 @@
+//! Reading a problem from an arbitrary, possibly hostile, JS value.
+//!
+//! serde-wasm-bindgen reads objects through imports that do not catch: a
+//! getter that throws, or a Proxy trap, would unwind a JS exception through
+//! the wasm frames, skipping their destructors and leaving the shadow stack
+//! pointer moved. So the value is first copied into plain data — objects with
+//! a null prototype, arrays, numbers, strings, booleans and null — through
+//! imports that catch every exception, and only that copy is handed to
+//! serde-wasm-bindgen. Everything the user can influence fails here as a
+//! [`crate::Error`] with the field path, never as a trap.
+
+use crate::error::{Error, Result};
+use js_sys::{Array, ArrayBuffer, Object, Reflect};
+use wasm_bindgen::prelude::*;
+
+/// Deepest nesting accepted (the problem format nests three levels); also
+/// stops cyclic structures.
+const MAX_DEPTH: usize = 8;
+/// Most values (numbers, strings, …) copied from one problem.
+const MAX_NODES: usize = 1 << 16;
+
+#[wasm_bindgen]
+extern "C" {
+    /// `Array.isArray`, which throws on a revoked Proxy.
+    #[wasm_bindgen(catch, js_namespace = Array, js_name = isArray)]
+    fn is_array(value: &JsValue) -> core::result::Result<bool, JsValue>;
+
+    /// `Object.keys`: own enumerable string keys; runs Proxy traps.
+    #[wasm_bindgen(catch, js_namespace = Object, js_name = keys)]
+    fn object_keys(value: &JsValue) -> core::result::Result<Array, JsValue>;
+}
+
+/// A copy of `input` made of plain data only (see the module docs).
+///
+/// As in `JSON.stringify`, object properties whose value is `undefined` are
+/// left out, and `undefined` elsewhere becomes `null`. Typed arrays are read
+/// as arrays of numbers, so `rotation: new Float64Array([…])` works.
+pub fn plain_copy(input: &JsValue) -> Result<JsValue> {
+    let mut copier = Copier { nodes: 0 };
+    copier.copy(input, &mut Path::root(), 0)
+}
+
+/// The dotted field path of the value being copied, e.g. `end.rotation[1]`.
+struct Path(String);
+
+impl Path {
+    fn root() -> Self {
+        Path(String::new())
+    }
+
+    fn field(&self) -> String {
+        if self.0.is_empty() {
+            "problem".to_string()
+        } else {
+            self.0.clone()
+        }
+    }
+
+    fn with_key<T>(&mut self, key: &str, f: impl FnOnce(&mut Self) -> T) -> T {
+        let len = self.0.len();
+        if !self.0.is_empty() {
+            self.0.push('.');
+        }
+        self.0.push_str(key);
+        let out = f(self);
+        self.0.truncate(len);
+        out
+    }
+
+    fn with_index<T>(&mut self, index: u32, f: impl FnOnce(&mut Self) -> T) -> T {
+        let len = self.0.len();
+        self.0.push_str(&format!("[{index}]"));
+        let out = f(self);
+        self.0.truncate(len);
+        out
+    }
+}
+
+struct Copier {
+    nodes: usize,
+}
+
+/// The message of a caught JS exception, without running any user code:
+/// only a real `Error`'s own `message` data property is read.
+fn describe(exception: &JsValue) -> String {
+    if let Some(error) = exception.dyn_ref::<js_sys::Error>() {
+        let message = Reflect::get_own_property_descriptor(
+            error.unchecked_ref::<Object>(),
+            &"message".into(),
+        )
+        .and_then(|descriptor| Reflect::get(&descriptor, &"value".into()));
+        return match message.ok().and_then(|m| m.as_string()) {
+            Some(text) => text,
+            None => "an Error".to_string(),
+        };
+    }
+    match exception.as_string() {
+        Some(text) => text,
+        None => "a non-Error value".to_string(),
+    }
+}
+
+fn unreadable(path: &Path, exception: &JsValue) -> Error {
+    Error::invalid(
+        path.field(),
+        format!("cannot be read (it threw: {})", describe(exception)),
+    )
+}
+
+impl Copier {
+    fn copy(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<JsValue> {
+        self.nodes += 1;
+        if self.nodes > MAX_NODES {
+            return Err(Error::invalid(
+                "problem",
+                format!("too large: more than {MAX_NODES} values"),
+            ));
+        }
+        if value.is_undefined() || value.is_null() {
+            return Ok(JsValue::NULL);
+        }
+        if value.as_f64().is_some() || value.as_bool().is_some() || value.is_string() {
+            // Primitives: immutable, no user code can run on them.
+            return Ok(value.clone());
+        }
+        if value.is_bigint() {
+            return Err(Error::invalid(
+                path.field(),
+                "expected a number, got a BigInt",
+            ));
+        }
+        if value.is_symbol() {
+            return Err(Error::invalid(
+                path.field(),
+                "expected plain data, got a symbol",
+            ));
+        }
+        if value.is_function() {
+            return Err(Error::invalid(
+                path.field(),
+                "expected plain data, got a function",
+            ));
+        }
+        if !value.is_object() {
+            return Err(Error::invalid(
+                path.field(),
+                "expected plain data (object, array, number, string, boolean or null)",
+            ));
+        }
+        if depth >= MAX_DEPTH {
+            return Err(Error::invalid(
+                path.field(),
+                format!("nested more than {MAX_DEPTH} levels deep (a cycle?)"),
+            ));
+        }
+        let array = is_array(value).map_err(|e| unreadable(path, &e))?;
+        // A typed array (or any view but DataView, which has no length) reads as an array.
+        if array || (ArrayBuffer::is_view(value) && !value.has_type::<js_sys::DataView>()) {
+            self.copy_array(value, path, depth)
+        } else {
+            self.copy_object(value, path, depth)
+        }
+    }
+
+    fn copy_array(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<JsValue> {
+        let length = Reflect::get(value, &"length".into())
+            .map_err(|e| unreadable(path, &e))?
+            .as_f64()
+            .filter(|n| n.fract() == 0.0 && *n >= 0.0)
+            .ok_or_else(|| Error::invalid(path.field(), "array has no valid length"))?;
+        if length > MAX_NODES as f64 {
+            return Err(Error::invalid(
+                path.field(),
+                format!("too long: {length} elements"),
+            ));
+        }
+        let length = length as u32;
+        let copy = Array::new_with_length(length);
+        for index in 0..length {
+            let element = path.with_index(index, |path| {
+                let element = Reflect::get_u32(value, index).map_err(|e| unreadable(path, &e))?;
+                self.copy(&element, path, depth + 1)
+            })?;
+            copy.set(index, element);
+        }
+        Ok(copy.into())
+    }
+
+    fn copy_object(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<JsValue> {
+        let keys = object_keys(value).map_err(|e| unreadable(path, &e))?;
+        // A null prototype: a key such as `__proto__` stays an ordinary property.
+        let copy: Object = Object::create(JsValue::NULL.unchecked_ref());
+        for key in keys.iter() {
+            let Some(name) = key.as_string() else {
+                continue; // Object.keys gives strings only; a Proxy may lie.
+            };
+            path.with_key(&name, |path| -> Result<()> {
+                let element = Reflect::get(value, &key).map_err(|e| unreadable(path, &e))?;
+                if element.is_undefined() {
+                    return Ok(());
+                }
+                let element = self.copy(&element, path, depth + 1)?;
+                Reflect::set(&copy, &key, &element).map_err(|e| unreadable(path, &e))?;
+                Ok(())
+            })?;
+        }
+        Ok(copy.into())
+    }
+}
