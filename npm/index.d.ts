@@ -45,14 +45,19 @@ export interface Problem {
   body: Body;
   start: Endpoint;
   end: Endpoint;
-  /** Output samples at t_k = k/(samples − 1); an integer ≥ 2. */
-  samples: number;
+  /** Output samples at t_k = k/(samples − 1); an integer, 2 ≤ samples ≤ 100,000; default 101. */
+  samples?: number;
   /** Relaxation: number of mesh points. */
   mesh?: number;
   /** Relaxation: Newton tolerance on the collocation residual. */
   tolerance?: number;
   /** Relaxation: most Newton iterations. */
   maxIterations?: number;
+  /**
+   * Relaxation: eq. (7) exactly (the default), or the paper's truncated series (25),
+   * only to reproduce the paper's figures.
+   */
+  kinematics?: 'exact' | 'truncated-series';
 }
 
 /** The scalar fields of a result (all that {@link solveInto} returns). */

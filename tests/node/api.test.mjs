@@ -1,0 +1,181 @@
+// The package as a user sees it: entry points, result shape, errors, types file.
+import assert from 'node:assert/strict';
+import { existsSync, readFileSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import { dirname, join } from 'node:path';
+import { test } from 'node:test';
+import * as pkg from 'se3-motion';
+import { Se3MotionError, init, solve } from 'se3-motion';
+import { arrayFields, paperProblems, slabProblem, strides } from './helpers.mjs';
+
+const installed = dirname(createRequire(import.meta.url).resolve('se3-motion/package.json'));
+
+test('exports exactly init, solve, solveInto and Se3MotionError', () => {
+  assert.deepEqual(Object.keys(pkg).sort(), ['Se3MotionError', 'init', 'solve', 'solveInto']);
+  for (const name of ['init', 'solve', 'solveInto']) assert.equal(typeof pkg[name], 'function');
+  assert.ok(Se3MotionError.prototype instanceof Error);
+});
+
+test('init() is idempotent and harmless in Node', async () => {
+  const before = solve(slabProblem({ samples: 5 }));
+  await init();
+  await Promise.all([init(), init()]);
+  assert.deepEqual(solve(slabProblem({ samples: 5 })), before);
+});
+
+test('the installed package ships only what users need, with its types and licenses', () => {
+  const manifest = JSON.parse(readFileSync(join(installed, 'package.json'), 'utf8'));
+  assert.equal(manifest.name, 'se3-motion');
+  assert.equal(manifest.type, 'module');
+  assert.equal(manifest.license, 'MIT OR Apache-2.0');
+  assert.ok(existsSync(join(installed, manifest.types)), 'types file');
+  for (const file of ['LICENSE-MIT', 'LICENSE-APACHE', 'npm/dist/se3_motion_bg.wasm']) {
+    assert.ok(existsSync(join(installed, file)), file);
+  }
+  assert.ok(!existsSync(join(installed, 'src')), 'no Rust sources in the package');
+  assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
+  const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;
+  assert.ok(wasmBytes <= 200 * 1024, `.wasm is ${wasmBytes} bytes`);
+  // Every runtime export is declared in the types.
+  const types = readFileSync(join(installed, manifest.types), 'utf8');
+  for (const name of Object.keys(pkg)) {
+    assert.match(types, new RegExp(`export (declare )?(function|class) ${name}\\b`), name);
+  }
+  for (const name of ['Problem', 'Motion', 'MotionSummary', 'Kind', 'MethodOption', 'Method', 'Body', 'Endpoint']) {
+    assert.match(types, new RegExp(`export (type|interface) ${name}\\b`), name);
+  }
+});
+
+for (const [name, problem] of paperProblems()) {
+  test(`result shape: ${name}`, () => {
+    const motion = solve(problem);
+    const samples = problem.samples;
+    assert.equal(motion.kind, problem.kind);
+    if (problem.method && problem.method !== 'auto') assert.equal(motion.method, problem.method);
+    assert.equal(motion.samples, samples);
+    for (const field of arrayFields) {
+      assert.ok(motion[field] instanceof Float64Array, `${field} is a Float64Array`);
+      assert.equal(motion[field].length, strides[field] * samples, `${field} length`);
+      assert.ok(motion[field].every(Number.isFinite), `${field} finite`);
+    }
+    for (let k = 0; k < samples; k++) assert.equal(motion.times[k], k / (samples - 1));
+    for (const field of ['energy', 'iterations', 'residual']) assert.equal(typeof motion[field], 'number', field);
+    assert.ok(motion.energy > 0);
+    assert.ok(Number.isInteger(motion.iterations) && motion.iterations >= 0);
+    if (motion.method === 'projection') {
+      assert.equal(typeof motion.minSingularValue, 'number');
+      assert.ok(motion.minSingularValue > 0);
+    } else {
+      assert.equal(motion.minSingularValue, undefined);
+    }
+    if (motion.method === 'relaxation') {
+      assert.ok(motion.iterations > 0 && motion.residual >= 0 && motion.residual < 1e-6);
+      assert.ok(Number.isInteger(motion.mesh) && motion.mesh >= 3);
+      assert.ok(['short', 'long'].includes(motion.branch));
+    }
+    // Nothing to free: plain data only.
+    assert.equal(Object.getPrototypeOf(motion), Object.prototype);
+    assert.equal(typeof motion.free, 'undefined');
+  });
+}
+
+test('buffer layouts agree with each other: poses vs positions, quaternions, rotation vectors', () => {
+  const m = solve(slabProblem({ method: 'relaxation', samples: 33 }));
+  for (let k = 0; k < 33; k++) {
+    const p = m.poses.subarray(16 * k, 16 * k + 16);
+    // Column-major: translation in elements 12..14, bottom row [0 0 0 1] at 3, 7, 11, 15.
+    for (let i = 0; i < 3; i++) assert.equal(p[12 + i], m.positions[3 * k + i]);
+    assert.deepEqual([p[3], p[7], p[11], p[15]], [0, 0, 0, 1]);
+    const [x, y, z, w] = m.quaternions.subarray(4 * k, 4 * k + 4);
+    // R from the quaternion, R(i, j) at column-major index 4j + i.
+    const r = [
+      [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ];
+    for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) assert.ok(Math.abs(p[4 * j + i] - r[i][j]) < 1e-12);
+    // The rotation vector's angle and axis agree with the quaternion (up to sign and 2π).
+    const s = m.rotationVectors.subarray(3 * k, 3 * k + 3);
+    const theta = Math.hypot(...s);
+    const half = Math.hypot(x, y, z);
+    assert.ok(Math.abs(Math.abs(Math.sin(theta / 2)) - half) < 1e-9);
+  }
+  assert.deepEqual([...m.rotationVectors.subarray(0, 3)], [0, 0, 0]);
+  const end = m.rotationVectors.subarray(3 * 32);
+  assert.ok(Math.hypot(end[0] - Math.PI / 6, end[1] - Math.PI / 3, end[2] - Math.PI / 2) < 1e-9);
+});
+
+test('results are independent copies, not views into wasm memory', () => {
+  const a = solve(slabProblem({ samples: 7 }));
+  const copy = Float64Array.from(a.poses);
+  solve(slabProblem({ samples: 1001, method: 'projection' }));
+  assert.deepEqual(a.poses, copy);
+  assert.ok(!(a.poses.buffer instanceof WebAssembly.Memory));
+  assert.equal(a.poses.byteOffset, 0);
+  assert.equal(a.poses.buffer.byteLength, 7 * 16 * 8);
+});
+
+test('bad input throws a Se3MotionError naming the field, as the CLI does', () => {
+  const cases = [
+    [null, 'problem'],
+    [42, 'problem'],
+    ['a string', 'problem'],
+    [[1, 2], 'problem'],
+    [() => 1, 'problem'],
+    [slabProblem({ samples: 3.5 }), 'samples'],
+    [slabProblem({ samples: 1 }), 'samples'],
+    [slabProblem({ samples: 1e300 }), 'samples'],
+    [slabProblem({ kind: 'fastest' }), 'kind'],
+    [slabProblem({ method: 'magic' }), 'method'],
+    [slabProblem({ colour: 'red' }), 'colour'],
+    [slabProblem({ body: [52, 4, 52] }), 'body'],
+    [slabProblem({ body: { inertia: [1, 1, 3], mass: 1 } }), 'body.inertia'],
+    [slabProblem({ body: { inertia: [52, 4, NaN], mass: 12 } }), 'body.inertia[2]'],
+    [slabProblem({ method: 'closed-form' }), 'method'],
+    [{ ...slabProblem(), end: { ...slabProblem().end, rotation: [1, 2] } }, 'end.rotation'],
+    [{ ...slabProblem(), end: { ...slabProblem().end, rotation: () => 0 } }, 'end.rotation'],
+    [{ ...slabProblem(), start: { ...slabProblem().start, quaternion: [0, 0, 0, 0] } }, 'start'],
+    [{ ...slabProblem(), start: { position: [0, 0, 0], quaternion: [0, 0, 0, 0] } }, 'start.quaternion'],
+    [{ ...slabProblem(), body: { inertia: [52, 4, 52], mass: 10n } }, 'body.mass'],
+    [{ ...slabProblem(), mesh: Symbol('x') }, 'mesh'],
+    [{ ...slabProblem(), get start() { throw new Error('no start for you'); } }, 'start'],
+  ];
+  for (const [problem, field] of cases) {
+    assert.throws(
+      () => solve(problem),
+      (error) => {
+        assert.ok(error instanceof Se3MotionError, `${field}: ${error}`);
+        assert.ok(error instanceof Error);
+        assert.equal(error.name, 'Se3MotionError');
+        assert.ok(['invalid-input', 'unsupported', 'not-converged'].includes(error.code), error.code);
+        assert.ok(error.field === field || error.field.startsWith(`${field}.`) || error.field.startsWith(`${field}[`), `${error.message} (wanted ${field})`);
+        assert.ok(error.message.startsWith(`${error.field}: `), error.message);
+        assert.ok(error.message.length > error.field.length + 6, error.message);
+        return true;
+      },
+    );
+  }
+  // The module still works.
+  assert.equal(solve(slabProblem({ samples: 3 })).poses.length, 48);
+});
+
+test('the error message for a wrong array length is exactly the CLI one', () => {
+  const problem = { ...slabProblem(), end: { ...slabProblem().end, rotation: [1, 2] } };
+  assert.throws(() => solve(problem), { message: 'end.rotation: expected 3 finite numbers, got 2' });
+});
+
+test('undefined properties are absent, as in JSON.stringify', () => {
+  const a = solve(slabProblem({ samples: 9, mesh: undefined }));
+  const b = solve(slabProblem({ samples: 9 }));
+  assert.deepEqual(a, b);
+});
+
+test('typed arrays are accepted wherever an array of numbers is', () => {
+  const plain = slabProblem({ samples: 9 });
+  const typed = {
+    ...plain,
+    body: { inertia: new Float64Array([52, 4, 52]), mass: 12 },
+    end: { ...plain.end, rotation: Float64Array.from(plain.end.rotation), position: new Float32Array([8, 10, 12]) },
+  };
+  assert.deepEqual(solve(typed), solve(plain));
+});

@@ -1,0 +1,82 @@
+// The installed package in headless Chromium, as plain ES modules with no bundler:
+// solve() before init() throws a clear error, init() is idempotent, then solve works.
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import { createServer } from 'node:http';
+import { extname, join, normalize } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { after, before, test } from 'node:test';
+import { repo, slabProblem } from './helpers.mjs';
+
+const { chromium } = await import(pathToFileURL(join(repo, 'node_modules', 'playwright-core', 'index.mjs')).href);
+const project = process.cwd(); // the temporary project that installed the tarball
+const types = { '.js': 'text/javascript', '.html': 'text/html', '.wasm': 'application/wasm', '.json': 'application/json' };
+
+const page = `<!doctype html>
+<script type="importmap">{ "imports": { "se3-motion": "/node_modules/se3-motion/npm/browser.js" } }</script>
+<script type="module">
+  import { init, solve, solveInto, Se3MotionError } from 'se3-motion';
+  const problem = ${JSON.stringify(slabProblem({ samples: 11 }))};
+  const out = {};
+  try { solve(problem); out.beforeInit = 'no error'; }
+  catch (e) { out.beforeInit = { isClass: e instanceof Se3MotionError, code: e.code, field: e.field, message: e.message }; }
+  await Promise.all([init(), init()]);
+  await init();
+  const motion = solve(problem);
+  out.poses = Array.from(motion.poses);
+  out.isFloat64 = motion.poses instanceof Float64Array;
+  const poses = new Float64Array(16 * 11);
+  out.summary = solveInto(problem, poses);
+  out.same = poses.every((x, i) => x === motion.poses[i]);
+  try { solve({ ...problem, samples: 3.5 }); } catch (e) { out.bad = { isClass: e instanceof Se3MotionError, field: e.field, message: e.message }; }
+  window.result = out;
+</script>`;
+
+let server;
+let browser;
+before(async () => {
+  server = createServer(async (request, response) => {
+    const path = new URL(request.url, 'http://x').pathname;
+    if (path === '/') {
+      response.setHeader('content-type', 'text/html');
+      return response.end(page);
+    }
+    try {
+      const file = join(project, normalize(path));
+      const body = await readFile(file);
+      response.setHeader('content-type', types[extname(file)] ?? 'application/octet-stream');
+      response.end(body);
+    } catch {
+      response.statusCode = 404;
+      response.end();
+    }
+  });
+  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
+  browser = await chromium.launch({ executablePath: process.env.SE3_MOTION_CHROMIUM ?? '/usr/bin/chromium', args: ['--no-sandbox'] });
+});
+after(async () => {
+  await browser?.close();
+  server?.close();
+});
+
+test('plain ESM in Chromium: init once, then solve and solveInto', async () => {
+  const tab = await browser.newPage();
+  const errors = [];
+  tab.on('pageerror', (error) => errors.push(error.message));
+  await tab.goto(`http://127.0.0.1:${server.address().port}/`);
+  await tab.waitForFunction(() => window.result !== undefined || document.readyState === 'never', null, { timeout: 30_000 });
+  const result = await tab.evaluate(() => window.result);
+  assert.deepEqual(errors, []);
+  assert.equal(result.beforeInit.isClass, true);
+  assert.equal(result.beforeInit.code, 'not-initialized');
+  assert.match(result.beforeInit.message, /await init\(\)/);
+  assert.equal(result.isFloat64, true);
+  assert.equal(result.poses.length, 16 * 11);
+  assert.equal(result.same, true);
+  assert.equal(result.summary.samples, 11);
+  assert.deepEqual(result.bad.isClass, true);
+  assert.equal(result.bad.field, 'samples');
+  // The browser computes what Node computes.
+  const { solve } = await import('se3-motion');
+  assert.deepEqual(result.poses, Array.from(solve(slabProblem({ samples: 11 })).poses));
+});

@@ -1,0 +1,140 @@
+// Thousands of malformed problems: every one either solves to finite numbers or
+// throws a Se3MotionError naming a field; none traps the module or throws a
+// non-Error, and a valid problem gets bit-identical answers before and after.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import { Se3MotionError, solve, solveInto } from 'se3-motion';
+import { arrayFields, cubeProblem, random, slabProblem } from './helpers.mjs';
+
+const CASES = Number(process.env.SE3_MOTION_FUZZ_CASES ?? 4000);
+
+function hostile() {
+  const revocable = Proxy.revocable({}, {});
+  revocable.revoke();
+  return [
+    new Proxy({}, { ownKeys() { throw new TypeError('ownKeys trap'); } }),
+    new Proxy([1, 2, 3], { get() { throw new RangeError('get trap'); } }),
+    new Proxy({ a: 1 }, { getOwnPropertyDescriptor() { throw 'a string thrown'; } }),
+    revocable.proxy,
+    { get rotation() { throw new Error('getter'); }, position: [0, 0, 0] },
+    Object.defineProperty([0, 0, 0], 1, { get() { throw null; }, enumerable: true }),
+  ];
+}
+
+/** Values that do not belong anywhere, or only sometimes; built once, never descended into. */
+const JUNK = (() => {
+  const values = [
+    null, undefined, NaN, Infinity, -Infinity, 1e308, -1e308, 2 ** 53 + 2, 3.5, -1, 0, -0, 1, 2, 1e-320,
+    '', 'geodesic', 'relaxation', 'auto', '3', true, false,
+    [], [1], [1, 2], [0, 0, 0], [1, 2, 3, 4], [NaN, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1], [[1, 2, 3]], ['1', '2', '3'],
+    {}, { inertia: [1, 1, 1] }, { box: [1, 1, 1], mass: 1 }, { rotation: [0, 0, 0] },
+    () => 0, function named() {}, class {}, Symbol('junk'), 10n, -(2n ** 70n),
+    new Float64Array(3), new Float32Array([1, 2, 3, 4]), new BigInt64Array(3), new Uint8Array(3), new DataView(new ArrayBuffer(24)),
+    new Date(0), new Map([['a', 1]]), new Set([1]), /regex/, new Error('an error as data'), Promise.resolve(1),
+    new Array(5), Array.from({ length: 100 }, (_, i) => i), new Array(1e6),
+    Object.create(null), new Number(3), new String('abc'), new Boolean(true),
+    ...hostile(),
+  ];
+  const deep = [];
+  let cursor = deep;
+  for (let i = 0; i < 100; i++) cursor = cursor[0] = [];
+  const cyclic = { a: 1 };
+  cyclic.self = cyclic;
+  values.push(deep, cyclic);
+  return values;
+})();
+const junkObjects = new WeakSet(JUNK.filter((v) => (typeof v === 'object' && v !== null) || typeof v === 'function'));
+
+function junk(next) {
+  return JUNK[Math.floor(next() * JUNK.length)];
+}
+
+/** Every [parent, key] in the tree, so that any node can be replaced or deleted. */
+function slots(root) {
+  const found = [];
+  const walk = (node) => {
+    if (node === null || typeof node !== 'object' || junkObjects.has(node)) return;
+    for (const key of Object.keys(node)) {
+      found.push([node, key]);
+      walk(node[key]);
+    }
+  };
+  walk(root);
+  return found;
+}
+
+const validBases = () => [
+  slabProblem({ samples: 7 }),
+  slabProblem({ samples: 7, method: 'projection' }),
+  cubeProblem({ samples: 7 }),
+  cubeProblem({ samples: 7, method: 'projection' }),
+  cubeProblem({ samples: 7, kind: 'geodesic' }),
+  { ...slabProblem({ samples: 5 }), start: { quaternion: [0, 0, 0, 1], position: [0, 0, 0] } },
+];
+
+function mutate(next) {
+  const bases = validBases();
+  const problem = bases[Math.floor(next() * bases.length)];
+  const roll = next();
+  if (roll < 0.03) return junk(next); // the whole problem
+  const count = 1 + Math.floor(next() * 3);
+  for (let i = 0; i < count; i++) {
+    const all = slots(problem);
+    const [parent, key] = all[Math.floor(next() * all.length)];
+    const action = next();
+    if (action < 0.15) delete parent[key];
+    else if (action < 0.25) parent[`unknown${Math.floor(next() * 3)}`] = junk(next);
+    else if (action < 0.35 && typeof parent[key] === 'number') parent[key] *= [1e20, -1, 0, 1 + 1e-9, 1e-20][Math.floor(next() * 5)];
+    else parent[key] = junk(next);
+  }
+  return problem;
+}
+
+function assertFinite(result, label) {
+  for (const field of arrayFields) {
+    assert.ok(result[field] instanceof Float64Array, `${label}: ${field}`);
+    assert.ok(!result[field].some(Number.isNaN), `${label}: NaN in ${field}`);
+  }
+  for (const field of ['energy', 'iterations', 'residual']) assert.ok(Number.isFinite(result[field]), `${label}: ${field}`);
+}
+
+function assertCleanError(error, label) {
+  assert.ok(!(error instanceof WebAssembly.RuntimeError), `${label}: trapped: ${error?.message}`);
+  assert.ok(error instanceof Se3MotionError, `${label}: not a Se3MotionError: ${String(error)}`);
+  assert.equal(typeof error.field, 'string', label);
+  assert.ok(['invalid-input', 'unsupported', 'not-converged'].includes(error.code), `${label}: code ${error.code}`);
+  assert.ok(error.message.startsWith(`${error.field}: `), `${label}: ${error.message}`);
+}
+
+test(`fuzz: ${CASES} malformed problems through solve and solveInto`, () => {
+  const reference = slabProblem({ method: 'relaxation', samples: 21 });
+  const before = solve(reference);
+  const next = random(20261214);
+  let solved = 0;
+  let rejected = 0;
+  for (let n = 0; n < CASES; n++) {
+    const problem = mutate(next);
+    const label = `case ${n}`;
+    try {
+      const result = solve(problem);
+      assertFinite(result, label);
+      solved++;
+    } catch (error) {
+      if (error instanceof assert.AssertionError) throw error;
+      assertCleanError(error, label);
+      rejected++;
+    }
+    if (n % 8 === 0) {
+      const poses = next() < 0.5 ? new Float64Array(16 * 7) : junk(next);
+      try {
+        solveInto(problem, poses);
+      } catch (error) {
+        assertCleanError(error, `${label} (solveInto)`);
+      }
+    }
+  }
+  // The mutations must exercise both outcomes, or the fuzz tests nothing.
+  assert.ok(rejected > CASES / 2, `rejected ${rejected}`);
+  assert.ok(solved > 10, `solved ${solved}`);
+  assert.deepEqual(solve(reference), before);
+});

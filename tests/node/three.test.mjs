@@ -1,0 +1,73 @@
+// Every pose, read the way three.js users read it, is a rigid transform that
+// agrees with the quaternion and position buffers.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import { solve } from 'se3-motion';
+import { paperProblems, random, three } from './helpers.mjs';
+
+const THREE = await three();
+
+function assertRigid(matrix, label) {
+  const e = matrix.elements;
+  assert.deepEqual([e[3], e[7], e[11], e[15]], [0, 0, 0, 1], `${label}: bottom row`);
+  const rotation = new THREE.Matrix3().setFromMatrix4(matrix);
+  const r = rotation.elements;
+  // RᵀR = I: the columns are orthonormal.
+  for (let i = 0; i < 3; i++) {
+    for (let j = 0; j < 3; j++) {
+      const dot = r[3 * i] * r[3 * j] + r[3 * i + 1] * r[3 * j + 1] + r[3 * i + 2] * r[3 * j + 2];
+      assert.ok(Math.abs(dot - (i === j ? 1 : 0)) < 1e-12, `${label}: column ${i}·${j} = ${dot}`);
+    }
+  }
+  assert.ok(Math.abs(rotation.determinant() - 1) < 1e-12, `${label}: det = ${rotation.determinant()}`);
+}
+
+for (const [name, problem] of paperProblems()) {
+  test(`Matrix4.fromArray of each pose is a rigid transform: ${name}`, () => {
+    const motion = solve(problem);
+    const matrix = new THREE.Matrix4();
+    const position = new THREE.Vector3();
+    const quaternion = new THREE.Quaternion();
+    const scale = new THREE.Vector3();
+    for (let k = 0; k < motion.samples; k++) {
+      matrix.fromArray(motion.poses, 16 * k);
+      assertRigid(matrix, `${name}, sample ${k}`);
+      matrix.decompose(position, quaternion, scale);
+      assert.ok(Math.abs(scale.x - 1) + Math.abs(scale.y - 1) + Math.abs(scale.z - 1) < 1e-12);
+      assert.ok(position.distanceTo(new THREE.Vector3().fromArray(motion.positions, 3 * k)) < 1e-12);
+      // The quaternion buffer is the same rotation (q and −q are one rotation).
+      const q = new THREE.Quaternion().fromArray(motion.quaternions, 4 * k);
+      assert.ok(Math.abs(Math.abs(q.dot(quaternion)) - 1) < 1e-12, `${name}, sample ${k}: quaternion`);
+      // Matrix4.compose rebuilds the same pose.
+      const rebuilt = new THREE.Matrix4().compose(position, q, new THREE.Vector3(1, 1, 1));
+      for (let i = 0; i < 16; i++) assert.ok(Math.abs(rebuilt.elements[i] - motion.poses[16 * k + i]) < 1e-12);
+    }
+  });
+}
+
+test('rigid for arbitrary start rotations and bodies (seeded)', () => {
+  const next = random(7);
+  const vector = (scale) => [0, 0, 0].map(() => (2 * next() - 1) * scale);
+  const matrix = new THREE.Matrix4();
+  for (let n = 0; n < 40; n++) {
+    const a = 1 + 9 * next();
+    const b = 1 + 9 * next();
+    const problem = {
+      kind: next() < 0.5 ? 'geodesic' : 'minimum-acceleration',
+      method: next() < 0.5 ? 'projection' : 'auto',
+      body: { box: [a, b, 1 + 9 * next()], mass: 1 + next() },
+      start: { rotation: vector(3), position: vector(5), angularVelocity: vector(1), velocity: vector(1) },
+      end: { rotation: vector(3), position: vector(5), angularVelocity: vector(1), velocity: vector(1) },
+      samples: 17,
+    };
+    let motion;
+    try {
+      motion = solve(problem);
+    } catch (error) {
+      // A half-turn between the ends, or a non-converging relaxation, is reported, not a pose.
+      assert.equal(error.name, 'Se3MotionError');
+      continue;
+    }
+    for (let k = 0; k < 17; k++) assertRigid(matrix.fromArray(motion.poses, 16 * k), `random ${n}, sample ${k}`);
+  }
+});

@@ -1,0 +1,55 @@
+// Type-checked against the installed package by types.test.mjs (tsc --noEmit, strict).
+// Each @ts-expect-error line must be an error, or tsc fails: the types are not too loose.
+import { init, solve, solveInto, Se3MotionError } from 'se3-motion';
+import type { Motion, MotionSummary, Problem, Method, Kind, Branch, ErrorCode } from 'se3-motion';
+
+await init();
+
+const problem: Problem = {
+  kind: 'geodesic',
+  method: 'relaxation',
+  body: { inertia: [52, 4, 52], mass: 12 },
+  start: { rotation: [0, 0, 0], position: [0, 0, 0] },
+  end: { quaternion: [0, 0, 0.7071067811865476, 0.7071067811865476], position: [8, 10, 12] },
+  samples: 101,
+  mesh: 40,
+  tolerance: 1e-10,
+  maxIterations: 30,
+  kinematics: 'exact',
+};
+
+const motion: Motion = solve(problem);
+const poses: Float64Array = motion.poses;
+const method: Method = motion.method;
+const kind: Kind = motion.kind;
+const branch: Branch | undefined = motion.branch;
+const sigma: number | undefined = motion.minSingularValue;
+const summary: MotionSummary = solveInto({ ...problem, body: { box: [2, 10, 2], mass: 12 } }, new Float64Array(16 * 101));
+const energy: number = summary.energy;
+
+try {
+  solve(problem);
+} catch (error) {
+  if (error instanceof Se3MotionError) {
+    const field: string = error.field;
+    const code: ErrorCode = error.code;
+    console.log(field, code, error.message);
+  }
+}
+
+// @ts-expect-error: unknown kind
+const badKind: Problem = { ...problem, kind: 'fastest' };
+// @ts-expect-error: `auto` is an option, never a result
+const badMethod: Method = 'auto';
+// @ts-expect-error: rotation and quaternion are exclusive
+const both: Problem = { ...problem, start: { rotation: [0, 0, 0], quaternion: [0, 0, 0, 1], position: [0, 0, 0] } };
+// @ts-expect-error: a body is inertia or box, not both
+const twoBodies: Problem = { ...problem, body: { inertia: [1, 1, 1], box: [1, 1, 1], mass: 1 } };
+// @ts-expect-error: three numbers
+const shortVector: Problem = { ...problem, start: { rotation: [0, 0], position: [0, 0, 0] } };
+// @ts-expect-error: solveInto takes a Float64Array
+solveInto(problem, new Array<number>(1616));
+// @ts-expect-error: the summary has no buffers
+summary.poses;
+
+console.log(poses, method, kind, branch, sigma, energy, badKind, badMethod, both, twoBodies, shortVector);
