@@ -4,11 +4,13 @@
 // From a fresh machine: installs the wasm32 target, wasm-bindgen-cli at Cargo.lock's
 // version and the npm packages (wasm-opt comes from `binaryen`) when they are missing.
 import { existsSync, mkdirSync, readdirSync, rmSync, statSync } from 'node:fs';
-import { join } from 'node:path';
+import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { ensureNodeModules, ensureWasmToolchain, root, run } from './setup.mjs';
 
 export const distDir = join(root, 'npm', 'dist');
+/** Cargo's target directory (CARGO_TARGET_DIR when set). */
+export const targetDir = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : join(root, 'target');
 export const wasmFile = join(distDir, 'se3_motion_bg.wasm');
 export const glueFile = join(distDir, 'se3_motion.js');
 /** The issue's size budget for the shipped .wasm. */
@@ -59,7 +61,7 @@ export async function buildPackage({ force = false } = {}) {
   }
   log('cargo build --release --lib --target wasm32-unknown-unknown');
   run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown']);
-  const raw = join(root, 'target', 'wasm32-unknown-unknown', 'release', 'se3_motion.wasm');
+  const raw = join(targetDir, 'wasm32-unknown-unknown', 'release', 'se3_motion.wasm');
   rmSync(distDir, { recursive: true, force: true });
   mkdirSync(distDir, { recursive: true });
   log('wasm-bindgen --target web');

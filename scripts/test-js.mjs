@@ -8,7 +8,7 @@ import { cpSync, mkdtempSync, readdirSync, rmSync, writeFileSync } from 'node:fs
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { buildPackage } from './build.mjs';
+import { buildPackage, targetDir } from './build.mjs';
 import { chromiumPath, ensureChromium, root, run } from './setup.mjs';
 
 function log(message) {
@@ -48,7 +48,12 @@ export function testPackage() {
     log(`node --test (${files.length} files) in ${project}`);
     run('node', ['--test', '--test-reporter=spec', ...files], {
       cwd: project,
-      env: { ...process.env, SE3_MOTION_REPO: root, SE3_MOTION_CHROMIUM: chromiumPath },
+      env: {
+        ...process.env,
+        SE3_MOTION_REPO: root,
+        SE3_MOTION_CLI: join(targetDir, 'release', 'se3-motion'),
+        SE3_MOTION_CHROMIUM: chromiumPath,
+      },
     });
   } finally {
     rmSync(project, { recursive: true, force: true });

@@ -10,6 +10,8 @@
 //! [`crate::Error`] with the field path, never as a trap.
 
 use crate::error::{Error, Result};
+use crate::problem::Problem;
+use crate::value::Value;
 use js_sys::{Array, ArrayBuffer, Object, Reflect};
 use wasm_bindgen::prelude::*;
 
@@ -23,11 +25,21 @@ const MAX_NODES: usize = 1 << 16;
 extern "C" {
     /// `Array.isArray`, which throws on a revoked Proxy.
     #[wasm_bindgen(catch, js_namespace = Array, js_name = isArray)]
-    fn is_array(value: &JsValue) -> core::result::Result<bool, JsValue>;
+    pub(crate) fn is_array(value: &JsValue) -> core::result::Result<bool, JsValue>;
 
     /// `Object.keys`: own enumerable string keys; runs Proxy traps.
     #[wasm_bindgen(catch, js_namespace = Object, js_name = keys)]
     fn object_keys(value: &JsValue) -> core::result::Result<Array, JsValue>;
+}
+
+/// Parses a JS problem object: plain copy, then serde-wasm-bindgen into
+/// [`Value`], then the core's validation into [`Problem`].
+pub fn problem(input: &JsValue) -> Result<Problem> {
+    let plain = plain_copy(input)?;
+    // The copy holds plain data only, so this cannot fail; map it all the same.
+    let value: Value = serde_wasm_bindgen::from_value(plain)
+        .map_err(|e| Error::invalid("problem", format!("cannot be read: {e}")))?;
+    Problem::from_value(&value)
 }
 
 /// A copy of `input` made of plain data only (see the module docs).

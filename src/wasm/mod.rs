@@ -1,18 +1,59 @@
 //! WebAssembly bindings (wasm32 only): thin wrappers over the core.
 //!
 //! JS value → plain copy ([`input`]) → [`crate::value::Value`] (serde-wasm-bindgen)
-//! → [`crate::problem::Problem`] → core solver → plain JS object of
+//! → [`crate::problem::Problem`] → [`crate::solve`] → plain JS object of
 //! `Float64Array`s ([`output`]). Errors become a thrown JS `Error` ([`error`]).
-//! No function here can trap on user input: nothing unwraps what JS controls.
+//! Nothing here unwraps what JS controls, and every import that can run user
+//! code catches, so bad input never traps or poisons the module.
 
+pub mod buffer;
 pub mod error;
 pub mod input;
 pub mod output;
 
 use wasm_bindgen::prelude::*;
 
-/// TEMPORARY loading probe, removed when the core lands.
-#[wasm_bindgen(js_name = plainCopy)]
-pub fn plain_copy(value: JsValue) -> Result<JsValue, JsValue> {
-    input::plain_copy(&value).map_err(|e| error::to_js(&e))
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = console, js_name = error)]
+    fn console_error(message: &str);
+}
+
+/// Runs at instantiation. A panic is a bug (user input never reaches one) and,
+/// with `panic = "abort"`, a trap; this at least says where it came from.
+#[wasm_bindgen(start)]
+fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        console_error(&format!(
+            "se3-motion: internal error, please report it: {info}"
+        ));
+    }));
+}
+
+fn thrown(error: crate::Error) -> JsValue {
+    error::to_js(&error)
+}
+
+/// `solve(problem)`: the whole motion, as `{ kind, method, samples, times, poses,
+/// positions, quaternions, rotationVectors, angularVelocities, velocities, energy,
+/// iterations, residual, mesh?, branch?, minSingularValue? }`.
+#[wasm_bindgen]
+pub fn solve(problem: JsValue) -> Result<JsValue, JsValue> {
+    let problem = input::problem(&problem).map_err(thrown)?;
+    let motion = crate::solve(&problem).map_err(thrown)?;
+    Ok(output::motion_to_js(&motion))
+}
+
+/// `solveInto(problem, poses)`: writes the poses (16 per sample, column-major)
+/// into `poses`, a `Float64Array` of length 16·samples, and returns the scalar
+/// fields. The problem is checked first, then the buffer, before any solving.
+#[wasm_bindgen(js_name = solveInto)]
+pub fn solve_into(problem: JsValue, poses: JsValue) -> Result<JsValue, JsValue> {
+    let problem = input::problem(&problem).map_err(thrown)?;
+    let length = 16 * problem.samples();
+    let target = buffer::PoseBuffer::check(&poses, length).map_err(thrown)?;
+    let summary = target
+        .write_with(length, |out| crate::solve_poses_into(&problem, out))
+        .map_err(thrown)?;
+    Ok(output::summary_to_js(&summary, problem.samples()).into())
 }

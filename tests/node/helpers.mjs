@@ -15,7 +15,7 @@ export async function three() {
 }
 
 /** The native CLI built by `cargo build --release --bin se3-motion`. */
-export const cli = join(repo, 'target', 'release', 'se3-motion');
+export const cli = process.env.SE3_MOTION_CLI ?? join(repo, 'target', 'release', 'se3-motion');
 
 /** The paper's section-5 boundary conditions. */
 export function paperBoundary() {
