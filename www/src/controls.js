@@ -1,0 +1,410 @@
+// The control panel: built from a schema, read into a parameter object, and able to show a message beside any
+// field. Numbers are typed as text (so that any input, even "abc", reaches validation and gets a message), and
+// every number field can be scrubbed by dragging it sideways, so that each change re-solves while dragging.
+import { presets } from './presets.js';
+import { boxInertia, equivalentBox } from './inertia.js';
+
+const KINDS = [
+  ['geodesic', 'geodesic (minimum energy)'],
+  ['minimum-acceleration', 'minimum acceleration'],
+];
+const METHODS = [
+  ['compare', 'compare: relaxation vs projection'],
+  ['relaxation', 'relaxation (§4.1)'],
+  ['projection', 'projection (§4.2)'],
+  ['closed-form', 'closed form (G = αI)'],
+  ['auto', 'auto'],
+];
+const BODY_MODES = [
+  ['box-physical', 'box a × b × c, physical m/12'],
+  ['box-paper', 'box a × b × c, paper §5 m/24'],
+  ['inertia', 'inertia Gxx, Gyy, Gzz (advanced)'],
+];
+
+const VECTORS = [
+  ['rotation', 'rotation σ', 'rad', 0.01],
+  ['position', 'position d', '', 0.05],
+  ['angularVelocity', 'ang. velocity ω (body)', 'rad/s', 0.05],
+  ['velocity', 'velocity ḋ', '', 0.05],
+];
+
+const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
+
+/** Parses one number field; NaN for anything that is not a plain decimal number. */
+export function parseNumber(text) {
+  const trimmed = String(text).trim();
+  return NUMBER.test(trimmed) ? Number(trimmed) : NaN;
+}
+
+function format(value) {
+  if (!Number.isFinite(value)) return String(value);
+  const rounded = Math.abs(value) >= 1000 ? value.toFixed(1) : Number(value.toPrecision(6)).toString();
+  return rounded;
+}
+
+function el(tag, attrs = {}, children = []) {
+  const node = document.createElement(tag);
+  for (const [key, value] of Object.entries(attrs)) {
+    if (key === 'class') node.className = value;
+    else if (key === 'text') node.textContent = value;
+    else if (key.startsWith('data-')) node.setAttribute(key, value);
+    else if (value !== undefined && value !== null && value !== false) node.setAttribute(key, value === true ? '' : value);
+  }
+  for (const child of [].concat(children)) if (child) node.append(child);
+  return node;
+}
+
+/**
+ * Makes a text number input scrubbable: drag sideways to change it by `step` per pixel (Shift: ×10, Alt: ×0.1);
+ * a click without a drag focuses it for typing. Arrow keys step it too. Each change fires an `input` event.
+ */
+function scrubbable(input, step) {
+  let start = null;
+  input.addEventListener('pointerdown', (event) => {
+    if (document.activeElement === input || event.button !== 0) return;
+    event.preventDefault();
+    start = { x: event.clientX, value: parseNumber(input.value), moved: false, id: event.pointerId };
+    input.setPointerCapture(event.pointerId);
+  });
+  input.addEventListener('pointermove', (event) => {
+    if (!start || event.pointerId !== start.id) return;
+    const dx = event.clientX - start.x;
+    if (!start.moved && Math.abs(dx) < 3) return;
+    start.moved = true;
+    if (!Number.isFinite(start.value)) return;
+    const scale = event.shiftKey ? 10 : event.altKey ? 0.1 : 1;
+    setAndFire(input, start.value + dx * step * scale);
+  });
+  const end = (event) => {
+    if (!start || event.pointerId !== start.id) return;
+    const moved = start.moved;
+    start = null;
+    if (!moved) {
+      input.focus();
+      input.select();
+    } else input.dispatchEvent(new Event('change', { bubbles: true }));
+  };
+  input.addEventListener('pointerup', end);
+  input.addEventListener('pointercancel', end);
+  input.addEventListener('keydown', (event) => {
+    if (event.key !== 'ArrowUp' && event.key !== 'ArrowDown') return;
+    const value = parseNumber(input.value);
+    if (!Number.isFinite(value)) return;
+    event.preventDefault();
+    const scale = event.shiftKey ? 10 : event.altKey ? 0.1 : 1;
+    setAndFire(input, value + (event.key === 'ArrowUp' ? 1 : -1) * step * scale);
+  });
+}
+
+function setAndFire(input, value) {
+  const decimals = Math.max(0, -Math.floor(Math.log10(parseFloat(input.dataset.step) || 1)) + 1);
+  input.value = String(Number(value.toFixed(Math.min(decimals, 6))));
+  input.dispatchEvent(new Event('input', { bubbles: true }));
+}
+
+/**
+ * Builds the panel into `form`. `onChange()` is called on every edit (including every slider step while dragging),
+ * `onPreset(id)` when a preset is chosen, `onAction(name)` for the buttons (export-json, export-csv, ...).
+ */
+export function createControls(form, { onChange, onPreset, onAction }) {
+  const inputs = new Map(); // id -> input element
+  const messages = new Map(); // id -> message element
+  const groupOf = new Map(); // id -> field path in the problem format
+
+  function message(id) {
+    const node = el('div', { class: 'field-message', id: `${id}-message`, 'data-testid': `message-${id}`, role: 'alert' });
+    messages.set(id, node);
+    return node;
+  }
+
+  function select(id, label, options, path) {
+    const input = el(
+      'select',
+      { id, name: id, 'data-testid': id },
+      options.map(([value, text]) => el('option', { value, text })),
+    );
+    inputs.set(id, input);
+    groupOf.set(id, path);
+    return el('div', { class: 'field' }, [el('label', { for: id, text: label }), input, message(id)]);
+  }
+
+  function numberInput(id, path, step, aria) {
+    const input = el('input', {
+      id,
+      name: id,
+      type: 'text',
+      inputmode: 'decimal',
+      spellcheck: 'false',
+      class: 'num',
+      'data-testid': id,
+      'data-step': String(step),
+      'aria-label': aria,
+      'aria-describedby': `${id}-message`,
+    });
+    scrubbable(input, step);
+    inputs.set(id, input);
+    groupOf.set(id, path);
+    return input;
+  }
+
+  /** A scalar with a slider and a text box kept in step. */
+  function scalar(id, label, path, { min, max, step, unit = '' }) {
+    const text = numberInput(id, path, step, label);
+    const slider = el('input', { type: 'range', min, max, step, id: `${id}-slider`, 'aria-label': `${label} slider`, 'data-testid': `${id}-slider` });
+    slider.addEventListener('input', () => {
+      text.value = slider.value;
+      text.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    text.addEventListener('input', () => {
+      const value = parseNumber(text.value);
+      if (Number.isFinite(value)) slider.value = String(value);
+    });
+    text.syncSlider = () => {
+      const value = parseNumber(text.value);
+      if (Number.isFinite(value)) slider.value = String(value);
+    };
+    return el('div', { class: 'field scalar' }, [
+      el('label', { for: id, text: label }),
+      el('div', { class: 'scalar-row' }, [slider, text, unit ? el('span', { class: 'unit', text: unit }) : null]),
+      message(id),
+    ]);
+  }
+
+  function vector(prefix, key, label, unit, step) {
+    const id = `${prefix}-${key}`;
+    const path = `${prefix}.${key}`;
+    const parts = ['x', 'y', 'z'].map((axis, i) => numberInput(`${id}-${i}`, path, step, `${prefix} ${label} ${axis}`));
+    // One message per vector: the library reports errors per vector (e.g. "end.rotation: ...").
+    for (let i = 0; i < 3; i++) messages.set(`${id}-${i}`, null);
+    const msg = message(id);
+    groupOf.set(id, path);
+    return el('div', { class: 'field vector' }, [
+      el('label', { for: `${id}-0`, text: unit ? `${label} [${unit}]` : label }),
+      el('div', { class: 'vector-row' }, parts),
+      msg,
+    ]);
+  }
+
+  // --- layout -----------------------------------------------------------------------------------------------
+  const presetSelect = el(
+    'select',
+    { id: 'preset', 'data-testid': 'preset' },
+    [el('option', { value: '', text: 'custom' }), ...presets().map((p) => el('option', { value: p.id, text: p.name }))],
+  );
+  const presetNote = el('p', { class: 'note', id: 'preset-note' });
+  presetSelect.addEventListener('change', () => presetSelect.value && onPreset(presetSelect.value));
+
+  const inertiaReadout = el('output', { id: 'inertia-readout', 'data-testid': 'inertia-readout', class: 'derived' });
+
+  const boxFields = el('div', { class: 'box-fields' }, [
+    scalar('box-a', 'a (along x)', 'body.box', { min: 0.1, max: 16, step: 0.05 }),
+    scalar('box-b', 'b (along y)', 'body.box', { min: 0.1, max: 16, step: 0.05 }),
+    scalar('box-c', 'c (along z)', 'body.box', { min: 0.1, max: 16, step: 0.05 }),
+  ]);
+  const inertiaFields = el('div', { class: 'inertia-fields' }, [
+    scalar('inertia-x', 'Gxx', 'body.inertia', { min: 0.1, max: 400, step: 0.1 }),
+    scalar('inertia-y', 'Gyy', 'body.inertia', { min: 0.1, max: 400, step: 0.1 }),
+    scalar('inertia-z', 'Gzz', 'body.inertia', { min: 0.1, max: 400, step: 0.1 }),
+  ]);
+
+  const endpoint = (prefix, title) =>
+    el('fieldset', { class: 'endpoint' }, [
+      el('legend', { text: title }),
+      ...VECTORS.map(([key, label, unit, step]) => vector(prefix, key, label, unit, step)),
+    ]);
+
+  const button = (name, text, title) => {
+    const node = el('button', { type: 'button', 'data-action': name, 'data-testid': `action-${name}`, title, text });
+    node.addEventListener('click', () => onAction(name));
+    return node;
+  };
+
+  form.append(
+    el('fieldset', {}, [
+      el('legend', { text: 'Preset' }),
+      el('div', { class: 'field' }, [el('label', { for: 'preset', text: 'case' }), presetSelect]),
+      presetNote,
+    ]),
+    el('fieldset', {}, [
+      el('legend', { text: 'Motion' }),
+      select('kind', 'kind', KINDS, 'kind'),
+      select('method', 'method', METHODS, 'method'),
+      scalar('samples', 'samples', 'samples', { min: 2, max: 2001, step: 1 }),
+    ]),
+    el('fieldset', {}, [
+      el('legend', { text: 'Body' }),
+      select('body-mode', 'model', BODY_MODES, 'body'),
+      boxFields,
+      inertiaFields,
+      scalar('mass', 'mass m', 'body.mass', { min: 0.1, max: 100, step: 0.1 }),
+      el('div', { class: 'field' }, [el('label', { text: 'G' }), inertiaReadout]),
+    ]),
+    endpoint('start', 'Start, t = 0'),
+    endpoint('end', 'End, t = 1'),
+    el('fieldset', {}, [
+      el('legend', { text: 'Export the current motion' }),
+      el('div', { class: 'buttons' }, [
+        button('export-json', 'JSON', 'the result format, as the CLI prints it'),
+        button('export-csv', 'CSV', 'one row per sample'),
+        button('export-gltf', 'glTF', 'the animated body (.glb, GLTFExporter + AnimationClip)'),
+        button('export-problem', 'problem', 'the problem JSON, for the CLI or solve()'),
+      ]),
+    ]),
+  );
+
+  // Numbers scrubbed on the samples field must stay integral.
+  inputs.get('samples').dataset.step = '1';
+
+  const bodyMode = inputs.get('body-mode');
+  function syncBodyMode() {
+    const direct = bodyMode.value === 'inertia';
+    boxFields.hidden = direct;
+    inertiaFields.hidden = !direct;
+  }
+
+  form.addEventListener('input', (event) => {
+    if (event.target === presetSelect) return;
+    if (event.target === bodyMode) syncBodyMode();
+    presetSelect.value = '';
+    presetNote.textContent = '';
+    onChange();
+  });
+  form.addEventListener('change', (event) => {
+    // <select> fires input too in Chromium; this is for any that does not.
+    if (event.target.tagName === 'SELECT' && event.target !== presetSelect) {
+      if (event.target === bodyMode) syncBodyMode();
+    }
+  });
+  form.addEventListener('submit', (event) => event.preventDefault());
+
+  // --- reading ------------------------------------------------------------------------------------------------
+  const num = (id) => parseNumber(inputs.get(id).value);
+  const vec = (id) => [0, 1, 2].map((i) => num(`${id}-${i}`));
+
+  /** Field ids whose text is not a number, with a message. */
+  function syntaxErrors(params) {
+    const errors = [];
+    const check = (ids, messageId, label) => {
+      const bad = ids.filter((id) => !Number.isFinite(parseNumber(inputs.get(id).value)));
+      if (bad.length) {
+        const shown = bad.map((id) => JSON.stringify(inputs.get(id).value.trim())).join(', ');
+        errors.push({ id: messageId, inputs: bad, message: `${label}: expected a number, got ${shown}` });
+      }
+    };
+    if (params.bodyMode === 'inertia') for (const a of ['x', 'y', 'z']) check([`inertia-${a}`], `inertia-${a}`, 'body.inertia');
+    else for (const a of ['a', 'b', 'c']) check([`box-${a}`], `box-${a}`, 'body.box');
+    check(['mass'], 'mass', 'body.mass');
+    check(['samples'], 'samples', 'samples');
+    for (const prefix of ['start', 'end']) {
+      for (const [key] of VECTORS) {
+        const id = `${prefix}-${key}`;
+        check([0, 1, 2].map((i) => `${id}-${i}`), id, `${prefix}.${key}`);
+      }
+    }
+    return errors;
+  }
+
+  /** The panel as a parameter object (the preset shape), plus any syntax errors. */
+  function read() {
+    const params = {
+      kind: inputs.get('kind').value,
+      method: inputs.get('method').value,
+      bodyMode: bodyMode.value,
+      box: ['a', 'b', 'c'].map((a) => num(`box-${a}`)),
+      mass: num('mass'),
+      inertia: ['x', 'y', 'z'].map((a) => num(`inertia-${a}`)),
+      start: Object.fromEntries(VECTORS.map(([key]) => [key, vec(`start-${key}`)])),
+      end: Object.fromEntries(VECTORS.map(([key]) => [key, vec(`end-${key}`)])),
+      samples: num('samples'),
+    };
+    return { params, errors: syntaxErrors(params) };
+  }
+
+  function write(values) {
+    const set = (id, value) => {
+      const input = inputs.get(id);
+      input.value = typeof value === 'number' ? format(value) : value;
+      input.syncSlider?.();
+    };
+    set('kind', values.kind);
+    set('method', values.method);
+    set('body-mode', values.bodyMode);
+    values.box.forEach((v, i) => set(`box-${'abc'[i]}`, v));
+    values.inertia.forEach((v, i) => set(`inertia-${'xyz'[i]}`, v));
+    set('mass', values.mass);
+    set('samples', values.samples);
+    for (const prefix of ['start', 'end']) {
+      for (const [key] of VECTORS) values[prefix][key].forEach((v, i) => set(`${prefix}-${key}-${i}`, v));
+    }
+    syncBodyMode();
+  }
+
+  function selectPreset(p) {
+    presetSelect.value = p ? p.id : '';
+    presetNote.textContent = p ? p.note : '';
+    if (p) write(p.values);
+  }
+
+  // --- messages -----------------------------------------------------------------------------------------------
+  function clearErrors() {
+    for (const [id, node] of messages) if (node) node.textContent = '';
+    for (const input of inputs.values()) {
+      input.removeAttribute('aria-invalid');
+    }
+  }
+
+  /** Shows `[{ id, inputs, message }]` beside the fields. */
+  function showErrors(errors) {
+    clearErrors();
+    for (const error of errors) {
+      const node = messages.get(error.id);
+      if (node) node.textContent = error.message;
+      for (const id of error.inputs ?? [error.id]) inputs.get(id)?.setAttribute('aria-invalid', 'true');
+    }
+  }
+
+  /**
+   * Maps a library error's field path (e.g. "end.rotation", "body.inertia", "samples") onto the panel:
+   * the fields that produced it, given how the problem was built from `params`.
+   */
+  function errorFor(field, text, params) {
+    const path = String(field ?? '');
+    const vectorMatch = path.match(/^(start|end)\.(rotation|quaternion|position|angularVelocity|velocity)/);
+    if (vectorMatch) {
+      const key = vectorMatch[2] === 'quaternion' ? 'rotation' : vectorMatch[2];
+      const id = `${vectorMatch[1]}-${key}`;
+      return { id, inputs: [0, 1, 2].map((i) => `${id}-${i}`), message: text };
+    }
+    if (path.startsWith('body.mass')) return { id: 'mass', message: text };
+    if (path.startsWith('body.box') || (path.startsWith('body.inertia') && params.bodyMode !== 'inertia')) {
+      // In the paper-convention mode the inertia is computed from the box, so its errors belong to a, b, c.
+      return { id: 'box-a', inputs: ['box-a', 'box-b', 'box-c'], message: text };
+    }
+    if (path.startsWith('body.inertia')) return { id: 'inertia-x', inputs: ['inertia-x', 'inertia-y', 'inertia-z'], message: text };
+    if (path.startsWith('body')) return { id: 'body-mode', message: text };
+    if (path.startsWith('samples')) return { id: 'samples', message: text };
+    if (path.startsWith('kind')) return { id: 'kind', message: text };
+    if (path.startsWith('start') || path.startsWith('end')) {
+      const id = `${path.split('.')[0]}-rotation`;
+      return { id, inputs: [0, 1, 2].map((i) => `${id}-${i}`), message: text };
+    }
+    // method, mesh, tolerance, or anything else: beside the method, which chose the solver.
+    return { id: 'method', message: text };
+  }
+
+  /** Shows the inertia that the body model gives (or the equivalent box in the advanced mode). */
+  function showInertia(params) {
+    const { bodyMode: mode, box, mass, inertia } = params;
+    const fmt = (v) => (Number.isFinite(v) ? Number(v.toPrecision(4)).toString() : '—');
+    if (mode === 'inertia') {
+      const eq = equivalentBox(inertia, mass);
+      inertiaReadout.textContent = `diag(${inertia.map(fmt).join(', ')}); box ${eq ? eq.map(fmt).join(' × ') : '—'}`;
+    } else {
+      const g = boxInertia(box, mass, mode === 'box-paper' ? 24 : 12);
+      inertiaReadout.textContent = `diag(${g.map(fmt).join(', ')})`;
+    }
+  }
+
+  syncBodyMode();
+  return { read, write, selectPreset, showErrors, clearErrors, errorFor, showInertia, inputs };
+}

@@ -1,0 +1,214 @@
+// Wires the demo together: panel → problem → the se3-motion package → scene, plots and readout, one frame at
+// a time. Edits only mark the problem dirty; the next animation frame solves once and redraws, so dragging a
+// slider re-solves on every frame without queueing work.
+import '../style.css';
+import { createControls } from './controls.js';
+import { preset, presets, defaultPresetId } from './presets.js';
+import { buildProblem, drawnBox } from './problem.js';
+import { boxInertia } from './inertia.js';
+import { loadSolver, timedSolve, measure, describeError } from './solver.js';
+import { createStage } from './scene.js';
+import { createMotionView, cssColourOf } from './motion-view.js';
+import { createPlayback } from './playback.js';
+import { createPlots } from './plots.js';
+import { createReadout } from './readout.js';
+import { largestAngle } from './compare.js';
+import { createStatus } from './status.js';
+import { motionToJson, motionToCsv, motionToGlb, download } from './export.js';
+
+const status = createStatus(document.getElementById('status'));
+const query = new URLSearchParams(location.search);
+
+/** Read-only figures for the end-to-end tests and for the curious (window.se3demo in the console). */
+const stats = { ready: false, solves: 0, rejected: 0, lastFrameMs: null, frameMs: [], motions: [] };
+window.se3demo = stats;
+
+function usedInertia(params) {
+  if (params.bodyMode === 'inertia') return params.inertia;
+  return boxInertia(params.box, params.mass, params.bodyMode === 'box-paper' ? 24 : 12);
+}
+
+async function main() {
+  try {
+    await loadSolver();
+  } catch (error) {
+    status.error(`Could not load the se3-motion WebAssembly module: ${error.message}`);
+    throw error;
+  }
+
+  const stage = createStage(document.getElementById('viewport'));
+  const view = createMotionView(stage);
+  const readout = createReadout(document.getElementById('readout'));
+  const legend = document.getElementById('legend');
+  const plots = createPlots(document.getElementById('plot-sigma'), document.getElementById('plot-energy'), {
+    onSeek: (t) => playback.setTime(t),
+  });
+  const playback = createPlayback(document.getElementById('playback'), {
+    onTime: (t) => {
+      view.setTime(t);
+      plots.setTime(t);
+    },
+    onStrip: (frames) => view.setStrip(frames),
+  });
+
+  let dirty = false;
+  let relayout = false;
+  let current = null; // the last good motion(s): { params, entries: [{ problem, motion, ms }], dims }
+
+  const controls = createControls(document.getElementById('controls'), {
+    onChange: () => {
+      dirty = true;
+    },
+    onPreset: (id) => loadPreset(id),
+    onAction: (name) => act(name),
+  });
+  document.getElementById('controls').addEventListener('change', () => {
+    relayout = true;
+  });
+
+  function showLegend(methods) {
+    const item = (colour, text, cls = '') => `<span class="item"><span class="swatch ${cls}" style="background:${colour}"></span>${text}</span>`;
+    legend.innerHTML = [
+      ...methods.map((m, i) => item(cssColourOf(m), `${m}${methods.length > 1 ? (i === 0 ? ' (solid)' : ' (translucent)') : ''}`, i ? 'translucent' : '')),
+      item('#dfe6ef', 'start / end', 'ghost'),
+      '<span class="item"><span class="star">★</span>centroid</span>',
+      '<span class="item"><span class="path"></span>centroid path</span>',
+    ].join('');
+  }
+
+  /** Solves the panel's problem; on any error shows it beside its field and keeps the last good motion. */
+  function solveNow() {
+    const { params, errors } = controls.read();
+    controls.showInertia(params);
+    if (errors.length) {
+      controls.showErrors(errors);
+      status.error(`${errors[0].message} — showing the last good motion`);
+      stats.rejected++;
+      return false;
+    }
+    const methods = params.method === 'compare' ? ['relaxation', 'projection'] : [params.method];
+    const entries = [];
+    for (const method of methods) {
+      const problem = buildProblem(params, method);
+      try {
+        entries.push({ problem, ...timedSolve(problem) });
+      } catch (error) {
+        const { field, message, known } = describeError(error);
+        const shown = methods.length > 1 ? `${method}: ${message}` : message;
+        controls.showErrors([controls.errorFor(field, shown, params)]);
+        status.error(`${shown} — showing the last good motion`);
+        stats.rejected++;
+        // An error without a field path is not a validation message but a bug: let it be seen.
+        if (!known) console.error(error);
+        return false;
+      }
+    }
+    controls.clearErrors();
+    const dims = drawnBox(params) ?? [1, 1, 1];
+    const motions = entries.map((e) => e.motion);
+    view.setMotions(motions, dims);
+    plots.setMotions(motions, usedInertia(params), params.mass);
+    showLegend(motions.map((m) => m.method));
+    if (entries.length === 2) {
+      const largest = largestAngle(motions[0], motions[1]);
+      readout.compare({ relaxation: entries[0], projection: entries[1], largest });
+      status.ok(
+        `${motions[0].kind}: relaxation E = ${motions[0].energy.toPrecision(6)}, projection E = ${motions[1].energy.toPrecision(6)}, ` +
+          `largest angle between them ${largest.angle.toPrecision(3)} rad`,
+      );
+    } else {
+      readout.single(entries[0]);
+      status.ok(`${motions[0].kind} by ${motions[0].method}: E = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`);
+    }
+    current = { params, entries, dims };
+    stats.solves++;
+    stats.motions = motions.map((m) => ({ method: m.method, kind: m.kind, energy: m.energy, samples: m.times.length, branch: m.branch }));
+    return true;
+  }
+
+  function fit() {
+    const bounds = view.bounds();
+    stage.layout(bounds);
+    stage.frame(bounds);
+  }
+
+  function loadPreset(id) {
+    const p = preset(id) ?? preset(defaultPresetId);
+    controls.selectPreset(p);
+    history.replaceState(null, '', `#${p.id}`);
+    if (solveNow()) fit();
+    dirty = false;
+  }
+
+  function act(name) {
+    if (!current) return;
+    const { motion, problem } = current.entries[0];
+    const base = `se3-motion-${motion.kind}-${motion.method}`;
+    if (name === 'export-json') download(`${base}.json`, motionToJson(motion), 'application/json');
+    else if (name === 'export-csv') download(`${base}.csv`, motionToCsv(motion), 'text/csv');
+    else if (name === 'export-problem') download(`${base}-problem.json`, JSON.stringify(problem, null, 2), 'application/json');
+    else if (name === 'export-gltf') {
+      motionToGlb(motion, current.dims).then(
+        (glb) => download(`${base}.glb`, new Blob([glb], { type: 'model/gltf-binary' })),
+        (error) => status.error(`glTF export failed: ${error.message}`),
+      );
+    }
+  }
+
+  readout.onMeasure(() => {
+    if (!current) return;
+    const parts = current.entries.map(({ problem }) => {
+      const { median, mean, runs } = measure(problem);
+      return `${problem.method} ${median.toFixed(2)} ms median, ${mean.toFixed(3)} ms mean of ${runs}`;
+    });
+    readout.measured(parts.join('; '));
+  });
+
+  const frameButton = document.createElement('button');
+  frameButton.type = 'button';
+  frameButton.id = 'frame';
+  frameButton.title = 'frame the motion (F)';
+  frameButton.textContent = '⤢ frame';
+  frameButton.addEventListener('click', fit);
+  document.getElementById('stage').append(frameButton);
+  window.addEventListener('keydown', (event) => {
+    if ((event.key === 'f' || event.key === 'F') && !event.target.closest?.('input, select, textarea')) fit();
+  });
+
+  const initial = location.hash.slice(1);
+  loadPreset(preset(initial) ? initial : defaultPresetId);
+  playback.setTime(0.5);
+  if (query.get('autoplay') !== '0') playback.setPlaying(true);
+
+  function frame(now) {
+    requestAnimationFrame(frame);
+    const start = performance.now();
+    let solved = false;
+    if (dirty) {
+      dirty = false;
+      solved = solveNow();
+    }
+    if (relayout && !dirty) {
+      relayout = false;
+      if (current) stage.layout(view.bounds());
+    }
+    playback.tick(now);
+    stage.renderIfNeeded();
+    if (solved) {
+      const elapsed = performance.now() - start;
+      stats.lastFrameMs = elapsed;
+      stats.frameMs.push(elapsed);
+      if (stats.frameMs.length > 500) stats.frameMs.shift();
+      readout.frame(elapsed);
+    }
+  }
+  requestAnimationFrame(frame);
+  stats.ready = true;
+  document.documentElement.dataset.ready = 'true';
+}
+
+main().catch((error) => {
+  console.error(error);
+});
+
+export { presets };

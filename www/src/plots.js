@@ -1,0 +1,176 @@
+// Plots under the scene (uPlot): σ(t) in exponential coordinates (section 6 of the paper suggests plotting the
+// rotation this way), and ‖ω(t)‖ with the kinetic energy density ωᵀGω + m‖ḋ‖², the integrand of (11).
+// In compare mode the projection is dashed. A vertical cursor follows the playback time; clicking seeks.
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+import { cssColourOf } from './motion-view.js';
+
+const AXIS = ['#e5534b', '#57ab5a', '#539bf5'];
+const TWO_PI = 2 * Math.PI;
+
+/**
+ * σ(t) on one continuous branch: the logarithm jumps by 2π along σ's direction when the angle passes π;
+ * σ + 2πk·σ/‖σ‖ (k ∈ ℤ) is the same rotation, and we take the one nearest the previous sample.
+ */
+export function continuousSigma(rotationVectors) {
+  const n = rotationVectors.length / 3;
+  const out = [new Float64Array(n), new Float64Array(n), new Float64Array(n)];
+  let prev = null;
+  for (let k = 0; k < n; k++) {
+    const s = [rotationVectors[3 * k], rotationVectors[3 * k + 1], rotationVectors[3 * k + 2]];
+    const angle = Math.hypot(...s);
+    let best = s;
+    if (prev && angle > 1e-9) {
+      let bestDistance = Infinity;
+      for (let j = -2; j <= 2; j++) {
+        const scale = (angle + j * TWO_PI) / angle;
+        const c = s.map((v) => v * scale);
+        const d = Math.hypot(c[0] - prev[0], c[1] - prev[1], c[2] - prev[2]);
+        if (d < bestDistance) {
+          bestDistance = d;
+          best = c;
+        }
+      }
+    }
+    prev = best;
+    for (let i = 0; i < 3; i++) out[i][k] = best[i];
+  }
+  return out;
+}
+
+function omegaNorm(motion) {
+  const w = motion.angularVelocities;
+  const n = w.length / 3;
+  const out = new Float64Array(n);
+  for (let k = 0; k < n; k++) out[k] = Math.hypot(w[3 * k], w[3 * k + 1], w[3 * k + 2]);
+  return out;
+}
+
+/** ωᵀGω + m‖ḋ‖² per sample (G diagonal in the body frame, ω in the body frame). */
+export function energyDensity(motion, inertia, mass) {
+  const w = motion.angularVelocities;
+  const v = motion.velocities;
+  const n = w.length / 3;
+  const out = new Float64Array(n);
+  for (let k = 0; k < n; k++) {
+    const rot = inertia[0] * w[3 * k] ** 2 + inertia[1] * w[3 * k + 1] ** 2 + inertia[2] * w[3 * k + 2] ** 2;
+    out[k] = rot + mass * (v[3 * k] ** 2 + v[3 * k + 1] ** 2 + v[3 * k + 2] ** 2);
+  }
+  return out;
+}
+
+function axisStyle(extra = {}) {
+  return {
+    stroke: '#8b96a5',
+    grid: { stroke: 'rgba(140,150,165,0.12)', width: 1 },
+    ticks: { stroke: 'rgba(140,150,165,0.25)', width: 1 },
+    font: '11px system-ui, sans-serif',
+    size: 42,
+    ...extra,
+  };
+}
+
+export function createPlots(sigmaHost, energyHost, { onSeek }) {
+  let charts = [];
+  let shape = '';
+  let time = 0;
+  const cursors = [];
+
+  function cursorFor(chart) {
+    const line = document.createElement('div');
+    line.className = 'plot-cursor';
+    chart.over.append(line);
+    chart.over.addEventListener('click', (event) => {
+      const rect = chart.over.getBoundingClientRect();
+      onSeek(Math.min(Math.max(chart.posToVal(event.clientX - rect.left, 'x'), 0), 1));
+    });
+    return line;
+  }
+
+  function placeCursors() {
+    charts.forEach((chart, i) => {
+      const x = chart.valToPos(time, 'x');
+      cursors[i].style.transform = `translateX(${x}px)`;
+    });
+  }
+
+  function build(methods) {
+    charts.forEach((c) => c.destroy());
+    charts = [];
+    cursors.length = 0;
+    const dash = (i) => (i === 0 ? undefined : [6, 4]);
+    const sigmaSeries = [{ label: 't' }];
+    methods.forEach((method, i) => {
+      ['σx', 'σy', 'σz'].forEach((name, axis) =>
+        sigmaSeries.push({ label: methods.length > 1 ? `${name} ${method}` : name, stroke: AXIS[axis], width: 1.6, dash: dash(i), points: { show: false } }),
+      );
+    });
+    const energySeries = [{ label: 't' }];
+    methods.forEach((method, i) => {
+      energySeries.push({ label: `‖ω‖ ${method}`, stroke: cssColourOf(method), width: 1.8, dash: dash(i), scale: 'w', points: { show: false } });
+    });
+    methods.forEach((method, i) => {
+      energySeries.push({ label: `T ${method}`, stroke: '#c7b7ff', width: 1.2, dash: dash(i), scale: 'T', points: { show: false } });
+    });
+    const common = (host) => ({
+      width: Math.max(200, host.clientWidth),
+      height: Math.max(80, host.clientHeight),
+      legend: { show: true, live: false },
+      cursor: { drag: { x: false, y: false }, points: { show: false } },
+      scales: { x: { time: false, range: [0, 1] } },
+    });
+    charts.push(
+      new uPlot(
+        { ...common(sigmaHost), series: sigmaSeries, axes: [axisStyle({ size: 24 }), axisStyle({ label: 'rad', labelSize: 14, size: 46 })] },
+        [[0, 1], ...sigmaSeries.slice(1).map(() => [0, 0])],
+        sigmaHost,
+      ),
+    );
+    charts.push(
+      new uPlot(
+        {
+          ...common(energyHost),
+          series: energySeries,
+          axes: [axisStyle({ size: 24 }), axisStyle({ scale: 'w', label: '‖ω‖', labelSize: 14, size: 46 }), axisStyle({ scale: 'T', side: 1, label: 'T', labelSize: 14, size: 52, grid: { show: false } })],
+        },
+        [[0, 1], ...energySeries.slice(1).map(() => [0, 0])],
+        energyHost,
+      ),
+    );
+    charts.forEach((c) => cursors.push(cursorFor(c)));
+    shape = methods.join();
+  }
+
+  const resize = () => {
+    const hosts = [sigmaHost, energyHost];
+    charts.forEach((chart, i) => {
+      const legend = chart.root.querySelector('.u-legend');
+      const legendHeight = legend ? legend.offsetHeight : 0;
+      chart.setSize({ width: Math.max(200, hosts[i].clientWidth), height: Math.max(80, hosts[i].clientHeight - legendHeight) });
+    });
+    placeCursors();
+  };
+  const observer = new ResizeObserver(resize);
+  observer.observe(sigmaHost);
+  observer.observe(energyHost);
+
+  return {
+    /** New data: motions (first solid, others dashed) with the body's inertia and mass for the energy. */
+    setMotions(motions, inertia, mass) {
+      const methods = motions.map((m) => m.method);
+      if (methods.join() !== shape) {
+        build(methods);
+        resize();
+      }
+      const times = motions[0].times;
+      const sigma = motions.flatMap((m) => continuousSigma(m.rotationVectors));
+      charts[0].setData([times, ...sigma]);
+      charts[1].setData([times, ...motions.map(omegaNorm), ...motions.map((m) => energyDensity(m, inertia, mass))]);
+      placeCursors();
+    },
+    setTime(t) {
+      time = t;
+      placeCursors();
+    },
+  };
+}

@@ -1,0 +1,74 @@
+// The readout in the corner of the scene: what was solved and what it cost. In compare mode: the largest
+// angle between the relaxation and the projection, both energies, both solve times, the relaxation's
+// iterations and the projection's nearness-to-singular figure (smallest singular value of M(t)W).
+import { cssColourOf } from './motion-view.js';
+
+const fmt = (value, digits = 4) => {
+  if (value === null || value === undefined || Number.isNaN(value)) return '—';
+  if (typeof value !== 'number') return String(value);
+  if (value !== 0 && (Math.abs(value) < 1e-3 || Math.abs(value) >= 1e6)) return value.toExponential(2);
+  return Number(value.toPrecision(digits)).toString();
+};
+const ms = (value) => (value === null || value === undefined ? '—' : `${value < 10 ? value.toFixed(2) : value.toFixed(1)} ms`);
+
+function row(label, value, id, title) {
+  return `<tr${title ? ` title="${title}"` : ''}><th>${label}</th><td data-testid="readout-${id}">${value}</td></tr>`;
+}
+
+export function createReadout(node) {
+  let frameCell = null;
+  let measureCell = null;
+
+  function render(html) {
+    node.innerHTML = html;
+    frameCell = node.querySelector('[data-testid="readout-frame-ms"]');
+    measureCell = node.querySelector('[data-testid="readout-measured"]');
+  }
+
+  return {
+    single(entry) {
+      const { motion, ms: solveMs } = entry;
+      const swatch = `<span class="swatch" style="background:${cssColourOf(motion.method)}"></span>`;
+      render(`<table>
+        ${row('method', `${swatch}${motion.method}`, 'method')}
+        ${row('kind', motion.kind, 'kind')}
+        ${row('energy E (11)', fmt(motion.energy, 6), 'energy', '∫ ωᵀGω + m‖ḋ‖² dt')}
+        ${row('branch', motion.branch ?? '—', 'branch', 'short or long way round to the end rotation')}
+        ${motion.method === 'relaxation' ? row('iterations', fmt(motion.iterations), 'iterations') + row('residual', fmt(motion.residual), 'residual') + row('mesh', fmt(motion.mesh), 'mesh') : ''}
+        ${motion.method === 'projection' ? row('σ<sub>min</sub>(M W)', fmt(motion.minSingularValue), 'min-singular', 'nearness to singular: smallest singular value of M(t)W over the motion') : ''}
+        ${row('samples', motion.times.length, 'samples')}
+        ${row('solve', ms(solveMs), 'solve-ms', 'one solve() call, timed in this page')}
+        ${row('solve + redraw', '—', 'frame-ms', 'solve, scene and plot update, and render submission')}
+        ${row('measured', '<button type="button" data-testid="measure">measure</button>', 'measured', 'median of many solves of this problem')}
+      </table>`);
+    },
+    compare({ relaxation, projection, largest }) {
+      const head = (m) => `<span class="swatch${m === 'projection' ? ' translucent' : ''}" style="background:${cssColourOf(m)}"></span>${m}`;
+      render(`<table class="compare">
+        <tr><th></th><th>${head('relaxation')}</th><th>${head('projection')}</th></tr>
+        <tr><th>energy E (11)</th><td data-testid="readout-energy-relaxation">${fmt(relaxation.motion.energy, 6)}</td><td data-testid="readout-energy-projection">${fmt(projection.motion.energy, 6)}</td></tr>
+        <tr><th>solve</th><td data-testid="readout-solve-relaxation">${ms(relaxation.ms)}</td><td data-testid="readout-solve-projection">${ms(projection.ms)}</td></tr>
+        <tr><th>iterations</th><td data-testid="readout-iterations">${fmt(relaxation.motion.iterations)}</td><td>—</td></tr>
+        <tr title="nearness to singular: smallest singular value of M(t)W over the motion"><th>σ<sub>min</sub>(M W)</th><td>—</td><td data-testid="readout-min-singular">${fmt(projection.motion.minSingularValue)}</td></tr>
+        <tr><th>branch</th><td data-testid="readout-branch">${relaxation.motion.branch ?? '—'}</td><td>${projection.motion.branch ?? '—'}</td></tr>
+      </table>
+      <table>
+        ${row('largest angle', `<b>${fmt(largest.angle, 3)} rad</b> = ${fmt((largest.angle * 180) / Math.PI, 3)}° at t = ${largest.at.toFixed(3)}`, 'largest-angle', 'max over the samples of the angle of R_relaxationᵀ R_projection')}
+        ${row('kind', relaxation.motion.kind, 'kind')}
+        ${row('solve + redraw', '—', 'frame-ms', 'both solves, scene and plot update, and render submission')}
+        ${row('measured', '<button type="button" data-testid="measure">measure</button>', 'measured', 'median of many solves of this problem')}
+      </table>`);
+    },
+    frame(value) {
+      if (frameCell) frameCell.textContent = ms(value);
+    },
+    measured(text) {
+      if (measureCell) measureCell.textContent = text;
+    },
+    onMeasure(handler) {
+      node.addEventListener('click', (event) => {
+        if (event.target.closest('[data-testid="measure"]')) handler();
+      });
+    },
+  };
+}

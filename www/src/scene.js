@@ -1,0 +1,168 @@
+// The three.js stage: renderer (high-DPI, resized with its container), z-up camera with OrbitControls, soft
+// image-based lighting with one shadow-casting key light, a grid with a shadow catcher, and labelled world axes.
+// It renders on demand: `invalidate()` asks for one frame, so an idle page costs nothing.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { RoomEnvironment } from 'three/addons/environments/RoomEnvironment.js';
+import { textSprite } from './sprites.js';
+
+export function createStage(host) {
+  const renderer = new THREE.WebGLRenderer({ antialias: true, powerPreference: 'high-performance' });
+  renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+  renderer.outputColorSpace = THREE.SRGBColorSpace;
+  renderer.toneMapping = THREE.ACESFilmicToneMapping;
+  renderer.toneMappingExposure = 1.05;
+  renderer.shadowMap.enabled = true;
+  renderer.shadowMap.type = THREE.PCFShadowMap;
+  renderer.domElement.setAttribute('data-testid', 'canvas');
+  host.append(renderer.domElement);
+
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0x0e1218);
+  const pmrem = new THREE.PMREMGenerator(renderer);
+  scene.environment = pmrem.fromScene(new RoomEnvironment(), 0.04).texture;
+  scene.environmentIntensity = 0.55;
+  pmrem.dispose();
+
+  THREE.Object3D.DEFAULT_UP.set(0, 0, 1);
+  const camera = new THREE.PerspectiveCamera(40, 1, 0.05, 2000);
+  camera.up.set(0, 0, 1);
+  camera.position.set(22, -26, 18);
+
+  const controls = new OrbitControls(camera, renderer.domElement);
+  controls.enableDamping = true;
+  controls.dampingFactor = 0.12;
+
+  const key = new THREE.DirectionalLight(0xffffff, 2.2);
+  key.castShadow = true;
+  key.shadow.mapSize.set(2048, 2048);
+  key.shadow.bias = -0.0005;
+  key.shadow.normalBias = 0.02;
+  key.shadow.radius = 3;
+  scene.add(key, key.target);
+  scene.add(new THREE.HemisphereLight(0xcfe3ff, 0x20242c, 0.6));
+
+  // Floor: grid in the xy-plane plus an invisible plane that only receives shadows.
+  const floor = new THREE.Group();
+  let grid = null;
+  const shadowCatcher = new THREE.Mesh(new THREE.PlaneGeometry(1, 1), new THREE.ShadowMaterial({ opacity: 0.28 }));
+  shadowCatcher.receiveShadow = true;
+  floor.add(shadowCatcher);
+  scene.add(floor);
+
+  const axes = new THREE.Group();
+  scene.add(axes);
+
+  let dirty = true;
+  const invalidate = () => {
+    dirty = true;
+  };
+  controls.addEventListener('change', invalidate);
+
+  /** Grid, axes, shadow camera and floor height fitted to the bounding box of the motion. */
+  function layout(box) {
+    const size = box.getSize(new THREE.Vector3());
+    const center = box.getCenter(new THREE.Vector3());
+    const span = Math.max(size.x, size.y, size.z, 1);
+
+    // Grid: integer cells, covering the footprint with a margin, in the plane just below the motion.
+    const extent = Math.ceil(Math.max(size.x, size.y) / 2 + span * 0.6);
+    if (grid) {
+      floor.remove(grid);
+      grid.dispose();
+    }
+    grid = new THREE.GridHelper(2 * extent, 2 * extent, 0x5b6675, 0x2a313b);
+    grid.rotation.x = Math.PI / 2;
+    grid.material.transparent = true;
+    grid.material.opacity = 0.75;
+    floor.add(grid);
+    shadowCatcher.scale.set(4 * extent, 4 * extent, 1);
+    const z = Math.floor(box.min.z - 0.5);
+    floor.position.set(Math.round(center.x), Math.round(center.y), z);
+
+    // World axes from the origin, a fifth of the scene long, labelled.
+    axes.clear();
+    const length = Math.max(1.5, Math.round(span / 5));
+    const colours = [0xe5534b, 0x57ab5a, 0x539bf5];
+    ['x', 'y', 'z'].forEach((name, i) => {
+      const dir = new THREE.Vector3().setComponent(i, 1);
+      const arrow = new THREE.ArrowHelper(dir, new THREE.Vector3(), length, colours[i], length * 0.12, length * 0.06);
+      axes.add(arrow);
+      const label = textSprite(name, { color: `#${colours[i].toString(16).padStart(6, '0')}`, size: length * 0.16 });
+      label.position.copy(dir).multiplyScalar(length * 1.14);
+      axes.add(label);
+    });
+
+    // Key light from above-front-left, its shadow camera wrapping the motion.
+    key.position.copy(center).add(new THREE.Vector3(-0.6, -0.9, 1.6).multiplyScalar(span * 1.5));
+    key.target.position.copy(center);
+    const cam = key.shadow.camera;
+    const r = span * 0.9 + 2;
+    cam.left = -r;
+    cam.right = r;
+    cam.top = r;
+    cam.bottom = -r;
+    cam.near = 0.1;
+    cam.far = span * 6 + 10;
+    cam.updateProjectionMatrix();
+    invalidate();
+  }
+
+  /** Points the camera at the box from a three-quarter view that fits it in the viewport. */
+  function frame(box) {
+    const sphere = box.getBoundingSphere(new THREE.Sphere());
+    const fov = THREE.MathUtils.degToRad(camera.fov);
+    const fit = Math.max(sphere.radius / Math.sin(fov / 2), sphere.radius / Math.sin(Math.atan(Math.tan(fov / 2) * camera.aspect)));
+    const direction = new THREE.Vector3(0.75, -1.0, 0.62).normalize();
+    camera.position.copy(sphere.center).addScaledVector(direction, fit * 1.02);
+    camera.near = Math.max(0.01, fit / 200);
+    camera.far = fit * 20;
+    camera.updateProjectionMatrix();
+    controls.target.copy(sphere.center);
+    controls.update();
+    invalidate();
+  }
+
+  const resizeListeners = [];
+  function resize() {
+    const width = Math.max(1, host.clientWidth);
+    const height = Math.max(1, host.clientHeight);
+    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    renderer.setSize(width, height, true);
+    camera.aspect = width / height;
+    camera.updateProjectionMatrix();
+    for (const listener of resizeListeners) listener(width, height, renderer.getPixelRatio());
+    invalidate();
+  }
+  new ResizeObserver(resize).observe(host);
+  // A change of devicePixelRatio (browser zoom, moving to another screen) does not resize the host.
+  const watchRatio = () => {
+    matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', () => {
+      resize();
+      watchRatio();
+    }, { once: true });
+  };
+  watchRatio();
+  resize();
+
+  /** Renders if something changed (or the orbit is still gliding); returns whether it drew. */
+  function renderIfNeeded() {
+    if (controls.update()) dirty = true;
+    if (!dirty) return false;
+    dirty = false;
+    renderer.render(scene, camera);
+    return true;
+  }
+
+  return {
+    renderer,
+    scene,
+    camera,
+    controls,
+    layout,
+    frame,
+    invalidate,
+    renderIfNeeded,
+    onResize: (listener) => resizeListeners.push(listener),
+  };
+}
