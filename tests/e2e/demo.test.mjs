@@ -1,0 +1,259 @@
+// The demo in headless Chromium, against the built www/dist: the acceptance checks of issue 4.
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+import { writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  canvasPixels,
+  choose,
+  colourStats,
+  difference,
+  launch,
+  openDemo,
+  resultsDir,
+  save,
+  setField,
+  settle,
+  shareOfHue,
+  solves,
+  text,
+} from './harness.mjs';
+
+// Hue bands of the method colours (relaxation amber #f29e4c ≈ 30°, projection cyan #4cc3ff ≈ 200°); no
+// other element of the scene (grid, axes, path gradient, ghosts) has these hues.
+const AMBER = [18, 42];
+const CYAN = [188, 208];
+
+let browser;
+before(async () => {
+  browser = await launch();
+});
+after(async () => {
+  await browser?.close();
+});
+
+/** Runs `body` on a fresh paused page and fails on any console error or uncaught exception. */
+async function onPage(options, body) {
+  const { page, context, errors } = await openDemo(browser, options);
+  try {
+    await body(page);
+    await settle(page);
+    assert.deepEqual(errors, [], 'the page logged errors');
+  } finally {
+    await context.close();
+  }
+}
+
+const number = (s) => {
+  const match = String(s).match(/[-+]?\d*\.?\d+(e[-+]?\d+)?/i);
+  return match ? Number(match[0]) : NaN;
+};
+
+test('loads with no console errors and draws a non-blank, many-coloured canvas', async () => {
+  await onPage({}, async (page) => {
+    assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok', await text(page, 'status'));
+    const pixels = await canvasPixels(page, 'load.png');
+    const { distinct, nonBackground } = colourStats(pixels);
+    assert.ok(distinct > 300, `only ${distinct} distinct colours`);
+    assert.ok(nonBackground > 0.05, `only ${(100 * nonBackground).toFixed(1)}% of the canvas differs from the background`);
+    assert.ok(shareOfHue(pixels, ...AMBER) > 0.002, 'the relaxation body (amber) is not drawn');
+    // The plots are drawn too (uPlot canvases with curves).
+    assert.equal(await page.locator('#plots canvas').count(), 2);
+    save('page.png', await page.screenshot());
+  });
+});
+
+test('changing the method changes the picture and the readouts', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const relaxation = { pixels: await canvasPixels(page, 'method-relaxation.png'), method: await text(page, 'readout-method'), energy: number(await text(page, 'readout-energy')) };
+    await choose(page, 'method', 'projection');
+    const projection = { pixels: await canvasPixels(page, 'method-projection.png'), method: await text(page, 'readout-method'), energy: number(await text(page, 'readout-energy')) };
+    assert.match(relaxation.method, /relaxation/);
+    assert.match(projection.method, /projection/);
+    assert.ok(Number.isFinite(relaxation.energy) && Number.isFinite(projection.energy));
+    assert.notEqual(relaxation.energy, projection.energy);
+    // The relaxation is the minimizer (paper's slab): the projection costs more.
+    assert.ok(relaxation.energy < projection.energy, `E relaxation ${relaxation.energy} ≥ E projection ${projection.energy}`);
+    assert.ok(difference(relaxation.pixels, projection.pixels) > 0.002, 'the picture did not change');
+    assert.ok(shareOfHue(projection.pixels, ...CYAN) > 0.002, 'the projection body (cyan) is not drawn');
+    assert.ok(await page.getByTestId('readout-min-singular').count(), 'no nearness-to-singular figure for the projection');
+    assert.ok(number(await text(page, 'readout-min-singular')) > 0);
+  });
+});
+
+test('changing the kind changes the picture and the readouts', async () => {
+  await onPage({ hash: 'paper-fig-2' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const before = { pixels: await canvasPixels(page, 'kind-min-acc.png'), energy: await text(page, 'readout-energy'), kind: await text(page, 'readout-kind') };
+    await choose(page, 'kind', 'geodesic');
+    const afterwards = { pixels: await canvasPixels(page, 'kind-geodesic.png'), energy: await text(page, 'readout-energy'), kind: await text(page, 'readout-kind') };
+    assert.equal(before.kind, 'minimum-acceleration');
+    assert.equal(afterwards.kind, 'geodesic');
+    assert.notEqual(before.energy, afterwards.energy);
+    // The centroid path goes from the cubic (21) to the straight line (13): the picture changes.
+    assert.ok(difference(before.pixels, afterwards.pixels) > 0.002, 'the picture did not change');
+  });
+});
+
+test('changing the inertia changes the picture and the readouts', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const before = { pixels: await canvasPixels(page), energy: await text(page, 'readout-energy'), g: await text(page, 'inertia-readout') };
+    await setField(page, 'box-b', 4);
+    const box = { pixels: await canvasPixels(page), energy: await text(page, 'readout-energy'), g: await text(page, 'inertia-readout') };
+    assert.match(before.g, /52, 4, 52/);
+    assert.notEqual(box.g, before.g);
+    assert.notEqual(box.energy, before.energy);
+    assert.ok(difference(before.pixels, box.pixels) > 0.002, 'the picture did not change with b');
+
+    // The advanced mode: the same body given by its inertia, then a different inertia.
+    await choose(page, 'body-mode', 'inertia');
+    await setField(page, 'inertia-x', 20);
+    const direct = { pixels: await canvasPixels(page), energy: await text(page, 'readout-energy'), g: await text(page, 'inertia-readout') };
+    assert.match(direct.g, /^diag\(20,/);
+    assert.notEqual(direct.energy, box.energy);
+    assert.ok(difference(box.pixels, direct.pixels) > 0.002, 'the picture did not change with Gxx');
+  });
+});
+
+test('each preset loads and solves', async () => {
+  await onPage({}, async (page) => {
+    const ids = await page.getByTestId('preset').locator('option').evaluateAll((options) => options.map((o) => o.value).filter(Boolean));
+    assert.ok(ids.length >= 4, `only ${ids.length} presets`);
+    assert.ok(ids.includes('paper-fig-2') && ids.includes('paper-fig-3'));
+    for (const id of ids) {
+      const count = await solves(page);
+      await choose(page, 'preset', id);
+      assert.ok((await solves(page)) > count, `${id}: no solve`);
+      assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok', `${id}: ${await text(page, 'status')}`);
+      assert.equal(await page.locator('.field-message:not(:empty)').count(), 0, `${id}: a field shows an error`);
+      const pixels = await canvasPixels(page, `preset-${id}.png`);
+      assert.ok(colourStats(pixels).distinct > 300, `${id}: canvas looks blank`);
+      const motions = await page.evaluate(() => window.se3demo.motions);
+      assert.ok(motions.length >= 1 && motions.every((m) => Number.isFinite(m.energy) && m.energy > 0), `${id}: ${JSON.stringify(motions)}`);
+      assert.equal(await page.evaluate(() => location.hash), `#${id}`);
+    }
+  });
+});
+
+test('an invalid value shows a message beside the field and in the status line, and keeps the last motion', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const good = { pixels: await canvasPixels(page), energy: await text(page, 'readout-energy'), solves: await solves(page) };
+
+    const cases = [
+      // [field, value, message shown beside, where, expected text]
+      ['end-rotation-0', 'abc', 'message-end-rotation', /end\.rotation/],
+      ['mass', '-1', 'message-mass', /body\.mass/],
+      ['samples', '3.5', 'message-samples', /samples/],
+      ['samples', '1', 'message-samples', /samples/],
+      ['box-b', '0', 'message-box-a', /body\./],
+    ];
+    for (const [field, value, messageId, pattern] of cases) {
+      const original = await page.getByTestId(field).inputValue();
+      await setField(page, field, value);
+      const message = await text(page, messageId);
+      assert.match(message, pattern, `${field} = ${value}: message "${message}"`);
+      assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'error', `${field} = ${value}`);
+      assert.match(await text(page, 'status'), pattern);
+      assert.equal(await page.getByTestId(field).getAttribute('aria-invalid'), 'true');
+      // The last good motion stays: same readout, same picture, no new solve accepted.
+      assert.equal(await text(page, 'readout-energy'), good.energy);
+      assert.equal(await solves(page), good.solves);
+      assert.ok(difference(good.pixels, await canvasPixels(page, `invalid-${field}.png`)) < 0.0005, `${field} = ${value}: picture changed`);
+      await setField(page, field, original);
+      assert.equal(await text(page, messageId), '', `${field}: message not cleared`);
+      assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok');
+      good.solves = await solves(page);
+    }
+  });
+});
+
+test('compare mode on the slab preset shows both bodies and a non-zero largest angle', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    assert.equal(await page.getByTestId('method').inputValue(), 'compare');
+    const compare = await canvasPixels(page, 'compare-slab.png');
+    assert.ok(shareOfHue(compare, ...AMBER) > 0.002, 'relaxation body missing');
+    assert.ok(shareOfHue(compare, ...CYAN, { saturation: 0.2, value: 0.12 }) > 0.0005, 'projection body missing');
+    const angle = number(await text(page, 'readout-largest-angle'));
+    assert.ok(angle > 0 && angle < 1, `largest angle ${angle}`);
+    const relaxation = number(await text(page, 'readout-energy-relaxation'));
+    const projection = number(await text(page, 'readout-energy-projection'));
+    assert.ok(relaxation < projection, `energies ${relaxation}, ${projection}`);
+    assert.ok(number(await text(page, 'readout-iterations')) >= 1);
+    assert.ok(number(await text(page, 'readout-min-singular')) > 0);
+    assert.match(await text(page, 'readout-solve-relaxation'), /ms$/);
+    assert.match(await text(page, 'readout-solve-projection'), /ms$/);
+    // Without the projection the translucent body is gone: compare really draws two bodies.
+    await choose(page, 'method', 'relaxation');
+    const single = await canvasPixels(page);
+    assert.ok(difference(compare, single) > 0.001, 'compare and relaxation alone look the same');
+    save('compare-page.png', await page.screenshot());
+  });
+});
+
+test('dragging a slider re-solves on every frame of the drag', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const slider = page.getByTestId('box-a-slider');
+    const box = await slider.boundingBox();
+    const before = await solves(page);
+    await page.evaluate(() => {
+      window.se3demo.frameMs.length = 0;
+    });
+    await page.mouse.move(box.x + 4, box.y + box.height / 2);
+    await page.mouse.down();
+    for (let i = 1; i <= 30; i++) {
+      await page.mouse.move(box.x + 4 + i * ((box.width - 8) / 40), box.y + box.height / 2);
+      await settle(page);
+    }
+    const during = await solves(page);
+    await page.mouse.up();
+    assert.ok(during - before >= 20, `only ${during - before} solves during a 30-step drag`);
+    assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok');
+    // The figure the readout shows, kept for the record (no timed assertion: the machine is shared).
+    const frames = await page.evaluate(() => window.se3demo.frameMs.slice());
+    frames.sort((a, b) => a - b);
+    const summary = { solves: during - before, medianFrameMs: frames[frames.length >> 1], maxFrameMs: frames[frames.length - 1], readout: await text(page, 'readout-frame-ms') };
+    writeFileSync(join(resultsDir, 'drag-timings.json'), JSON.stringify(summary, null, 2));
+    console.log(`# drag re-solve + redraw at 201 samples: ${JSON.stringify(summary)}`);
+    assert.match(summary.readout, /ms$/);
+  });
+});
+
+test('exports the motion as JSON, CSV, problem and glTF', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const grab = async (action) => {
+      const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId(`action-${action}`).click()]);
+      const stream = await download.createReadStream();
+      const chunks = [];
+      for await (const chunk of stream) chunks.push(chunk);
+      return { name: download.suggestedFilename(), data: Buffer.concat(chunks) };
+    };
+    const json = await grab('export-json');
+    const motion = JSON.parse(json.data.toString());
+    assert.equal(motion.kind, 'geodesic');
+    assert.equal(motion.method, 'relaxation');
+    assert.equal(motion.times.length, 201);
+    assert.equal(motion.poses.length, 16 * 201);
+    assert.equal(motion.quaternions.length, 4 * 201);
+    for (const key of ['positions', 'rotationVectors', 'angularVelocities', 'velocities']) assert.equal(motion[key].length, 3 * 201, key);
+
+    const csv = (await grab('export-csv')).data.toString().trim().split('\n');
+    assert.equal(csv.length, 1 + 201);
+    assert.equal(csv[0].split(',').length, 17);
+    assert.deepEqual(csv[201].split(',').slice(1, 4).map(Number), motion.positions.slice(600, 603));
+
+    const problem = JSON.parse((await grab('export-problem')).data.toString());
+    assert.deepEqual(problem.end.position, [8, 10, 12]);
+
+    const glb = (await grab('export-gltf')).data;
+    assert.equal(glb.toString('ascii', 0, 4), 'glTF');
+    const jsonLength = glb.readUInt32LE(12);
+    const gltf = JSON.parse(glb.toString('utf8', 20, 20 + jsonLength));
+    assert.equal(gltf.animations.length, 1);
+    assert.deepEqual(gltf.animations[0].channels.map((c) => c.target.path).sort(), ['rotation', 'translation']);
+  });
+});
