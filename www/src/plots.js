@@ -70,6 +70,8 @@ function axisStyle(extra = {}) {
   };
 }
 
+const caption = (host) => host.closest('figure').querySelector('figcaption');
+
 export function createPlots(sigmaHost, energyHost, { onSeek }) {
   let charts = [];
   let shape = '';
@@ -115,7 +117,7 @@ export function createPlots(sigmaHost, energyHost, { onSeek }) {
     const common = (host) => ({
       width: Math.max(200, host.clientWidth),
       height: Math.max(80, host.clientHeight),
-      legend: { show: true, live: false },
+      legend: { show: false },
       cursor: { drag: { x: false, y: false }, points: { show: false } },
       scales: { x: { time: false, range: [0, 1] } },
     });
@@ -131,7 +133,7 @@ export function createPlots(sigmaHost, energyHost, { onSeek }) {
         {
           ...common(energyHost),
           series: energySeries,
-          axes: [axisStyle({ size: 24 }), axisStyle({ scale: 'w', label: '‖ω‖', labelSize: 14, size: 46 }), axisStyle({ scale: 'T', side: 1, label: 'T', labelSize: 14, size: 52, grid: { show: false } })],
+          axes: [axisStyle({ size: 24 }), axisStyle({ scale: 'w', label: 'rad/s', labelSize: 14, size: 46 }), axisStyle({ scale: 'T', side: 1, label: 'T', labelSize: 14, size: 52, grid: { show: false } })],
         },
         [[0, 1], ...energySeries.slice(1).map(() => [0, 0])],
         energyHost,
@@ -139,14 +141,17 @@ export function createPlots(sigmaHost, energyHost, { onSeek }) {
     );
     charts.forEach((c) => cursors.push(cursorFor(c)));
     shape = methods.join();
+    const styles = methods.length > 1 ? `<span class="key"><i class="solid"></i>${methods[0]}</span><span class="key"><i class="dashed"></i>${methods[1]}</span>` : '';
+    caption(sigmaHost).innerHTML =
+      `rotation in exponential coordinates σ(t) <span class="key" style="color:${AXIS[0]}">σx</span><span class="key" style="color:${AXIS[1]}">σy</span><span class="key" style="color:${AXIS[2]}">σz</span>${styles}`;
+    caption(energyHost).innerHTML =
+      `<span class="key" style="color:${cssColourOf(methods[0])}">‖ω(t)‖</span><span class="key" style="color:#c7b7ff">T(t) = ωᵀGω + m‖ḋ‖²</span>, the integrand of (11)${styles}`;
   }
 
   const resize = () => {
     const hosts = [sigmaHost, energyHost];
     charts.forEach((chart, i) => {
-      const legend = chart.root.querySelector('.u-legend');
-      const legendHeight = legend ? legend.offsetHeight : 0;
-      chart.setSize({ width: Math.max(200, hosts[i].clientWidth), height: Math.max(80, hosts[i].clientHeight - legendHeight) });
+      chart.setSize({ width: Math.max(200, hosts[i].clientWidth), height: Math.max(80, hosts[i].clientHeight) });
     });
     placeCursors();
   };
