@@ -6,14 +6,26 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromiumPath, ensureChromium, ensureNodeModules, root } from './setup.mjs';
 import { serveStatic } from './static-server.mjs';
+import { buildSite } from './build-site.mjs';
 
 export async function testE2e() {
   ensureNodeModules();
   ensureChromium();
   const dist = join(root, 'www', 'dist');
-  if (!existsSync(join(dist, 'index.html'))) {
-    throw new Error('www/dist is missing: run `npm run build` first (it builds the package and the site)');
+  // Test the site as built from the current sources: build the package if it is missing, then the site.
+  const { packageBrowserEntry } = await import('../www/vite.config.js');
+  let built = true;
+  try {
+    packageBrowserEntry();
+  } catch {
+    built = false;
   }
+  if (!built) {
+    const { buildPackage } = await import('./build.mjs');
+    await buildPackage();
+  }
+  await buildSite();
+  if (!existsSync(join(dist, 'index.html'))) throw new Error('the site build wrote no www/dist/index.html');
   const results = join(root, 'test-results');
   mkdirSync(results, { recursive: true });
   const { server, url } = await serveStatic(dist);
