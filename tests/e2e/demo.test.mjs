@@ -13,6 +13,7 @@ import {
   resultsDir,
   save,
   setField,
+  setRange,
   settle,
   shareOfHue,
   solves,
@@ -63,6 +64,31 @@ test('loads with no console errors and draws a non-blank, many-coloured canvas',
   });
 });
 
+test('playback: play, pause, scrubber and the strip of frames', async () => {
+  await onPage({ autoplay: true }, async (page) => {
+    // The page opens playing.
+    const t0 = await text(page, 'time');
+    await page.waitForFunction((t) => document.querySelector('[data-testid="time"]').textContent !== t, t0, { timeout: 5000 });
+    await page.getByTestId('play').click();
+    await settle(page);
+    const paused = await text(page, 'time');
+    await page.waitForTimeout(300);
+    assert.equal(await text(page, 'time'), paused, 'time moves while paused');
+
+    await setRange(page, 'scrubber', 0.1);
+    assert.equal(await text(page, 'time'), 't = 0.100');
+    const early = await canvasPixels(page);
+    await setRange(page, 'scrubber', 0.9);
+    const late = await canvasPixels(page);
+    assert.ok(difference(early, late) > 0.002, 'the body did not move with the scrubber');
+
+    await page.getByTestId('strip').check();
+    await settle(page);
+    const strip = await canvasPixels(page, 'strip.png');
+    assert.ok(difference(late, strip) > 0.005, 'the strip of frames drew nothing');
+  });
+});
+
 test('changing the method changes the picture and the readouts', async () => {
   await onPage({ hash: 'paper-fig-3' }, async (page) => {
     await choose(page, 'method', 'relaxation');
@@ -107,11 +133,13 @@ test('changing the inertia changes the picture and the readouts', async () => {
     assert.notEqual(box.energy, before.energy);
     assert.ok(difference(before.pixels, box.pixels) > 0.002, 'the picture did not change with b');
 
-    // The advanced mode: the same body given by its inertia, then a different inertia.
+    // The advanced mode starts from the box's own inertia: the same body, the same motion and energy.
     await choose(page, 'body-mode', 'inertia');
-    await setField(page, 'inertia-x', 20);
+    assert.equal(await text(page, 'readout-energy'), box.energy);
+    assert.match(await text(page, 'inertia-readout'), /^diag\(10, 4, 10\); box /);
+    await setField(page, 'inertia-x', 12);
     const direct = { pixels: await canvasPixels(page), energy: await text(page, 'readout-energy'), g: await text(page, 'inertia-readout') };
-    assert.match(direct.g, /^diag\(20,/);
+    assert.match(direct.g, /^diag\(12,/);
     assert.notEqual(direct.energy, box.energy);
     assert.ok(difference(box.pixels, direct.pixels) > 0.002, 'the picture did not change with Gxx');
   });

@@ -25,7 +25,7 @@ export async function launch() {
 }
 
 /** A page on the demo, paused (autoplay=0) so that pictures change only when the motion does. */
-export async function openDemo(browser, { hash = '', viewport = { width: 1440, height: 900 } } = {}) {
+export async function openDemo(browser, { hash = '', autoplay = false, viewport = { width: 1440, height: 900 } } = {}) {
   const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
   const page = await context.newPage();
   const errors = [];
@@ -34,7 +34,7 @@ export async function openDemo(browser, { hash = '', viewport = { width: 1440, h
   });
   page.on('pageerror', (error) => errors.push(`uncaught: ${error.message}`));
   page.on('requestfailed', (request) => errors.push(`request failed: ${request.url()} ${request.failure()?.errorText}`));
-  await page.goto(`${baseUrl}?autoplay=0${hash ? `#${hash}` : ''}`);
+  await page.goto(`${baseUrl}${autoplay ? '' : '?autoplay=0'}${hash ? `#${hash}` : ''}`);
   await page.waitForFunction(() => window.se3demo?.ready === true, null, { timeout: 30000 });
   await settle(page);
   return { page, context, errors };
@@ -196,4 +196,13 @@ export function shareOfHue({ data }, from, to, { saturation = 0.3, value = 0.2 }
     if (hue >= from && hue <= to) hits++;
   }
   return hits / (data.length / 4);
+}
+
+/** Moves a range input as a user's drag would end: sets the value and fires `input`. */
+export async function setRange(page, testId, value) {
+  await page.getByTestId(testId).evaluate((input, v) => {
+    input.value = String(v);
+    input.dispatchEvent(new Event('input', { bubbles: true }));
+  }, value);
+  await settle(page);
 }

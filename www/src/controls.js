@@ -262,18 +262,30 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     inertiaFields.hidden = !direct;
   }
 
+  // Switching to the advanced mode starts from the inertia the box had, so the body is the same until edited.
+  let previousMode = bodyMode.value;
+  function switchBodyMode() {
+    if (bodyMode.value === 'inertia' && previousMode !== 'inertia') {
+      const box = ['a', 'b', 'c'].map((a) => num(`box-${a}`));
+      const g = boxInertia(box, num('mass'), previousMode === 'box-paper' ? 24 : 12);
+      if (g.every(Number.isFinite)) {
+        g.forEach((v, i) => {
+          const input = inputs.get(`inertia-${'xyz'[i]}`);
+          input.value = format(v);
+          input.syncSlider();
+        });
+      }
+    }
+    previousMode = bodyMode.value;
+    syncBodyMode();
+  }
+
   form.addEventListener('input', (event) => {
     if (event.target === presetSelect) return;
-    if (event.target === bodyMode) syncBodyMode();
+    if (event.target === bodyMode) switchBodyMode();
     presetSelect.value = '';
     presetNote.textContent = '';
     onChange();
-  });
-  form.addEventListener('change', (event) => {
-    // <select> fires input too in Chromium; this is for any that does not.
-    if (event.target.tagName === 'SELECT' && event.target !== presetSelect) {
-      if (event.target === bodyMode) syncBodyMode();
-    }
   });
   form.addEventListener('submit', (event) => event.preventDefault());
 
@@ -336,6 +348,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     for (const prefix of ['start', 'end']) {
       for (const [key] of VECTORS) values[prefix][key].forEach((v, i) => set(`${prefix}-${key}-${i}`, v));
     }
+    previousMode = bodyMode.value;
     syncBodyMode();
   }
 

@@ -81,6 +81,15 @@ export function createStage(host) {
     floor.position.set(Math.round(center.x), Math.round(center.y), z);
 
     // World axes from the origin, a fifth of the scene long, labelled.
+    axes.traverse((node) => {
+      if (node.isSprite) {
+        node.material.map.dispose();
+        node.material.dispose();
+      } else if (node.isMesh || node.isLine) {
+        node.geometry.dispose();
+        node.material.dispose();
+      }
+    });
     axes.clear();
     const length = Math.max(1.5, Math.round(span / 5));
     const colours = [0xe5534b, 0x57ab5a, 0x539bf5];
