@@ -176,7 +176,8 @@ test('an invalid value shows a message beside the field and in the status line, 
       ['mass', '-1', 'message-mass', /body\.mass/],
       ['samples', '3.5', 'message-samples', /samples/],
       ['samples', '1', 'message-samples', /samples/],
-      ['box-b', '0', 'message-box-a', /body\./],
+      ['box-b', '0', 'message-box-b', /body\.box/],
+      ['box-b', '1e999', 'message-box-b', /body\.box/],
     ];
     for (const [field, value, messageId, pattern] of cases) {
       const original = await page.getByTestId(field).inputValue();

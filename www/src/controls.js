@@ -300,11 +300,16 @@ export function createControls(form, { onChange, onPreset, onAction }) {
       const bad = ids.filter((id) => !Number.isFinite(parseNumber(inputs.get(id).value)));
       if (bad.length) {
         const shown = bad.map((id) => JSON.stringify(inputs.get(id).value.trim())).join(', ');
-        errors.push({ id: messageId, inputs: bad, message: `${label}: expected a number, got ${shown}` });
+        errors.push({ id: messageId, inputs: bad, message: `${label}: expected a finite number, got ${shown}` });
       }
     };
     if (params.bodyMode === 'inertia') for (const a of ['x', 'y', 'z']) check([`inertia-${a}`], `inertia-${a}`, 'body.inertia');
     else for (const a of ['a', 'b', 'c']) check([`box-${a}`], `box-${a}`, 'body.box');
+    if (params.bodyMode === 'box-paper' && errors.length === 0 && !params.box.every((v) => v > 0)) {
+      // In the paper's convention the panel computes G itself, so the package never sees the box: check it here.
+      const bad = `box-${'abc'[params.box.findIndex((v) => !(v > 0))]}`;
+      errors.push({ id: bad, inputs: [bad], message: `body.box: expected 3 positive finite numbers, got ${params.box.join(', ')}` });
+    }
     check(['mass'], 'mass', 'body.mass');
     check(['samples'], 'samples', 'samples');
     for (const prefix of ['start', 'end']) {
