@@ -262,6 +262,17 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     inertiaFields.hidden = !direct;
   }
 
+  /** Writes a value; numbers show rounded but keep their exact value until the text is edited. */
+  function setValue(id, value) {
+    const input = inputs.get(id);
+    if (typeof value === 'number') {
+      input.value = format(value);
+      input.dataset.exact = String(value);
+      input.dataset.shown = input.value;
+    } else input.value = value;
+    input.syncSlider?.();
+  }
+
   // Switching to the advanced mode starts from the inertia the box had, so the body is the same until edited.
   let previousMode = bodyMode.value;
   function switchBodyMode() {
@@ -269,11 +280,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
       const box = ['a', 'b', 'c'].map((a) => num(`box-${a}`));
       const g = boxInertia(box, num('mass'), previousMode === 'box-paper' ? 24 : 12);
       if (g.every(Number.isFinite)) {
-        g.forEach((v, i) => {
-          const input = inputs.get(`inertia-${'xyz'[i]}`);
-          input.value = format(v);
-          input.syncSlider();
-        });
+        g.forEach((v, i) => setValue(`inertia-${'xyz'[i]}`, v));
       }
     }
     previousMode = bodyMode.value;
@@ -290,14 +297,19 @@ export function createControls(form, { onChange, onPreset, onAction }) {
   form.addEventListener('submit', (event) => event.preventDefault());
 
   // --- reading ------------------------------------------------------------------------------------------------
-  const num = (id) => parseNumber(inputs.get(id).value);
+  // A preset's exact value (e.g. π/6) is kept while its field shows the rounded text; typing replaces it.
+  const num = (id) => {
+    const input = inputs.get(id);
+    if (input.dataset.exact !== undefined && input.value === input.dataset.shown) return Number(input.dataset.exact);
+    return parseNumber(input.value);
+  };
   const vec = (id) => [0, 1, 2].map((i) => num(`${id}-${i}`));
 
   /** Field ids whose text is not a number, with a message. */
   function syntaxErrors(params) {
     const errors = [];
     const check = (ids, messageId, label) => {
-      const bad = ids.filter((id) => !Number.isFinite(parseNumber(inputs.get(id).value)));
+      const bad = ids.filter((id) => !Number.isFinite(num(id)));
       if (bad.length) {
         const shown = bad.map((id) => JSON.stringify(inputs.get(id).value.trim())).join(', ');
         errors.push({ id: messageId, inputs: bad, message: `${label}: expected a finite number, got ${shown}` });
@@ -338,11 +350,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
   }
 
   function write(values) {
-    const set = (id, value) => {
-      const input = inputs.get(id);
-      input.value = typeof value === 'number' ? format(value) : value;
-      input.syncSlider?.();
-    };
+    const set = setValue;
     set('kind', values.kind);
     set('method', values.method);
     set('body-mode', values.bodyMode);
