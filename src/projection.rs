@@ -52,6 +52,8 @@ pub struct Projection {
     curve: Curve,
     warm: WarmStart,
     min_singular_value: f64,
+    /// The eigenvector of λ_min(P) at the last pose where it was computed.
+    min_eigenvector: Option<Vector3<f64>>,
 }
 
 /// A(t) = M(t)W = Σ A_k t^k and d(t) = Σ d_k t^k, of degree 1 or 3.
@@ -62,10 +64,13 @@ struct Curve {
     cubic: bool,
 }
 
-/// The previous pose, from which the next one starts.
+/// The previous poses, from which the next one starts.
 #[derive(Debug, Clone, Default)]
 struct WarmStart {
+    /// t, R and ω of the last pose.
     previous: Option<(f64, Matrix3<f64>, Vector3<f64>)>,
+    /// t and ω of the pose before it, for the second-order predictor.
+    before: Option<(f64, Vector3<f64>)>,
     since_reorthonormalized: u32,
 }
 
@@ -75,7 +80,7 @@ struct Polar {
     /// P = RᵀA, symmetrized.
     p: Matrix3<f64>,
     /// tr(P)I − P, factored; `None` where the Procrustes maximizer is not unique.
-    h: Option<Ldl>,
+    h: Option<SpdInverse>,
 }
 
 impl Polar {
@@ -133,52 +138,51 @@ impl Curve {
     }
 }
 
-/// LDLᵀ of a symmetric 3×3 matrix, positive definite by construction.
+/// The inverse of a symmetric positive definite 3×3 matrix H, by its adjugate.
+///
+/// Definiteness is Sylvester's criterion on the leading minors, i.e. the LDLᵀ
+/// pivots d₁ = h₁₁, d₂ = Δ₂/Δ₁, d₃ = det/Δ₂ must all exceed
+/// `DEFINITENESS_TOLERANCE`·tr(H). The cofactors are independent, so this is
+/// much shorter in latency than a sequential factorization.
 #[derive(Debug, Clone, Copy)]
-struct Ldl {
-    d: [f64; 3],
-    l21: f64,
-    l31: f64,
-    l32: f64,
+struct SpdInverse {
+    /// The six distinct entries of H⁻¹: (00, 11, 22, 01, 02, 12).
+    inv: [f64; 6],
 }
 
-impl Ldl {
-    /// The factorization, if every pivot exceeds `DEFINITENESS_TOLERANCE`·tr(H).
+impl SpdInverse {
     #[inline]
-    fn new(h: &Matrix3<f64>) -> Option<Ldl> {
-        let floor = DEFINITENESS_TOLERANCE * h.trace().abs();
-        let d1 = h[(0, 0)];
-        if d1.is_nan() || d1 <= floor {
+    fn new(h: &Matrix3<f64>) -> Option<SpdInverse> {
+        let (a, b, c) = (h[(0, 0)], h[(1, 1)], h[(2, 2)]);
+        let (d, e, f) = (h[(0, 1)], h[(0, 2)], h[(1, 2)]);
+        // Cofactors of the symmetric matrix [[a, d, e], [d, b, f], [e, f, c]].
+        let c00 = b * c - f * f;
+        let c11 = a * c - e * e;
+        let c22 = a * b - d * d;
+        let c01 = e * f - d * c;
+        let c02 = d * f - e * b;
+        let c12 = d * e - a * f;
+        let det = a * c00 + d * c01 + e * c02;
+        let floor = DEFINITENESS_TOLERANCE * (a + b + c).abs();
+        // d₁ = a, d₂ = c22/a, d₃ = det/c22, each > floor (NaN fails every test).
+        let definite = a > floor && c22 > floor * a && det > floor * c22;
+        if !definite {
             return None;
         }
-        let l21 = h[(1, 0)] / d1;
-        let l31 = h[(2, 0)] / d1;
-        let d2 = h[(1, 1)] - l21 * l21 * d1;
-        if d2.is_nan() || d2 <= floor {
-            return None;
-        }
-        let l32 = (h[(2, 1)] - l31 * l21 * d1) / d2;
-        let d3 = h[(2, 2)] - l31 * l31 * d1 - l32 * l32 * d2;
-        if d3.is_nan() || d3 <= floor {
-            return None;
-        }
-        Some(Ldl {
-            d: [d1, d2, d3],
-            l21,
-            l31,
-            l32,
+        let k = 1.0 / det;
+        Some(SpdInverse {
+            inv: [c00 * k, c11 * k, c22 * k, c01 * k, c02 * k, c12 * k],
         })
     }
 
     #[inline]
     fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
-        let y1 = b.x;
-        let y2 = b.y - self.l21 * y1;
-        let y3 = b.z - self.l31 * y1 - self.l32 * y2;
-        let z3 = y3 / self.d[2];
-        let z2 = y2 / self.d[1] - self.l32 * z3;
-        let z1 = y1 / self.d[0] - self.l21 * z2 - self.l31 * z3;
-        Vector3::new(z1, z2, z3)
+        let [i00, i11, i22, i01, i02, i12] = self.inv;
+        Vector3::new(
+            i00 * b.x + i01 * b.y + i02 * b.z,
+            i01 * b.x + i11 * b.y + i12 * b.z,
+            i02 * b.x + i12 * b.y + i22 * b.z,
+        )
     }
 }
 
@@ -220,6 +224,35 @@ fn cayley(phi: &Vector3<f64>) -> Matrix3<f64> {
     )
 }
 
+/// exp(φ̂) for ‖φ‖ < 1: the unit quaternion (sin(θ/2)/θ · φ, cos(θ/2)) by its
+/// series (to x⁸, x = θ/2, relative error < 3e-13 at θ = 0.4) below θ = 0.4,
+/// Rodrigues above.
+#[inline]
+fn rotation_of(phi: &Vector3<f64>) -> Matrix3<f64> {
+    let theta2 = phi.norm_squared();
+    if theta2 >= 0.16 {
+        return so3::exp(phi);
+    }
+    let x2 = 0.25 * theta2;
+    // cos x and (sin x)/x, x = θ/2.
+    let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
+    let sx = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)));
+    let k = 0.5 * sx;
+    let (x, y, z, w) = (k * phi.x, k * phi.y, k * phi.z, c);
+    let s = 2.0 / (x * x + y * y + z * z + w * w);
+    Matrix3::new(
+        1.0 - s * (y * y + z * z),
+        s * (x * y - z * w),
+        s * (x * z + y * w),
+        s * (x * y + z * w),
+        1.0 - s * (x * x + z * z),
+        s * (y * z - x * w),
+        s * (x * z - y * w),
+        s * (y * z + x * w),
+        1.0 - s * (x * x + y * y),
+    )
+}
+
 /// The special orthogonal Procrustes solution by SVD: R = U diag(1, 1, det(UVᵀ)) Vᵀ,
 /// negating the column of U of the smallest singular value when det(UVᵀ) < 0.
 /// `None` if the SVD fails (non-finite input).
@@ -246,22 +279,29 @@ pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 
 /// Newton's method for max tr(RᵀA) on SO(3) from `r`: with S = RᵀA,
 /// φ = (tr(S)I − sym S)⁻¹ vee(S − Sᵀ), R ← R exp(φ̂) (here its Cayley form).
-/// Returns false if the Hessian is not safely positive definite or the
-/// iteration does not settle.
+///
+/// Once a step is below `NEWTON_STEP_TOLERANCE` it is applied to first order,
+/// R ← R(I + φ̂) and P = sym((I − φ̂)S), both exact to O(‖φ‖²) < 1e-16, which
+/// saves recomputing RᵀA. Returns P and the factored tr(P)I − P at the final R,
+/// or `None` if the Hessian is not safely positive definite or the iteration
+/// does not settle.
 #[inline]
-fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> bool {
+fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>, SpdInverse)> {
     for _ in 0..MAX_NEWTON_STEPS {
         let s = r.tr_mul(a);
-        let Some(h) = Ldl::new(&hessian(&s)) else {
-            return false;
-        };
+        let h = SpdInverse::new(&hessian(&s))?;
         let phi = h.solve(&(so3::vee(&s) * 2.0));
-        *r *= cayley(&phi);
         if phi.norm_squared() <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
-            return true;
+            let phi_hat = so3::hat(&phi);
+            *r += *r * phi_hat;
+            let s = s - phi_hat * s;
+            let p = (s + s.transpose()) * 0.5;
+            let h = SpdInverse::new(&hessian(&p))?;
+            return Some((p, h));
         }
+        *r *= cayley(&phi);
     }
-    false
+    None
 }
 
 /// R ← R (3I − RᵀR)/2: one Newton–Schulz step back onto O(3).
@@ -271,14 +311,48 @@ fn reorthonormalize(r: &mut Matrix3<f64>) {
     *r *= Matrix3::identity() * 1.5 - rtr * 0.5;
 }
 
-/// The smallest singular value of A from the eigenvalues of P = RᵀA: the
-/// Procrustes sign fix leaves at most the smallest-magnitude eigenvalue
-/// negative, so σ_min = |λ_min(P)|.
-fn smallest_singular_value(p: &Matrix3<f64>) -> f64 {
-    smallest_eigenvalue(p).abs()
+/// Rayleigh-quotient iterations from `v` (the previous pose's eigenvector of
+/// λ_min), then a proof that the result is λ_min: P − (λ − δ)I positive
+/// definite, δ = 1e-13·Σ|P_ii|. `None` if the proof fails (eigenvalues crossed).
+#[inline]
+fn track_smallest_eigenpair(p: &Matrix3<f64>, v: &Vector3<f64>) -> Option<(f64, Vector3<f64>)> {
+    let scale = p[(0, 0)].abs() + p[(1, 1)].abs() + p[(2, 2)].abs();
+    let mut v = *v;
+    let mut lambda = v.dot(&(p * v));
+    for _ in 0..4 {
+        // (P − λI)⁻¹v ∝ adj(P − λI)v; the adjugate stays finite at convergence.
+        let (a, b, c) = (p[(0, 0)] - lambda, p[(1, 1)] - lambda, p[(2, 2)] - lambda);
+        let (d, e, f) = (p[(0, 1)], p[(0, 2)], p[(1, 2)]);
+        let adj = Matrix3::new(
+            b * c - f * f,
+            e * f - d * c,
+            d * f - e * b,
+            e * f - d * c,
+            a * c - e * e,
+            d * e - a * f,
+            d * f - e * b,
+            d * e - a * f,
+            a * b - d * d,
+        );
+        let y = adj * v;
+        let n2 = y.norm_squared();
+        if !n2.is_finite() || n2 <= f64::MIN_POSITIVE {
+            break;
+        }
+        v = y / n2.sqrt();
+        let previous = lambda;
+        lambda = v.dot(&(p * v));
+        // Cubic convergence: a change this small leaves an error far below it.
+        if (previous - lambda).abs() <= 1e-9 * scale {
+            break;
+        }
+    }
+    let delta = 1e-13 * scale;
+    above(p, lambda - delta).then_some((lambda, v))
 }
 
-/// λ_min of a symmetric 3×3 matrix to an absolute error of a few ε‖P‖.
+/// λ_min and a unit eigenvector of a symmetric 3×3 matrix, to an absolute error
+/// of a few ε‖P‖.
 ///
 /// The trigonometric solution of the characteristic cubic, λ = q + 2ρ cos(φ + 2πk/3)
 /// with cos 3φ = r, is accurate for the eigenvalue that stands apart, but loses
@@ -287,7 +361,7 @@ fn smallest_singular_value(p: &Matrix3<f64>) -> f64 {
 /// apart, is deflated: its eigenvector from a cross product of two rows of
 /// P − λ_max I, then the symmetric 2×2 compression on its orthogonal complement
 /// gives the pair stably.
-fn smallest_eigenvalue(p: &Matrix3<f64>) -> f64 {
+fn smallest_eigenpair(p: &Matrix3<f64>) -> (f64, Vector3<f64>) {
     let q = p.trace() / 3.0;
     let (b00, b11, b22) = (p[(0, 0)] - q, p[(1, 1)] - q, p[(2, 2)] - q);
     let (b01, b02, b12) = (
@@ -298,33 +372,35 @@ fn smallest_eigenvalue(p: &Matrix3<f64>) -> f64 {
     let norm2 = b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * (b01 * b01 + b02 * b02 + b12 * b12);
     let radius = (norm2 / 6.0).sqrt();
     if radius.is_nan() || radius <= f64::MIN_POSITIVE {
-        return q;
+        return (q, Vector3::x());
     }
     let det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02)
         + b02 * (b01 * b12 - b11 * b02);
     let r = (0.5 * det / (radius * radius * radius)).clamp(-1.0, 1.0);
     let phi = r.acos() / 3.0;
     if r <= 0.5 {
-        return q + 2.0 * radius * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+        let lambda = q + 2.0 * radius * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+        let v = null_vector(
+            b00 + q - lambda,
+            b11 + q - lambda,
+            b22 + q - lambda,
+            b01,
+            b02,
+            b12,
+        );
+        return (lambda, v.unwrap_or_else(Vector3::x));
     }
     let lambda_max = q + 2.0 * radius * phi.cos();
-    let m = [
-        Vector3::new(b00 + q - lambda_max, b01, b02),
-        Vector3::new(b01, b11 + q - lambda_max, b12),
-        Vector3::new(b02, b12, b22 + q - lambda_max),
-    ];
-    let candidates = [m[0].cross(&m[1]), m[0].cross(&m[2]), m[1].cross(&m[2])];
-    let mut v = candidates[0];
-    for c in &candidates[1..] {
-        if c.norm_squared() > v.norm_squared() {
-            v = *c;
-        }
-    }
-    let n2 = v.norm_squared();
-    if !n2.is_finite() || n2 <= 0.0 {
-        return q - radius;
-    }
-    let v = v / n2.sqrt();
+    let Some(v) = null_vector(
+        b00 + q - lambda_max,
+        b11 + q - lambda_max,
+        b22 + q - lambda_max,
+        b01,
+        b02,
+        b12,
+    ) else {
+        return (q - radius, Vector3::x());
+    };
     // An orthonormal basis (e1, e2) of v⊥, from the axis least aligned with v.
     let axis = if v.x.abs() <= v.y.abs() && v.x.abs() <= v.z.abs() {
         Vector3::x()
@@ -339,7 +415,58 @@ fn smallest_eigenvalue(p: &Matrix3<f64>) -> f64 {
     let pe1 = sym * e1;
     let pe2 = sym * e2;
     let (c11, c22, c12) = (e1.dot(&pe1), e2.dot(&pe2), e1.dot(&pe2));
-    0.5 * (c11 + c22) - (0.5 * (c11 - c22)).hypot(c12)
+    let half = 0.5 * (c11 - c22);
+    let lambda = 0.5 * (c11 + c22) - (half * half + c12 * c12).sqrt();
+    // The 2×2 eigenvector: (c12, λ − c11) or (λ − c22, c12), whichever is larger.
+    let (u1, u2) = (c12, lambda - c11);
+    let (w1, w2) = (lambda - c22, c12);
+    let (x1, x2) = if u1 * u1 + u2 * u2 >= w1 * w1 + w2 * w2 {
+        (u1, u2)
+    } else {
+        (w1, w2)
+    };
+    let n = (x1 * x1 + x2 * x2).sqrt();
+    let vector = if n > f64::MIN_POSITIVE {
+        (e1 * x1 + e2 * x2) / n
+    } else if c11 <= c22 {
+        e1
+    } else {
+        e2
+    };
+    (lambda, vector)
+}
+
+/// A unit vector spanning the null space of a rank-2 symmetric matrix, as
+/// the largest cross product of two of its rows.
+fn null_vector(a: f64, b: f64, c: f64, d: f64, e: f64, f: f64) -> Option<Vector3<f64>> {
+    let rows = [
+        Vector3::new(a, d, e),
+        Vector3::new(d, b, f),
+        Vector3::new(e, f, c),
+    ];
+    let candidates = [
+        rows[0].cross(&rows[1]),
+        rows[0].cross(&rows[2]),
+        rows[1].cross(&rows[2]),
+    ];
+    let mut v = candidates[0];
+    for x in &candidates[1..] {
+        if x.norm_squared() > v.norm_squared() {
+            v = *x;
+        }
+    }
+    let n2 = v.norm_squared();
+    (n2.is_finite() && n2 > 0.0).then(|| v / n2.sqrt())
+}
+
+/// Whether P − mI is positive definite (Sylvester's criterion), i.e. λ_min(P) > m.
+#[inline]
+fn above(p: &Matrix3<f64>, m: f64) -> bool {
+    let (a, b, c) = (p[(0, 0)] - m, p[(1, 1)] - m, p[(2, 2)] - m);
+    let (d, e, f) = (p[(0, 1)], p[(0, 2)], p[(1, 2)]);
+    let minor = a * b - d * d;
+    let det = a * (b * c - f * f) + d * (e * f - d * c) + e * (d * f - e * b);
+    a > 0.0 && minor > 0.0 && det > 0.0
 }
 
 /// The least-norm solution of a singular (or non-finite) symmetric system; zero if
@@ -356,14 +483,34 @@ fn least_norm_solve(h: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
 }
 
 impl WarmStart {
+    /// Records the pose just computed; forgets the history where ω is undefined.
+    #[inline]
+    fn remember(&mut self, t: f64, rotation: Matrix3<f64>, w: Vector3<f64>, defined: bool) {
+        if defined {
+            self.before = self.previous.map(|(tp, _, wp)| (tp, wp));
+            self.previous = Some((t, rotation, w));
+        } else {
+            self.before = None;
+            self.previous = None;
+        }
+    }
+
     /// The projection of A(t), warm-started when possible.
     fn project(&mut self, t: f64, a: &Matrix3<f64>) -> Polar {
-        let mut rotation = None;
         if let Some((t_prev, r_prev, w_prev)) = self.previous {
-            // Advance the previous pose by its angular velocity (a first-order predictor).
-            let step = w_prev * (t - t_prev);
+            // Predict R(t) = R(t_prev) exp(Ω) with Ω = ωΔt + ½ω̇Δt² + O(Δt³), ω̇ by
+            // the difference of the last two exact ω: one Newton step then
+            // usually reaches full precision.
+            let dt = t - t_prev;
+            let mut step = w_prev * dt;
+            if let Some((t_before, w_before)) = self.before {
+                let h = t_prev - t_before;
+                if h > 0.0 && dt.abs() <= 4.0 * h {
+                    step += (w_prev - w_before) * (0.5 * dt * dt / h);
+                }
+            }
             let mut r = if step.norm_squared() < 1.0 {
-                r_prev * cayley(&step)
+                r_prev * rotation_of(&step)
             } else {
                 r_prev
             };
@@ -372,40 +519,41 @@ impl WarmStart {
                 reorthonormalize(&mut r);
                 self.since_reorthonormalized = 0;
             }
-            if newton_polar(&mut r, a) {
-                rotation = Some(r);
+            if let Some((p, h)) = newton_polar(&mut r, a) {
+                return Polar {
+                    rotation: r,
+                    p,
+                    h: Some(h),
+                };
             }
         }
-        let rotation = match rotation {
-            Some(r) => r,
-            None => {
-                self.since_reorthonormalized = 0;
-                match procrustes_svd(a) {
-                    Some(r) => {
-                        // The SVD leaves a residual of order ε·σ₁/(σ_i − σ_j) when the
-                        // singular values cluster (at t = 0, M(0)W = R(0)W); Newton
-                        // from it removes that. Where Newton cannot run, the SVD stands.
-                        let mut polished = r;
-                        if newton_polar(&mut polished, a) {
-                            polished
-                        } else {
-                            r
-                        }
-                    }
-                    None => {
-                        return Polar {
-                            rotation: Matrix3::repeat(f64::NAN),
-                            p: Matrix3::repeat(f64::NAN),
-                            h: None,
-                        }
-                    }
-                }
-            }
+        self.since_reorthonormalized = 0;
+        let Some(svd_rotation) = procrustes_svd(a) else {
+            return Polar {
+                rotation: Matrix3::repeat(f64::NAN),
+                p: Matrix3::repeat(f64::NAN),
+                h: None,
+            };
         };
-        let s = rotation.tr_mul(a);
+        // The SVD leaves a residual of order ε·σ₁/(σ_i − σ_j) when the singular
+        // values cluster (at t = 0, M(0)W = R(0)W); Newton from it removes that.
+        // Where Newton cannot run (no unique maximizer), the SVD stands.
+        let mut rotation = svd_rotation;
+        if let Some((p, h)) = newton_polar(&mut rotation, a) {
+            return Polar {
+                rotation,
+                p,
+                h: Some(h),
+            };
+        }
+        let s = svd_rotation.tr_mul(a);
         let p = (s + s.transpose()) * 0.5;
-        let h = Ldl::new(&hessian(&p));
-        Polar { rotation, p, h }
+        let h = SpdInverse::new(&hessian(&p));
+        Polar {
+            rotation: svd_rotation,
+            p,
+            h,
+        }
     }
 }
 
@@ -481,6 +629,7 @@ impl Projection {
             curve,
             warm: WarmStart::default(),
             min_singular_value: end_value,
+            min_eigenvector: None,
         }
     }
 
@@ -531,7 +680,7 @@ impl Projection {
         let h_dot = hessian(&p_dot);
         let x = r.tr_mul(&self.curve.a_ddot(t)) - w_hat * rt_a_dot;
         let w_dot = polar.solve(&(so3::vee(&x) * 2.0 - h_dot * w));
-        warm.previous = polar.h.map(|_| (t, r, w));
+        warm.remember(t, r, w, polar.h.is_some());
         (w, w_dot)
     }
 
@@ -558,13 +707,29 @@ impl Trajectory for Projection {
     fn state(&mut self, t: f64) -> State {
         let a = self.curve.a(t);
         let polar = self.warm.project(t, &a);
-        let sigma = smallest_singular_value(&polar.p);
+        // σ_min(A) = |λ_min(P)| ≥ the running minimum m when P − mI is positive
+        // definite (Sylvester, a few flops); only otherwise is λ_min computed.
+        // The Procrustes sign fix leaves at most the smallest-magnitude eigenvalue
+        // of P negative, so σ_min(A) = |λ_min(P)|. It is tracked by Rayleigh
+        // quotients from the last eigenvector, with the trigonometric solution as
+        // the fallback.
+        let sigma = if polar.h.is_some() && above(&polar.p, self.min_singular_value) {
+            self.min_singular_value
+        } else {
+            let tracked = self
+                .min_eigenvector
+                .and_then(|v| track_smallest_eigenpair(&polar.p, &v));
+            let (lambda, v) = tracked.unwrap_or_else(|| smallest_eigenpair(&polar.p));
+            self.min_eigenvector = Some(v);
+            lambda.abs()
+        };
         // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
         // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
         // undefined: it is the least-norm solution and the next pose restarts by SVD.
         let rt_a_dot = polar.rotation.tr_mul(&self.curve.a_dot(t));
         let angular_velocity = polar.solve(&(so3::vee(&rt_a_dot) * 2.0));
-        self.warm.previous = polar.h.map(|_| (t, polar.rotation, angular_velocity));
+        self.warm
+            .remember(t, polar.rotation, angular_velocity, polar.h.is_some());
         if sigma.is_nan() || polar.h.is_none() {
             self.min_singular_value = 0.0;
         } else if sigma < self.min_singular_value {

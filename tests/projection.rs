@@ -479,7 +479,8 @@ proptest! {
                 "t {}: {:e}", t, (s.rotation - r).abs().max());
         }
         let min_sv = reference.iter().map(|x| x.1.min()).fold(w.diagonal().min(), f64::min);
-        prop_assert!((p.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv));
+        prop_assert!((p.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
+            "{} vs {}", p.min_singular_value(), min_sv);
     }
 
     /// Premultiplying both ends by A₀ = (R₀, d₀) premultiplies the motion; ω is unchanged.
