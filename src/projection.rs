@@ -69,8 +69,8 @@ struct Curve {
 struct WarmStart {
     /// t, R and ω of the last pose.
     previous: Option<(f64, Matrix3<f64>, Vector3<f64>)>,
-    /// t and ω of the pose before it, for the second-order predictor.
-    before: Option<(f64, Vector3<f64>)>,
+    /// t and ω of the two poses before it (most recent first), for the predictor.
+    history: [Option<(f64, Vector3<f64>)>; 2],
     since_reorthonormalized: u32,
 }
 
@@ -292,16 +292,43 @@ fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>,
         let h = SpdInverse::new(&hessian(&s))?;
         let phi = h.solve(&(so3::vee(&s) * 2.0));
         if phi.norm_squared() <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
-            let phi_hat = so3::hat(&phi);
-            *r += *r * phi_hat;
-            let s = s - phi_hat * s;
-            let p = (s + s.transpose()) * 0.5;
+            *r += skew_product(r, &phi);
+            let p = symmetric_part_after_step(&s, &phi);
             let h = SpdInverse::new(&hessian(&p))?;
             return Some((p, h));
         }
         *r *= cayley(&phi);
     }
     None
+}
+
+/// R φ̂, column by column: (Rφ̂)e_j = R(φ × e_j).
+#[inline]
+fn skew_product(r: &Matrix3<f64>, phi: &Vector3<f64>) -> Matrix3<f64> {
+    let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+    // φ × e₁ = (0, φz, −φy), φ × e₂ = (−φz, 0, φx), φ × e₃ = (φy, −φx, 0).
+    let k0 = c1 * phi.z - c2 * phi.y;
+    let k1 = c2 * phi.x - c0 * phi.z;
+    let k2 = c0 * phi.y - c1 * phi.x;
+    Matrix3::from_columns(&[k0, k1, k2])
+}
+
+/// sym((I − φ̂)S) = sym(S) − sym(φ̂S), the 6 distinct entries only.
+#[inline]
+fn symmetric_part_after_step(s: &Matrix3<f64>, phi: &Vector3<f64>) -> Matrix3<f64> {
+    // Row i of φ̂S is (φ × column… ) : (φ̂S)_ij = Σ_k φ̂_ik S_kj.
+    let (x, y, z) = (phi.x, phi.y, phi.z);
+    let m = |i: usize, j: usize| -> f64 {
+        match i {
+            0 => -z * s[(1, j)] + y * s[(2, j)],
+            1 => z * s[(0, j)] - x * s[(2, j)],
+            _ => -y * s[(0, j)] + x * s[(1, j)],
+        }
+    };
+    let sym = |i: usize, j: usize| 0.5 * ((s[(i, j)] + s[(j, i)]) - (m(i, j) + m(j, i)));
+    let (p00, p11, p22) = (sym(0, 0), sym(1, 1), sym(2, 2));
+    let (p01, p02, p12) = (sym(0, 1), sym(0, 2), sym(1, 2));
+    Matrix3::new(p00, p01, p02, p01, p11, p12, p02, p12, p22)
 }
 
 /// R ← R (3I − RᵀR)/2: one Newton–Schulz step back onto O(3).
@@ -487,28 +514,47 @@ impl WarmStart {
     #[inline]
     fn remember(&mut self, t: f64, rotation: Matrix3<f64>, w: Vector3<f64>, defined: bool) {
         if defined {
-            self.before = self.previous.map(|(tp, _, wp)| (tp, wp));
+            self.history = [self.previous.map(|(tp, _, wp)| (tp, wp)), self.history[0]];
             self.previous = Some((t, rotation, w));
         } else {
-            self.before = None;
+            self.history = [None, None];
             self.previous = None;
         }
+    }
+
+    /// Ω with R(t_prev + Δ) ≈ R(t_prev) exp(Ω̂), from the Magnus expansion of
+    /// Ṙ = Rω̂ with ω(t_prev + τ) ≈ ω + ω̇τ + ½ω̈τ²:
+    /// Ω = ωΔ + ½ω̇Δ² + Δ³(ω̈/6 + ω × ω̇/12) + O(Δ⁴). ω̇ and ω̈ come from the
+    /// quadratic through the last three exact ω (lower order with less history),
+    /// so that one Newton step usually reaches full precision.
+    #[inline]
+    fn predicted_step(&self, t_prev: f64, w_prev: Vector3<f64>, dt: f64) -> Vector3<f64> {
+        let mut step = w_prev * dt;
+        let Some((t1, w1)) = self.history[0] else {
+            return step;
+        };
+        let h1 = t_prev - t1;
+        if !(h1 > 0.0 && dt.abs() <= 4.0 * h1) {
+            return step;
+        }
+        let d01 = (w_prev - w1) / h1;
+        let (w_dot, w_ddot) = match self.history[1] {
+            Some((t2, w2)) if t1 - t2 > 0.0 && t_prev - t2 <= 3.0 * h1 => {
+                let d12 = (w1 - w2) / (t1 - t2);
+                let d012 = (d01 - d12) / (t_prev - t2);
+                (d01 + d012 * h1, d012 * 2.0)
+            }
+            _ => (d01, Vector3::zeros()),
+        };
+        step +=
+            w_dot * (0.5 * dt * dt) + (w_ddot / 6.0 + w_prev.cross(&w_dot) / 12.0) * (dt * dt * dt);
+        step
     }
 
     /// The projection of A(t), warm-started when possible.
     fn project(&mut self, t: f64, a: &Matrix3<f64>) -> Polar {
         if let Some((t_prev, r_prev, w_prev)) = self.previous {
-            // Predict R(t) = R(t_prev) exp(Ω) with Ω = ωΔt + ½ω̇Δt² + O(Δt³), ω̇ by
-            // the difference of the last two exact ω: one Newton step then
-            // usually reaches full precision.
-            let dt = t - t_prev;
-            let mut step = w_prev * dt;
-            if let Some((t_before, w_before)) = self.before {
-                let h = t_prev - t_before;
-                if h > 0.0 && dt.abs() <= 4.0 * h {
-                    step += (w_prev - w_before) * (0.5 * dt * dt / h);
-                }
-            }
+            let step = self.predicted_step(t_prev, w_prev, t - t_prev);
             let mut r = if step.norm_squared() < 1.0 {
                 r_prev * rotation_of(&step)
             } else {
