@@ -86,7 +86,18 @@ pub fn gauss_nodes() -> impl Iterator<Item = (f64, f64)> {
 /// `f` is called 128 times with increasing t, so a warm-started trajectory can be
 /// evaluated inside it.
 pub fn integrate(mut f: impl FnMut(f64) -> f64) -> f64 {
-    gauss_nodes().map(|(t, w)| w * f(t)).sum()
+    // Panel by panel, compensated across panels, to keep rounding near ε.
+    let h = 1.0 / GAUSS_PANELS as f64;
+    let mut sum = 0.0;
+    let mut compensation = 0.0;
+    for p in 0..GAUSS_PANELS {
+        let value = gauss_panel(&mut f, p as f64 * h, (p + 1) as f64 * h);
+        let y = value - compensation;
+        let t = sum + y;
+        compensation = (t - sum) - y;
+        sum = t;
+    }
+    sum
 }
 
 /// The 8-point Gauss–Legendre rule on [a, b].

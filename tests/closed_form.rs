@@ -85,12 +85,17 @@ fn satisfies_the_geodesic_equations_12_and_13() {
 fn energy_is_the_integral_of_the_metric() {
     let bc = paper_boundary();
     for body in [cube(), slab()] {
-        let g = ClosedFormGeodesic::bi_invariant(&body, &bc).unwrap();
+        let mut g = ClosedFormGeodesic::bi_invariant(&body, &bc).unwrap();
         let w = g.angular_velocity();
+        let quadrature = se3_motion::functionals::integrate(|t| {
+            let s = g.state(t);
+            se3_motion::functionals::energy_density(&body, &s.angular_velocity, &s.velocity)
+        });
         let v = bc.end.position - bc.start.position;
         let gw = body.inertia_matrix() * w;
         let expected = w.dot(&gw) + body.mass() * v.dot(&v);
         assert!((g.energy() - expected).abs() < 1e-12 * expected);
+        assert!((quadrature - expected).abs() < 1e-12 * expected);
         // ‖ω₀‖ is the rotation angle, π√14/6 for the paper's case.
         assert!((w.norm() - PI * 14f64.sqrt() / 6.0).abs() < 1e-12);
     }
