@@ -397,14 +397,17 @@ impl Problem {
                 ClosedFormGeodesic::new(&self.body, &self.boundary)?;
             }
             (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
+                // Word for word the relaxation's own error (tests/solve.rs checks).
+                let g = self.body.inertia();
                 return Err(Error::unsupported(
                     "method",
                     format!(
-                        "the relaxation solves minimum-acceleration motions (20) for isotropic \
-                         bodies (G = αI) only, got inertia {}; use \"projection\"",
-                        format_vector(&self.body.inertia())
+                        "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
+                         not in the paper's method: the relaxation solves (20), which holds for \
+                         G = αI only; use \"projection\"",
+                        g.x, g.y, g.z
                     ),
-                ))
+                ));
             }
             _ => {}
         }
@@ -659,15 +662,6 @@ fn nearest_rotation(r: &Matrix3<f64>) -> Matrix3<f64> {
         }
     }
     r
-}
-
-fn format_vector(v: &Vector3<f64>) -> String {
-    format!(
-        "[{}, {}, {}]",
-        format_number(v.x),
-        format_number(v.y),
-        format_number(v.z)
-    )
 }
 
 /// The entries of an object, checked against its allowed field names.

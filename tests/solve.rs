@@ -5,7 +5,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 use se3_motion::closed_form::ClosedFormGeodesic;
-use se3_motion::{so3, solve, solve_poses_into, Error, Kind, Method, Motion, Problem};
+use se3_motion::{
+    so3, solve, solve_poses_into, Error, Kind, Method, MethodChoice, Motion, Problem,
+    RelaxationOptions,
+};
 
 fn paper(kind: &str, inertia: &str, method: &str, samples: usize) -> Problem {
     let json = format!(
@@ -190,4 +193,31 @@ fn a_relaxation_that_cannot_converge_is_an_error_not_a_motion() {
         }
         other => panic!("expected NotConverged, got {other:?}"),
     }
+}
+
+#[test]
+fn problem_validation_reports_the_solvers_own_errors() {
+    // Problem rejects requests a method cannot serve with the message the
+    // method itself would give, so the CLI and JS users see one wording.
+    let p = paper("minimum-acceleration", SLAB, "projection", 11);
+    let e = p
+        .clone()
+        .with_method(MethodChoice::Relaxation)
+        .expect_err("anisotropic minimum acceleration");
+    let direct = se3_motion::relaxation::solve(
+        Kind::MinimumAcceleration,
+        p.body(),
+        p.boundary(),
+        &RelaxationOptions::default(),
+    )
+    .expect_err("the relaxation refuses too");
+    assert_eq!(e, direct);
+
+    let g = paper("geodesic", SLAB, "relaxation", 11);
+    let e = g
+        .clone()
+        .with_method(MethodChoice::ClosedForm)
+        .expect_err("anisotropic closed form");
+    let direct = ClosedFormGeodesic::new(g.body(), g.boundary()).expect_err("refuses");
+    assert_eq!(e, direct);
 }
