@@ -13,6 +13,8 @@ use crate::projection::Projection;
 use crate::relaxation::{self, RelaxedMotion};
 
 /// A solved motion of whichever method ran, before sampling.
+// One value per solve, on the stack: boxing the large variant would only add an allocation.
+#[allow(clippy::large_enum_variant)]
 enum Solved {
     ClosedForm(ClosedFormGeodesic),
     Projection(Projection),
