@@ -241,3 +241,31 @@ fn usage_errors() {
     let a = a.to_str().expect("UTF-8 path");
     assert_bad_input(&run(&[a, a], None), "arguments", "at most one");
 }
+
+#[test]
+fn boundary_velocities_too_large_to_converge() {
+    // ‖ω‖ ≈ 1,700 rad per unit time: no relaxation converges; the CLI says so
+    // on one line and prints no motion.
+    let text = r#"{"kind": "minimum-acceleration", "body": {"inertia": [4, 4, 4], "mass": 12},
+      "start": {"rotation": [0, 0, 0], "position": [0, 0, 0],
+                "angularVelocity": [1000, -1000, 1000], "velocity": [1, 1, 1]},
+      "end": {"rotation": [0.5, 1, 1.5], "position": [8, 10, 12],
+              "angularVelocity": [-1000, 1000, 1000], "velocity": [1, 5, 3]}}"#;
+    let o = run(&[], Some(text.as_bytes()));
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(o.stdout.is_empty());
+    assert_eq!(err.lines().count(), 1, "{err:?}");
+    assert!(err.contains("did not converge"), "{err}");
+    let field = err.split(": ").next().unwrap_or_default();
+    assert!(
+        [
+            "start.angularVelocity",
+            "end.angularVelocity",
+            "maxIterations",
+            "mesh"
+        ]
+        .contains(&field),
+        "{err}"
+    );
+}
