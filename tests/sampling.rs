@@ -309,6 +309,7 @@ fn json_has_the_issue_field_names_and_round_trips() {
     let mut expected = vec![
         "kind",
         "method",
+        "samples",
         "times",
         "poses",
         "positions",
@@ -328,6 +329,7 @@ fn json_has_the_issue_field_names_and_round_trips() {
     assert_eq!(v["method"], "relaxation");
     assert_eq!(v["branch"], "long");
     assert_eq!(v["mesh"], 40);
+    assert_eq!(v["samples"], 5);
     assert_eq!(v["iterations"], 3);
     let numbers = |key: &str| -> Vec<f64> {
         v[key]

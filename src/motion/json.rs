@@ -1,14 +1,14 @@
 //! The result format: a [`Motion`] as camelCase JSON with flat arrays.
 //!
 //! ```json
-//! { "kind": "geodesic", "method": "relaxation", "times": [..], "poses": [..],
+//! { "kind": "geodesic", "method": "relaxation", "samples": 101, "times": [..], "poses": [..],
 //!   "positions": [..], "quaternions": [..], "rotationVectors": [..],
 //!   "angularVelocities": [..], "velocities": [..],
 //!   "energy": 1234.5, "iterations": 4, "residual": 1e-12,
 //!   "mesh": 40, "branch": "short" }
 //! ```
 //!
-//! `mesh` and `branch` appear when the method reports them (relaxation; the
+//! `samples` is the length of `times` (as in the JS result). `mesh` and `branch` appear when the method reports them (relaxation; the
 //! closed form reports its branch), `minSingularValue` for the projection.
 
 use super::{Motion, MotionSummary};
@@ -19,6 +19,7 @@ use serde::ser::{Serialize, Serializer};
 struct MotionJson<'a> {
     kind: &'static str,
     method: &'static str,
+    samples: usize,
     times: &'a [f64],
     poses: &'a [f64],
     positions: &'a [f64],
@@ -58,6 +59,7 @@ impl Serialize for Motion {
         MotionJson {
             kind: self.kind.as_str(),
             method: self.method.as_str(),
+            samples: self.times.len(),
             times: &self.times,
             poses: &self.poses,
             positions: &self.positions,
