@@ -713,9 +713,26 @@ impl<'a> Fields<'a> {
     }
 }
 
+/// The dotted path of `key` in the object at `prefix`. A key that is not a
+/// plain name (empty, or with spaces, dots, control characters) is quoted and
+/// escaped, and a long one shortened, so that every message stays one short line.
 fn join(prefix: &str, key: &str) -> String {
-    if prefix.is_empty() {
+    const MAX: usize = 40;
+    let plain = !key.is_empty()
+        && key.len() <= MAX
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    let key = if plain {
         key.to_owned()
+    } else if key.chars().count() > MAX {
+        let head: String = key.chars().take(MAX).collect();
+        format!("{head:?}…")
+    } else {
+        format!("{key:?}")
+    };
+    if prefix.is_empty() {
+        key
     } else {
         format!("{prefix}.{key}")
     }

@@ -319,6 +319,14 @@ fn unknown_fields_at_every_level() {
         "end.colour",
         &["unknown field"],
     );
+    // Keys that are not plain names are quoted, so the path stays readable and one line.
+    assert_error(&with(base(), "", 1.0.into()), "\"\"", &["unknown field"]);
+    let odd = with(
+        base(),
+        "body",
+        json(r#"{"inertia": [4, 4, 4], "mass": 12, "a\nb": 1}"#),
+    );
+    assert_error(&odd, "body.\"a\\nb\"", &["unknown field"]);
 }
 
 #[test]
@@ -745,4 +753,116 @@ fn builder_checks_the_same_rules() {
         Problem::geodesic(cube, b).expect_err("half-turn").field(),
         "end.rotation"
     );
+}
+
+mod hostile {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Arbitrary value trees, numbers included NaN, ±∞, huge and fractional.
+    fn value() -> impl Strategy<Value = Value> {
+        let number = prop_oneof![
+            any::<f64>(),
+            Just(f64::NAN),
+            Just(f64::INFINITY),
+            -5.0..5.0f64,
+            (0u32..20).prop_map(f64::from),
+        ];
+        let key = prop_oneof![
+            Just("kind".to_owned()),
+            Just("method".to_owned()),
+            Just("body".to_owned()),
+            Just("start".to_owned()),
+            Just("end".to_owned()),
+            Just("rotation".to_owned()),
+            Just("quaternion".to_owned()),
+            Just("position".to_owned()),
+            Just("inertia".to_owned()),
+            Just("mass".to_owned()),
+            Just("samples".to_owned()),
+            "[a-zA-Z]{0,8}",
+        ];
+        let leaf = prop_oneof![
+            Just(Value::Null),
+            any::<bool>().prop_map(Value::Bool),
+            number.prop_map(Value::Number),
+            prop_oneof![
+                Just("geodesic".to_owned()),
+                Just("minimum-acceleration".to_owned()),
+                Just("relaxation".to_owned()),
+                "\\PC{0,12}",
+            ]
+            .prop_map(Value::String),
+        ];
+        leaf.prop_recursive(4, 48, 6, move |inner| {
+            prop_oneof![
+                prop::collection::vec(inner.clone(), 0..6).prop_map(Value::Array),
+                prop::collection::vec((key.clone(), inner), 0..8).prop_map(Value::Object),
+            ]
+        })
+    }
+
+    /// The paper problem with one field replaced by an arbitrary value.
+    fn mutated() -> impl Strategy<Value = Value> {
+        let paths = prop::sample::select(vec![
+            "kind",
+            "method",
+            "body",
+            "body.inertia",
+            "body.inertia.1",
+            "body.mass",
+            "start",
+            "start.rotation",
+            "start.rotation.2",
+            "end.position",
+            "end.angularVelocity",
+            "end.velocity.0",
+            "samples",
+            "mesh",
+            "tolerance",
+            "maxIterations",
+            "kinematics",
+        ]);
+        (paths, value()).prop_map(|(path, v)| with(base(), path, v))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(512))]
+
+        /// Whatever the tree, validation returns, and an error is one line
+        /// `field: reason` with a non-empty field.
+        #[test]
+        fn any_value_tree_is_accepted_or_rejected_without_panic(v in value()) {
+            if let Err(e) = Problem::from_value(&v) {
+                prop_assert!(!e.field().is_empty());
+                prop_assert!(!e.to_string().contains('\n'));
+            }
+        }
+
+        #[test]
+        fn any_single_field_mutation_is_accepted_or_named(v in mutated()) {
+            match Problem::from_value(&v) {
+                Ok(p) => {
+                    // Whatever got through is usable: finite and within the limits.
+                    prop_assert!((2..=MAX_SAMPLES).contains(&p.samples()));
+                    let b = p.boundary();
+                    for end in [&b.start, &b.end] {
+                        prop_assert!(end.rotation.iter().all(|x| x.is_finite()));
+                        prop_assert!(end.position.iter().all(|x| x.is_finite()));
+                    }
+                }
+                Err(e) => {
+                    prop_assert!(!e.field().is_empty());
+                    prop_assert!(!e.to_string().contains('\n'));
+                }
+            }
+        }
+
+        #[test]
+        fn any_text_is_accepted_or_rejected_without_panic(text in "\\PC{0,64}") {
+            if let Err(e) = Problem::from_json(&text) {
+                prop_assert!(!e.to_string().contains('\n'));
+            }
+        }
+    }
 }
