@@ -7,7 +7,8 @@
 //! ([`Problem::from_json`], [`Problem::from_value`]) or with the builder
 //! ([`Problem::geodesic`], [`Problem::minimum_acceleration`], `with_*`).
 //! Both paths run the same checks, so a `Problem` that exists can be solved
-//! without computing anything from garbage.
+//! without computing anything from garbage. [`Problem::to_json`] writes a
+//! problem back in the same format.
 //!
 //! # The problem format (JSON, camelCase)
 //!
