@@ -7,7 +7,8 @@
 //! ([`Problem::from_json`], [`Problem::from_value`]) or with the builder
 //! ([`Problem::geodesic`], [`Problem::minimum_acceleration`], `with_*`).
 //! Both paths run the same checks, so a `Problem` that exists can be solved
-//! without computing anything from garbage.
+//! without computing anything from garbage. [`Problem::to_json`] writes a
+//! problem back in the same format.
 //!
 //! # The problem format (JSON, camelCase)
 //!
@@ -397,14 +398,17 @@ impl Problem {
                 ClosedFormGeodesic::new(&self.body, &self.boundary)?;
             }
             (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
+                // Word for word the relaxation's own error (tests/solve.rs checks).
+                let g = self.body.inertia();
                 return Err(Error::unsupported(
                     "method",
                     format!(
-                        "the relaxation solves minimum-acceleration motions (20) for isotropic \
-                         bodies (G = αI) only, got inertia {}; use \"projection\"",
-                        format_vector(&self.body.inertia())
+                        "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
+                         not in the paper's method: the relaxation solves (20), which holds for \
+                         G = αI only; use \"projection\"",
+                        g.x, g.y, g.z
                     ),
-                ))
+                ));
             }
             _ => {}
         }
@@ -661,15 +665,6 @@ fn nearest_rotation(r: &Matrix3<f64>) -> Matrix3<f64> {
     r
 }
 
-fn format_vector(v: &Vector3<f64>) -> String {
-    format!(
-        "[{}, {}, {}]",
-        format_number(v.x),
-        format_number(v.y),
-        format_number(v.z)
-    )
-}
-
 /// The entries of an object, checked against its allowed field names.
 struct Fields<'a> {
     entries: &'a [(String, Value)],
@@ -719,9 +714,26 @@ impl<'a> Fields<'a> {
     }
 }
 
+/// The dotted path of `key` in the object at `prefix`. A key that is not a
+/// plain name (empty, or with spaces, dots, control characters) is quoted and
+/// escaped, and a long one shortened, so that every message stays one short line.
 fn join(prefix: &str, key: &str) -> String {
-    if prefix.is_empty() {
+    const MAX: usize = 40;
+    let plain = !key.is_empty()
+        && key.len() <= MAX
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    let key = if plain {
         key.to_owned()
+    } else if key.chars().count() > MAX {
+        let head: String = key.chars().take(MAX).collect();
+        format!("{head:?}…")
+    } else {
+        format!("{key:?}")
+    };
+    if prefix.is_empty() {
+        key
     } else {
         format!("{prefix}.{key}")
     }
