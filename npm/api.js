@@ -1,21 +1,9 @@
 // The public API over the wasm-bindgen glue, shared by the Node and browser entries.
 import * as wasm from './dist/se3_motion.js';
+import { Se3MotionError } from './error.js';
+import { snapshot } from './snapshot.js';
 
-/**
- * Every error se3-motion throws. `message` is `field: reason`, as the CLI prints it.
- * `field` is the dotted path in the problem (e.g. `end.rotation`), `code` one of
- * `invalid-input`, `unsupported`, `not-converged`, `not-initialized`.
- */
-export class Se3MotionError extends Error {
-  constructor(message, { field, code, iterations, residual } = {}) {
-    super(message);
-    this.name = 'Se3MotionError';
-    this.field = field;
-    this.code = code;
-    if (iterations !== undefined) this.iterations = iterations;
-    if (residual !== undefined) this.residual = residual;
-  }
-}
+export { Se3MotionError };
 
 let ready = false;
 
@@ -35,8 +23,7 @@ function notReady() {
 // rethrow them as the exported class so that `instanceof Se3MotionError` works.
 function rethrow(error) {
   if (error instanceof Error && error.name === 'Se3MotionError' && !(error instanceof Se3MotionError)) {
-    const wrapped = new Se3MotionError(error.message, error);
-    throw wrapped;
+    throw new Se3MotionError(error.message, error);
   }
   throw error;
 }
@@ -44,8 +31,9 @@ function rethrow(error) {
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
 export function solve(problem) {
   if (!ready) throw notReady();
+  const plain = snapshot(problem);
   try {
-    return wasm.solve(problem);
+    return wasm.solvePlain(plain);
   } catch (error) {
     return rethrow(error);
   }
@@ -57,8 +45,9 @@ export function solve(problem) {
  */
 export function solveInto(problem, poses) {
   if (!ready) throw notReady();
+  const plain = snapshot(problem);
   try {
-    return wasm.solveInto(problem, poses);
+    return wasm.solveIntoPlain(plain, poses);
   } catch (error) {
     return rethrow(error);
   }

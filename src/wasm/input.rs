@@ -32,11 +32,10 @@ extern "C" {
     fn object_keys(value: &JsValue) -> core::result::Result<Array, JsValue>;
 }
 
-/// Parses a JS problem object: plain copy, then serde-wasm-bindgen into
-/// [`Value`], then the core's validation into [`Problem`].
-pub fn problem(input: &JsValue) -> Result<Problem> {
-    let plain = plain_copy(input)?;
-    // The copy holds plain data only, so this cannot fail; map it all the same.
+/// Parses plain data (see [`plain_copy`]) with serde-wasm-bindgen into
+/// [`Value`], then validates it into a [`Problem`] with the core's messages.
+pub fn problem_from_plain(plain: JsValue) -> Result<Problem> {
+    // Plain data always deserializes into a Value; map the error all the same.
     let value: Value = serde_wasm_bindgen::from_value(plain)
         .map_err(|e| Error::invalid("problem", format!("cannot be read: {e}")))?;
     Problem::from_value(&value)

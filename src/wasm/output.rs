@@ -7,9 +7,43 @@ use crate::motion::{Motion, MotionSummary};
 use js_sys::{Float64Array, Object, Reflect};
 use wasm_bindgen::JsValue;
 
+/// The result's property names, as JS strings made once: converting a Rust
+/// `&str` costs a UTF-8 decode per call, and a result has sixteen properties.
+const KEYS: [&str; 16] = [
+    "kind",
+    "method",
+    "samples",
+    "energy",
+    "iterations",
+    "residual",
+    "mesh",
+    "branch",
+    "minSingularValue",
+    "times",
+    "poses",
+    "positions",
+    "quaternions",
+    "rotationVectors",
+    "angularVelocities",
+    "velocities",
+];
+
+thread_local! {
+    static KEY_STRINGS: Vec<JsValue> = KEYS.iter().map(|k| JsValue::from_str(k)).collect();
+}
+
 /// Sets a data property on an object this module created; that cannot fail.
 pub(crate) fn set(object: &Object, key: &str, value: &JsValue) {
-    let _ = Reflect::set(object, &JsValue::from_str(key), value);
+    KEY_STRINGS.with(|keys| {
+        let cached = KEYS
+            .iter()
+            .position(|k| *k == key)
+            .and_then(|i| keys.get(i));
+        let _ = match cached {
+            Some(key) => Reflect::set(object, key, value),
+            None => Reflect::set(object, &JsValue::from_str(key), value),
+        };
+    });
 }
 
 fn array(values: &[f64]) -> JsValue {

@@ -54,11 +54,11 @@ test('a wrong buffer throws a Se3MotionError on field poses and writes nothing',
     80,
     'poses',
   ];
-  for (const poses of bad) {
+  for (const [index, poses] of bad.entries()) {
     assert.throws(
       () => solveInto(problem, poses),
       (error) => error instanceof Se3MotionError && error.field === 'poses' && error.code === 'invalid-input' && /^poses: /.test(error.message),
-      String(poses),
+      `bad buffer ${index}`,
     );
   }
   const shadowed = new Float64Array(80).fill(3);

@@ -1,0 +1,168 @@
+// `npm run bench`: median timings of the wasm package in one Node process, against
+// a three.js baseline (slerp + lerp + compose per pose, into a Float64Array) and the
+// native figures of the same cases (examples/bench_native.rs). Prints a markdown table.
+//   node scripts/bench.mjs [--quick]
+// Medians of batches of about 2 ms each; no figure here is asserted by any test.
+import { spawnSync } from 'node:child_process';
+import { join } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { buildPackage, targetDir } from './build.mjs';
+import { root, run } from './setup.mjs';
+
+const quick = process.argv.includes('--quick');
+const budgetMs = quick ? 150 : 600;
+// --only=WORD keeps the cases whose name contains WORD (the targets then cover what ran).
+const only = process.argv.find((a) => a.startsWith('--only='))?.slice(7);
+
+const boundary = {
+  start: { rotation: [0, 0, 0], position: [0, 0, 0], angularVelocity: [1, 2, 3], velocity: [1, 1, 1] },
+  end: {
+    rotation: [Math.PI / 6, Math.PI / 3, Math.PI / 2],
+    position: [8, 10, 12],
+    angularVelocity: [2, 1, 1],
+    velocity: [1, 5, 3],
+  },
+};
+const cube = { inertia: [4, 4, 4], mass: 12 };
+const slab = { inertia: [52, 4, 52], mass: 12 };
+
+/** The benchmark cases: each method at samples 101 and 1001; the relaxation at mesh 1000 and 10000. */
+export function cases() {
+  const list = [];
+  const add = (name, problem) => list.push({ name, problem: { ...boundary, ...problem } });
+  for (const samples of [101, 1001]) {
+    add(`closed form, cube geodesic, samples ${samples}`, { kind: 'geodesic', method: 'closed-form', body: cube, samples });
+    add(`projection, slab geodesic, samples ${samples}`, { kind: 'geodesic', method: 'projection', body: slab, samples });
+    add(`projection, cube min. acceleration, samples ${samples}`, { kind: 'minimum-acceleration', method: 'projection', body: cube, samples });
+    add(`relaxation, slab geodesic, samples ${samples}`, { kind: 'geodesic', method: 'relaxation', body: slab, samples });
+    add(`relaxation, cube min. acceleration, samples ${samples}`, { kind: 'minimum-acceleration', method: 'relaxation', body: cube, samples });
+  }
+  for (const mesh of [1000, 10000]) {
+    add(`relaxation, slab geodesic, mesh ${mesh}`, { kind: 'geodesic', method: 'relaxation', body: slab, samples: 101, mesh });
+    add(`relaxation, cube min. acceleration, mesh ${mesh}`, { kind: 'minimum-acceleration', method: 'relaxation', body: cube, samples: 101, mesh });
+  }
+  return only ? list.filter(({ name }) => name.includes(only)) : list;
+}
+
+/** Median seconds per call of `f`, from batches of about 2 ms, over about budgetMs after a warm-up. */
+function median(f) {
+  const now = () => Number(process.hrtime.bigint()) / 1e9;
+  let calls = 0;
+  const warm = now();
+  while (now() - warm < budgetMs / 4000 || calls < 3) {
+    f();
+    calls++;
+  }
+  const perCall = (now() - warm) / calls;
+  const batch = Math.max(1, Math.ceil(2e-3 / perCall));
+  const samples = [];
+  const start = now();
+  while (now() - start < budgetMs / 1000 || samples.length < 5) {
+    const t = now();
+    for (let i = 0; i < batch; i++) f();
+    samples.push((now() - t) / batch);
+  }
+  samples.sort((a, b) => a - b);
+  return samples[Math.floor(samples.length / 2)];
+}
+
+/** What a three.js user would do instead: slerp the rotation, lerp the position, compose, store. */
+function threeBaseline(THREE, samples) {
+  const q0 = new THREE.Quaternion(0, 0, 0, 1);
+  const axis = new THREE.Vector3(...boundary.end.rotation);
+  const q1 = new THREE.Quaternion().setFromAxisAngle(axis.clone().normalize(), axis.length());
+  const d0 = new THREE.Vector3(...boundary.start.position);
+  const d1 = new THREE.Vector3(...boundary.end.position);
+  const q = new THREE.Quaternion();
+  const d = new THREE.Vector3();
+  const one = new THREE.Vector3(1, 1, 1);
+  const m = new THREE.Matrix4();
+  const out = new Float64Array(16 * samples);
+  return () => {
+    for (let k = 0; k < samples; k++) {
+      const t = k / (samples - 1);
+      q.slerpQuaternions(q0, q1, t);
+      d.lerpVectors(d0, d1, t);
+      m.compose(d, q, one);
+      m.toArray(out, 16 * k);
+    }
+    return out;
+  };
+}
+
+function nativeTimings(list) {
+  run('cargo', ['build', '--release', '--example', 'bench_native']);
+  const result = spawnSync(join(targetDir, 'release', 'examples', 'bench_native'), [], {
+    input: JSON.stringify(list),
+    encoding: 'utf8',
+    env: { ...process.env, SE3_MOTION_BENCH_MS: String(budgetMs) },
+    maxBuffer: 1 << 26,
+  });
+  if (result.status !== 0) throw new Error(`bench_native failed: ${result.stderr}`);
+  return JSON.parse(result.stdout);
+}
+
+const format = (s) => (s >= 1e-3 ? `${(s * 1e3).toFixed(2)} ms` : `${(s * 1e6).toFixed(1)} µs`);
+
+export async function bench() {
+  await buildPackage();
+  const { solve, solveInto } = await import(pathToFileURL(join(root, 'npm', 'node.js')).href);
+  const THREE = await import(pathToFileURL(join(root, 'node_modules', 'three', 'build', 'three.module.js')).href);
+  const list = cases();
+  const native = nativeTimings(list);
+  const rows = [];
+  const wasm = {};
+  for (const { name, problem } of list) {
+    const poses = new Float64Array(16 * problem.samples);
+    solve(problem); // fails loudly here rather than inside a timing loop
+    const solveS = median(() => solve(problem));
+    const intoS = median(() => solveInto(problem, poses));
+    wasm[name] = { solve: solveS, solveInto: intoS };
+    const n = native[name];
+    rows.push(
+      `| ${name} | ${format(solveS)} | ${format(intoS)} | ${format(n.solve)} | ${format(n.solveInto)} | ` +
+        `${(solveS / n.solve).toFixed(2)}× | ${((intoS / problem.samples) * 1e9).toFixed(0)} ns |`,
+    );
+  }
+  const baseline = {};
+  for (const samples of [101, 1001]) baseline[samples] = median(threeBaseline(THREE, samples));
+
+  console.log(`\n### se3-motion benchmark (Node ${process.version}, medians)\n`);
+  console.log('| case | wasm solve | wasm solveInto | native solve | native solve_poses_into | wasm/native | wasm solveInto per pose |');
+  console.log('| --- | --- | --- | --- | --- | --- | --- |');
+  for (const row of rows) console.log(row);
+  console.log(`\n| three.js baseline (slerp + lerp + compose into Float64Array) | per call | per pose |`);
+  console.log('| --- | --- | --- |');
+  for (const samples of [101, 1001]) {
+    console.log(`| samples ${samples} | ${format(baseline[samples])} | ${((baseline[samples] / samples) * 1e9).toFixed(0)} ns |`);
+  }
+
+  console.log('\n### Targets\n');
+  const check = (ok, text) => console.log(`- ${ok ? 'met' : 'MISSED'}: ${text}`);
+  for (const samples of [101, 1001]) {
+    for (const kind of ['slab geodesic', 'cube min. acceleration']) {
+      const w = wasm[`projection, ${kind}, samples ${samples}`]?.solveInto;
+      if (w === undefined) continue;
+      const ratio = w / baseline[samples];
+      check(ratio <= 1.5, `projection (${kind}) ≤ 1.5× three.js per pose at samples ${samples}: ${ratio.toFixed(2)}×`);
+    }
+  }
+  const slab101 = wasm['relaxation, slab geodesic, samples 101']?.solve;
+  if (slab101 !== undefined) check(slab101 <= 0.3e-3, `relaxation slab geodesic, samples 101 ≤ 0.3 ms: ${format(slab101)}`);
+  let worst = ['', 0];
+  for (const { name } of list) {
+    const r = wasm[name].solve / native[name].solve;
+    if (r > worst[1]) worst = [name, r];
+  }
+  check(worst[1] <= 1.6, `wasm ≤ 1.6× native: worst ${worst[1].toFixed(2)}× (${worst[0]})`);
+  for (const kind of ['slab geodesic', 'cube min. acceleration']) {
+    const [fine, coarse] = [wasm[`relaxation, ${kind}, mesh 10000`], wasm[`relaxation, ${kind}, mesh 1000`]];
+    if (!fine || !coarse) continue;
+    const r = fine.solve / coarse.solve;
+    check(r <= 12, `10× the mesh ≤ 12× the time (${kind}): ${r.toFixed(1)}×`);
+  }
+}
+
+if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
+  await bench();
+}
