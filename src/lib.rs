@@ -30,12 +30,14 @@ mod solve;
 pub mod value;
 
 #[cfg(target_arch = "wasm32")]
-mod wasm;
+#[doc(hidden)]
+pub mod wasm;
 
 pub use body::Body;
 pub use boundary::{BoundaryConditions, Endpoint};
 pub use error::{Error, Result};
-pub use motion::{Branch, Kind, Method, Motion, State, Trajectory};
+pub use motion::{Branch, Kind, Method, Motion, MotionSummary, State, Trajectory};
 pub use problem::{MethodChoice, Problem};
 pub use relaxation::{Kinematics, RelaxationOptions};
+pub use solve::{solve, solve_poses_into};
 pub use value::Value;
