@@ -260,7 +260,6 @@ fn slab_geodesic_is_cheaper_than_the_bi_invariant_interpolant() {
 }
 
 #[test]
-#[ignore = "needs the projection method (geometry helper); enable once it lands on main"]
 fn slab_energy_ordering_relaxation_projection_bi_invariant() {
     let slab = slab();
     let boundary = paper_boundary(Matrix3::identity());
