@@ -266,6 +266,12 @@ fn slab_energy_ordering_relaxation_projection_bi_invariant() {
     let relaxed = solve(&slab, &boundary);
     let projection = se3_motion::projection::Projection::geodesic(&slab, &boundary).unwrap();
     let bi = se3_motion::closed_form::ClosedFormGeodesic::bi_invariant(&slab, &boundary).unwrap();
+    println!(
+        "slab energies: relaxation {} projection {} bi-invariant {}",
+        relaxed.energy,
+        projection.energy(),
+        bi.energy()
+    );
     assert!(
         relaxed.energy < projection.energy(),
         "{} vs {}",
