@@ -254,7 +254,7 @@ fn absurd_velocities_do_not_converge() {
             ..
         }) => {
             assert!(iterations > 0);
-            assert!(residual > 0.0);
+            assert!(residual > 0.0 && residual.is_finite());
             assert!(!field.is_empty());
         }
         other => panic!("expected NotConverged, got {other:?}"),

@@ -54,7 +54,9 @@ fn deform(
 }
 
 /// Solves `problem` on `m` uniform points by continuation from λ = 0.
-/// `first_failure` is returned if the continuation cannot reach λ = 1.
+/// If the continuation cannot reach λ = 1, `first_failure` is returned (with
+/// all iterations counted), or, when that has no finite residual (the guess
+/// left the chart), the failure of the last continuation step.
 pub(crate) fn solve_by_continuation(
     ode: &Ode,
     inertia: &Vector3<f64>,
@@ -70,10 +72,16 @@ pub(crate) fn solve_by_continuation(
     };
     let (ode0, inertia0, problem0) = deform(ode, inertia, problem, 0.0);
     let mut iterations = first_failure.iterations;
+    let mut reported = first_failure;
     let y0 = guess(&ode0, &problem0, &t);
     let mut current = match solve_on_mesh(&ode0, &inertia0, &problem0, t.clone(), y0, settings) {
         Ok(s) => s,
-        Err(_) => return Err(first_failure),
+        Err(e) => {
+            return Err(BranchFailure {
+                iterations: iterations + e.iterations,
+                ..first_failure
+            })
+        }
     };
     iterations += current.iterations;
     let mut lambda = 0.0;
@@ -83,7 +91,7 @@ pub(crate) fn solve_by_continuation(
         if solves >= MAX_SOLVES || step < MIN_STEP {
             return Err(BranchFailure {
                 iterations,
-                ..first_failure
+                ..reported
             });
         }
         solves += 1;
@@ -99,6 +107,9 @@ pub(crate) fn solve_by_continuation(
             }
             Err(e) => {
                 iterations += e.iterations;
+                if !reported.residual.is_finite() && e.residual.is_finite() {
+                    reported = e;
+                }
                 step *= 0.5;
             }
         }
