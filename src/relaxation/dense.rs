@@ -80,14 +80,14 @@ impl DenseSolver {
                 rhs.swap(j, piv);
             }
             let inv = 1.0 / mat[j * size + j];
+            // No skipping of zero multipliers: this is the paper's plain
+            // Gaussian elimination on the full matrix, blind to the band.
             for i in j + 1..size {
                 let factor = mat[i * size + j] * inv;
-                if factor != 0.0 {
-                    for c in j + 1..size {
-                        mat[i * size + c] -= factor * mat[j * size + c];
-                    }
-                    rhs[i] -= factor * rhs[j];
+                for c in j + 1..size {
+                    mat[i * size + c] -= factor * mat[j * size + c];
                 }
+                rhs[i] -= factor * rhs[j];
             }
         }
         for j in (0..size).rev() {
