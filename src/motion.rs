@@ -52,12 +52,16 @@ impl Method {
     }
 }
 
-/// Which branch of the rotation logarithm the motion follows from R(0) to R(1).
+/// Which branch of the rotation logarithm the motion follows from R(0) to R(1),
+/// i.e. which of the two homotopy classes of paths in SO(3) it lies in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Branch {
-    /// The rotation turns through θ = ‖log(R(0)ᵀR(1))‖ ≤ π about its axis.
+    /// The rotation turns through θ = ‖log(R(0)ᵀR(1))‖ ≤ π about its axis
+    /// (the class of paths homotopic to that turn).
     Short,
-    /// The rotation turns the other way round, through 2π − θ.
+    /// The rotation turns the other way round, through 2π − θ (the other
+    /// class; for minimum acceleration the relaxation also considers turning on
+    /// through θ + 2π, which is in this class too).
     Long,
 }
 
