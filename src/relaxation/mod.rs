@@ -3,14 +3,17 @@
 //! minimum-acceleration motions (G = αI), solved by fourth-order collocation
 //! and damped Newton with a block-banded linear solver.
 //!
-//! - [`chart`]: the rotation is solved in exponential coordinates τ about the
+//! Internals, one concern per file:
+//! - `chart`: the rotation is solved in exponential coordinates τ about the
 //!   midpoint of the branch, R(t) = R_c exp(τ̂(t)), so any start rotation and
 //!   relative rotations up to (and through) π stay far from the singularity of (7);
-//! - [`collocation`]: Lobatto IIIA / Hermite–Simpson equations and their exact Jacobian;
-//! - [`block_banded`]: the O(M·N³) Newton step; [`dense`]: the O((MN)³) reference;
-//! - [`newton`]: damped Newton, with [`continuation`] as its fallback; [`mesh`]: automatic mesh by Richardson estimates;
-//! - [`branches`]: the short and long branch of the logarithm, the cheaper returned;
-//! - [`interpolation`]: the fourth-order Hermite interpolant between mesh points.
+//! - `geodesic`, `minimum_acceleration`: the right-hand sides (23) and their exact Jacobians;
+//! - `collocation`: Lobatto IIIA / Hermite–Simpson equations and their Jacobian blocks;
+//! - `block_banded`: the O(M·N³) Newton step; `dense`: the O((MN)³) reference of section 6;
+//! - `newton`: damped Newton, with `continuation` as its fallback;
+//! - `mesh`: the automatic mesh by Richardson estimates;
+//! - `branches`: the short and long branch of the logarithm, the cheaper returned;
+//! - `interpolation`: the fourth-order Hermite interpolant between mesh points.
 //!
 //! The translation is polynomial, (13) linear and (21) cubic Hermite, and is not relaxed.
 //!
@@ -296,7 +299,7 @@ fn check_boundary(kind: Kind, boundary: &BoundaryConditions) -> Result<()> {
 }
 
 /// The field a failure is most likely due to, for the error message.
-fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure, mesh: Option<usize>) -> Error {
+fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure) -> Error {
     let velocity_field = match kind {
         Kind::Geodesic => "end.rotation",
         Kind::MinimumAcceleration => "start.angularVelocity",
@@ -336,7 +339,6 @@ fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure, mesh: Optio
             ),
         ),
     };
-    let _ = mesh;
     Error::NotConverged {
         field: field.to_string(),
         iterations: failure.iterations,
@@ -406,7 +408,7 @@ fn solve_with(
     };
     let result = request.solve(only);
     let solved: BranchSolution =
-        result.map_err(|(branch, failure)| failure_error(kind, branch, failure, options.mesh))?;
+        result.map_err(|(branch, failure)| failure_error(kind, branch, failure))?;
     let translation = Translation::new(kind, boundary);
     Ok(RelaxedMotion {
         energy: solved.rotational + translation.functional(kind, body.mass()),
