@@ -254,7 +254,9 @@ pub(crate) fn refine(
         // h needed for the target, with a safety factor; at least 1.5× finer.
         let intervals = (m_fine - 1) as f64;
         let wanted = intervals * (estimate / TARGET_ERROR).powf(0.25) * 1.25;
-        let next = (wanted.max(1.5 * intervals).ceil() as usize + 1).min(MAX_AUTO_MESH);
+        // (Clamped as a float first: the estimate may be huge or NaN.)
+        let next = (wanted.max(1.5 * intervals).min(MAX_AUTO_MESH as f64).ceil() as usize + 1)
+            .min(MAX_AUTO_MESH);
         coarse = fine;
         m_fine = next;
     }
