@@ -32,6 +32,10 @@ const MAX_NEWTON_STEPS: usize = 8;
 /// convergence the remaining error is of order its square, below 1e-15.
 const NEWTON_STEP_TOLERANCE: f64 = 1e-8;
 
+/// A final Newton step this small (rad) changes P = RᵀA by a relative 1e-13 or
+/// less, so P and its Hessian factor are kept as they are.
+const NEGLIGIBLE_STEP: f64 = 1e-13;
+
 /// The LDLᵀ pivots of tr(P)I − P must exceed this fraction of its trace for the
 /// warm start to be trusted: below it the Procrustes maximizer is nearly
 /// non-unique and the SVD decides.
@@ -235,8 +239,13 @@ fn rotation_of(phi: &Vector3<f64>) -> Matrix3<f64> {
     }
     let x2 = 0.25 * theta2;
     // cos x and (sin x)/x, x = θ/2.
-    let c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)));
-    let sx = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0)));
+    // Reciprocal constants fold at compile time: multiplications, not divisions.
+    let c = 1.0
+        - x2 * (1.0 / 2.0)
+            * (1.0 - x2 * (1.0 / 12.0) * (1.0 - x2 * (1.0 / 30.0) * (1.0 - x2 * (1.0 / 56.0))));
+    let sx = 1.0
+        - x2 * (1.0 / 6.0)
+            * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0))));
     let k = 0.5 * sx;
     let (x, y, z, w) = (k * phi.x, k * phi.y, k * phi.z, c);
     let s = 2.0 / (x * x + y * y + z * z + w * w);
@@ -291,7 +300,15 @@ fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>,
         let s = r.tr_mul(a);
         let h = SpdInverse::new(&hessian(&s))?;
         let phi = h.solve(&(so3::vee(&s) * 2.0));
-        if phi.norm_squared() <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
+        let step2 = phi.norm_squared();
+        if step2 <= NEGLIGIBLE_STEP * NEGLIGIBLE_STEP {
+            // P and H move by O(‖φ‖‖S‖) ≤ 1e-13‖S‖: keep them (relative error in ω
+            // of the same order) and skip the refactorization.
+            *r += skew_product(r, &phi);
+            let p = (s + s.transpose()) * 0.5;
+            return Some((p, h));
+        }
+        if step2 <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
             *r += skew_product(r, &phi);
             let p = symmetric_part_after_step(&s, &phi);
             let h = SpdInverse::new(&hessian(&p))?;
@@ -366,7 +383,7 @@ fn track_smallest_eigenpair(p: &Matrix3<f64>, v: &Vector3<f64>) -> Option<(f64, 
         if !n2.is_finite() || n2 <= f64::MIN_POSITIVE {
             break;
         }
-        v = y / n2.sqrt();
+        v = y * (1.0 / n2.sqrt());
         let previous = lambda;
         lambda = v.dot(&(p * v));
         // Cubic convergence: a change this small leaves an error far below it.
@@ -537,17 +554,17 @@ impl WarmStart {
         if !(h1 > 0.0 && dt.abs() <= 4.0 * h1) {
             return step;
         }
-        let d01 = (w_prev - w1) / h1;
+        let d01 = (w_prev - w1) * (1.0 / h1);
         let (w_dot, w_ddot) = match self.history[1] {
             Some((t2, w2)) if t1 - t2 > 0.0 && t_prev - t2 <= 3.0 * h1 => {
-                let d12 = (w1 - w2) / (t1 - t2);
-                let d012 = (d01 - d12) / (t_prev - t2);
+                let d12 = (w1 - w2) * (1.0 / (t1 - t2));
+                let d012 = (d01 - d12) * (1.0 / (t_prev - t2));
                 (d01 + d012 * h1, d012 * 2.0)
             }
             _ => (d01, Vector3::zeros()),
         };
-        step +=
-            w_dot * (0.5 * dt * dt) + (w_ddot / 6.0 + w_prev.cross(&w_dot) / 12.0) * (dt * dt * dt);
+        step += w_dot * (0.5 * dt * dt)
+            + (w_ddot * (1.0 / 6.0) + w_prev.cross(&w_dot) * (1.0 / 12.0)) * (dt * dt * dt);
         step
     }
 
