@@ -114,47 +114,117 @@ fn gauss_panel(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
     half * sum
 }
 
-/// Deepest bisection of [`integrate_adaptive`] (panels down to 2⁻⁴⁴).
+/// Deepest bisection of [`integrate_adaptive`] (panels down to 2⁻⁴³).
 const MAX_BISECTIONS: u32 = 40;
 
-/// ∫₀¹ f(t) dt to a relative accuracy of about `tolerance` (of ∫|f|): the
-/// 16 panels of [`integrate`] first, then adaptive bisection of every panel
-/// whose 8-point result disagrees with that of its halves by more than its
-/// share of the tolerance. Integrands with sharp peaks (a projection passing
-/// near a singular M(t)W) are resolved; smooth ones cost 24 evaluations per
-/// panel. `f` is evaluated in two left-to-right sweeps, not monotonically.
-pub fn integrate_adaptive(mut f: impl FnMut(f64) -> f64, tolerance: f64) -> f64 {
-    let h = 1.0 / GAUSS_PANELS as f64;
-    let panel = |p: usize| (p as f64 * h, (p + 1) as f64 * h);
-    let mut coarse = [0.0; GAUSS_PANELS];
-    for (p, c) in coarse.iter_mut().enumerate() {
-        let (a, b) = panel(p);
-        *c = gauss_panel(&mut f, a, b);
+/// Panels of the first sweep of [`integrate_adaptive`].
+const KRONROD_PANELS: usize = 8;
+
+/// The 15-point Gauss–Kronrod rule on [−1, 1] (QUADPACK's qk15): nodes
+/// (positive half, outermost first; the last is the centre) and weights, and the
+/// weights of the embedded 7-point Gauss rule on nodes 1, 3, 5 and the centre.
+const KRONROD_NODES: [f64; 8] = [
+    0.9914553711208126,
+    0.9491079123427585,
+    0.8648644233597691,
+    0.7415311855993945,
+    0.5860872354676911,
+    0.4058451513773972,
+    0.20778495500789848,
+    0.0,
+];
+const KRONROD_WEIGHTS: [f64; 8] = [
+    0.022935322010529224,
+    0.06309209262997856,
+    0.10479001032225019,
+    0.14065325971552592,
+    0.1690047266392679,
+    0.19035057806478542,
+    0.20443294007529889,
+    0.20948214108472782,
+];
+const GAUSS7_WEIGHTS: [f64; 4] = [
+    0.1294849661688697,
+    0.27970539148927664,
+    0.3818300505051189,
+    0.4179591836734694,
+];
+
+/// One Gauss–Kronrod 7–15 panel: (integral, error estimate, ∫|f|), evaluating f
+/// at increasing t. The error estimate is QUADPACK's: the Kronrod–Gauss
+/// difference, scaled down by (200·|K − G|/∫|f − f̄|)^1.5 since K15 is far more
+/// accurate than G7, and at least 50ε∫|f|.
+fn kronrod_panel(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> (f64, f64, f64) {
+    let centre = 0.5 * (a + b);
+    let half = 0.5 * (b - a);
+    let mut values = [0.0; 15];
+    for j in 0..7 {
+        values[j] = f(centre - half * KRONROD_NODES[j]);
     }
-    let scale: f64 = coarse.iter().map(|c| c.abs()).sum();
-    let density_tolerance = tolerance.abs() * scale.max(f64::MIN_POSITIVE);
+    values[7] = f(centre);
+    for j in (0..7).rev() {
+        values[14 - j] = f(centre + half * KRONROD_NODES[j]);
+    }
+    let mut kronrod = KRONROD_WEIGHTS[7] * values[7];
+    let mut gauss = GAUSS7_WEIGHTS[3] * values[7];
+    let mut absolute = KRONROD_WEIGHTS[7] * values[7].abs();
+    for j in 0..7 {
+        let pair = values[j] + values[14 - j];
+        kronrod += KRONROD_WEIGHTS[j] * pair;
+        absolute += KRONROD_WEIGHTS[j] * (values[j].abs() + values[14 - j].abs());
+        if j % 2 == 1 {
+            gauss += GAUSS7_WEIGHTS[j / 2] * pair;
+        }
+    }
+    let mean = 0.5 * kronrod;
+    let mut spread = KRONROD_WEIGHTS[7] * (values[7] - mean).abs();
+    for j in 0..7 {
+        spread += KRONROD_WEIGHTS[j] * ((values[j] - mean).abs() + (values[14 - j] - mean).abs());
+    }
+    let (kronrod, gauss, absolute, spread) =
+        (kronrod * half, gauss * half, absolute * half, spread * half);
+    let mut error = (kronrod - gauss).abs();
+    if spread > 0.0 && error > 0.0 {
+        error = spread * (200.0 * error / spread).powf(1.5).min(1.0);
+    }
+    error = error.max(50.0 * f64::EPSILON * absolute);
+    (kronrod, error, absolute)
+}
+
+/// ∫₀¹ f(t) dt to a relative accuracy of about `tolerance` (of ∫|f|), by
+/// adaptive Gauss–Kronrod 7–15: 8 panels first, then bisection of every panel
+/// whose error estimate exceeds its share of the tolerance. Integrands with
+/// sharp peaks (a projection passing near a singular M(t)W) are resolved;
+/// smooth ones cost 120 evaluations. `f` is evaluated panel by panel with
+/// increasing t in each, in two left-to-right sweeps (the second over the
+/// panels being refined).
+pub fn integrate_adaptive(mut f: impl FnMut(f64) -> f64, tolerance: f64) -> f64 {
+    let h = 1.0 / KRONROD_PANELS as f64;
+    let panel = |p: usize| (p as f64 * h, (p + 1) as f64 * h);
+    let mut first = [(0.0, 0.0, 0.0); KRONROD_PANELS];
+    for (p, slot) in first.iter_mut().enumerate() {
+        let (a, b) = panel(p);
+        *slot = kronrod_panel(&mut f, a, b);
+    }
+    let scale: f64 = first.iter().map(|x| x.2).sum();
+    let tolerance = Tolerance {
+        relative: tolerance.abs(),
+        density: tolerance.abs() * scale,
+    };
     let mut budget = MAX_REFINEMENTS;
     let mut total = 0.0;
-    for (p, &c) in coarse.iter().enumerate() {
+    for (p, &(value, error, _)) in first.iter().enumerate() {
         let (a, b) = panel(p);
-        let panel_tolerance = Tolerance {
-            relative: tolerance.abs(),
-            density: density_tolerance,
+        total += if tolerance.accepts(value, error, b - a) {
+            value
+        } else {
+            bisect(&mut f, a, b, &tolerance, MAX_BISECTIONS, &mut budget)
         };
-        total += refine(
-            &mut f,
-            a,
-            b,
-            c,
-            &panel_tolerance,
-            MAX_BISECTIONS,
-            &mut budget,
-        );
     }
     total
 }
 
-/// At most this many bisections in all (16 evaluations each), so that noise or a
+/// At most this many bisections in all (30 evaluations each), so that noise or a
 /// non-integrable singularity cannot make [`integrate_adaptive`] run away.
 const MAX_REFINEMENTS: usize = 4096;
 
@@ -163,29 +233,41 @@ struct Tolerance {
     density: f64,
 }
 
-/// The integral over [a, b] from its coarse estimate, bisecting until the
-/// halves agree with it relative to the panel's value or to its share
-/// `density`·(b − a) of the whole.
-fn refine(
+impl Tolerance {
+    /// Whether a panel of `width` with this value and error estimate is done:
+    /// relative to its own value, or to its share of ∫|f| over [0, 1].
+    fn accepts(&self, value: f64, error: f64, width: f64) -> bool {
+        !value.is_finite() || error <= (self.relative * value.abs()).max(self.density * width)
+    }
+}
+
+/// ∫ over [a, b] as the sum over its halves, each bisected further until accepted.
+fn bisect(
     f: &mut impl FnMut(f64) -> f64,
     a: f64,
     b: f64,
-    coarse: f64,
     tolerance: &Tolerance,
     depth: u32,
     budget: &mut usize,
 ) -> f64 {
     let m = 0.5 * (a + b);
-    let left = gauss_panel(f, a, m);
-    let right = gauss_panel(f, m, b);
-    let fine = left + right;
-    let allowed = (tolerance.relative * fine.abs()).max(tolerance.density * (b - a));
-    if depth == 0 || *budget == 0 || !fine.is_finite() || (fine - coarse).abs() <= allowed {
-        return fine;
+    let (left, left_error, _) = kronrod_panel(f, a, m);
+    let (right, right_error, _) = kronrod_panel(f, m, b);
+    if depth == 0 || *budget == 0 {
+        return left + right;
     }
     *budget -= 1;
-    refine(f, a, m, left, tolerance, depth - 1, budget)
-        + refine(f, m, b, right, tolerance, depth - 1, budget)
+    let left = if tolerance.accepts(left, left_error, m - a) {
+        left
+    } else {
+        bisect(f, a, m, tolerance, depth - 1, budget)
+    };
+    let right = if tolerance.accepts(right, right_error, b - m) {
+        right
+    } else {
+        bisect(f, m, b, tolerance, depth - 1, budget)
+    };
+    left + right
 }
 
 /// E (11) of a sampled motion: composite Simpson (on non-uniform times too) of
@@ -386,6 +468,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn kronrod_rule_is_exact_to_degree_22_and_gauss_to_13() {
+        let mut sum_k = KRONROD_WEIGHTS[7];
+        let mut sum_g = GAUSS7_WEIGHTS[3];
+        for j in 0..7 {
+            sum_k += 2.0 * KRONROD_WEIGHTS[j];
+            if j % 2 == 1 {
+                sum_g += 2.0 * GAUSS7_WEIGHTS[j / 2];
+            }
+        }
+        assert!((sum_k - 2.0).abs() < 1e-15 && (sum_g - 2.0).abs() < 1e-15);
+        for k in [2, 10, 22] {
+            let (value, _, _) = kronrod_panel(&mut |t: f64| t.powi(k), -1.0, 1.0);
+            assert!((value - 2.0 / (k as f64 + 1.0)).abs() < 1e-14, "k {k}");
+        }
+    }
+
+    #[test]
     fn gauss_weights_sum_to_one_and_nodes_increase() {
         let nodes: Vec<(f64, f64)> = gauss_nodes().collect();
         assert_eq!(nodes.len(), 8 * GAUSS_PANELS);
@@ -428,7 +527,7 @@ mod tests {
         );
         assert!((value - exact).abs() < 1e-9 * exact, "{value} vs {exact}");
         assert!(calls < 20_000, "{calls}");
-        // Smooth: exact to rounding, 24 evaluations per panel.
+        // Smooth: exact to rounding in the first sweep of 8 × 15 evaluations.
         let mut calls = 0;
         let v = integrate_adaptive(
             |t| {
@@ -438,7 +537,7 @@ mod tests {
             1e-12,
         );
         assert!((v - ((3f64).exp() - 1.0) / 3.0).abs() < 1e-13);
-        assert_eq!(calls, 24 * GAUSS_PANELS);
+        assert_eq!(calls, 15 * KRONROD_PANELS);
     }
 
     #[test]

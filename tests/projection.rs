@@ -239,6 +239,13 @@ fn energy_matches_an_independent_quadrature() {
             .collect();
         let reference = simpson_uniform(&density);
         let e = p.energy();
+        // The fixed 16 × 8-point Gauss–Legendre rule over the sampled ω(t).
+        let mut q = Projection::geodesic(&body, &bc).unwrap();
+        let gauss = functionals::integrate(|t| {
+            let s = q.state(t);
+            functionals::energy_density(&body, &s.angular_velocity, &s.velocity)
+        });
+        assert!((e - gauss).abs() < 1e-12 * e, "{e} vs {gauss}");
         assert!(
             (e - reference).abs() < 1e-7 * reference,
             "{e} vs {reference}"
