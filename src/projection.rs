@@ -14,7 +14,14 @@
 //!
 //! The body angular velocity is exact, not a finite difference: with
 //! P = RᵀA symmetric (the optimality of R), differentiating A = RP gives
-//! (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR).
+//! (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Its derivative gives ω̇ for (19).
+//!
+//! The smallest singular value of M(t)W, the figure that shows how close the
+//! projection came to degenerate, is |λ_min(P)|: exact (to ~1e-13 relative),
+//! cheap because it is only recomputed when a pose may lower the running minimum.
+//!
+//! The energy, (11) or (19), is integrated by adaptive Gauss–Kronrod over the
+//! exact ω(t) and ω̇(t), independent of the samples.
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
@@ -36,7 +43,7 @@ const NEWTON_STEP_TOLERANCE: f64 = 1e-8;
 /// less, so P and its Hessian factor are kept as they are.
 const NEGLIGIBLE_STEP: f64 = 1e-13;
 
-/// The LDLᵀ pivots of tr(P)I − P must exceed this fraction of its trace for the
+/// The LDLᵀ pivots of tr(P)I − P (from its leading minors) must exceed this fraction of its trace for the
 /// warm start to be trusted: below it the Procrustes maximizer is nearly
 /// non-unique and the SVD decides.
 const DEFINITENESS_TOLERANCE: f64 = 1e-10;
@@ -760,7 +767,10 @@ impl Projection {
     }
 
     /// The smallest singular value of M(t)W over the times evaluated so far
-    /// (and the two ends). Near 0 the projection degenerates.
+    /// by [`Trajectory::state`] (and the two ends, where it is W's smallest entry).
+    /// Near 0 the projection degenerates. Where the Procrustes maximizer is not
+    /// unique (M(t)W of rank ≤ 1, or σ₂ = σ₃ with det M(t)W < 0) the projection is
+    /// undefined, and this is 0.
     pub fn min_singular_value(&self) -> f64 {
         self.min_singular_value
     }
@@ -768,6 +778,16 @@ impl Projection {
 
 impl Trajectory for Projection {
     fn state(&mut self, t: f64) -> State {
+        if !t.is_finite() {
+            // No pose at a non-finite time; the warm start and σ_min are untouched.
+            let nan = Vector3::repeat(f64::NAN);
+            return State {
+                rotation: Matrix3::repeat(f64::NAN),
+                angular_velocity: nan,
+                position: nan,
+                velocity: nan,
+            };
+        }
         let a = self.curve.a(t);
         let polar = self.warm.project(t, &a);
         // σ_min(A) = |λ_min(P)| ≥ the running minimum m when P − mI is positive

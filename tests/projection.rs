@@ -416,8 +416,10 @@ fn rank_one_interior_pose_is_survived_and_reported() {
 #[test]
 fn state_survives_non_finite_times() {
     let mut p = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
-    let _ = p.state(f64::NAN);
+    let before = p.min_singular_value();
+    assert!(p.state(f64::NAN).rotation[(0, 0)].is_nan());
     let _ = p.state(f64::INFINITY);
+    assert_eq!(p.min_singular_value(), before);
     let s = p.state(0.5);
     let mut fresh = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
     assert!((s.rotation - fresh.state(0.5).rotation).abs().max() < 1e-12);
