@@ -11,6 +11,14 @@ import { fileURLToPath } from 'node:url';
 import { buildPackage, targetDir } from './build.mjs';
 import { chromiumPath, ensureChromium, root, run } from './setup.mjs';
 
+/** The native CLI, for the native-vs-wasm comparisons of both suites. */
+const cliPath = join(targetDir, 'release', 'se3-motion');
+
+function buildCli() {
+  log('cargo build --release --bin se3-motion (for the native-vs-wasm comparisons)');
+  run('cargo', ['build', '--release', '--bin', 'se3-motion']);
+}
+
 function log(message) {
   console.log(`[test-js] ${message}`);
 }
@@ -21,13 +29,13 @@ export function testWasm() {
     .filter((name) => /^wasm_.*\.rs$/.test(name))
     .flatMap((name) => ['--test', name.slice(0, -3)]);
   log(`cargo test --target wasm32-unknown-unknown ${suites.join(' ')}`);
-  run('cargo', ['test', '--target', 'wasm32-unknown-unknown', ...suites]);
+  run('cargo', ['test', '--target', 'wasm32-unknown-unknown', ...suites], {
+    env: { ...process.env, SE3_MOTION_CLI: cliPath },
+  });
 }
 
 /** Packs the package, installs it into a fresh project and runs the node --test suites there. */
 export function testPackage() {
-  log('cargo build --release --bin se3-motion (for the native-vs-wasm comparison)');
-  run('cargo', ['build', '--release', '--bin', 'se3-motion']);
   ensureChromium();
   const project = mkdtempSync(join(tmpdir(), 'se3-motion-consumer-'));
   try {
@@ -51,7 +59,7 @@ export function testPackage() {
       env: {
         ...process.env,
         SE3_MOTION_REPO: root,
-        SE3_MOTION_CLI: join(targetDir, 'release', 'se3-motion'),
+        SE3_MOTION_CLI: cliPath,
         SE3_MOTION_CHROMIUM: chromiumPath,
       },
     });
@@ -62,6 +70,7 @@ export function testPackage() {
 
 export async function testJs() {
   await buildPackage();
+  buildCli();
   testWasm();
   testPackage();
 }
