@@ -1,6 +1,8 @@
 //! Native companion of `npm run bench` (scripts/bench.mjs): reads the same
 //! benchmark cases as JSON on stdin, `[{ "name": …, "problem": {…} }, …]`, and
-//! prints the median time of `solve` and `solve_poses_into` for each, as JSON.
+//! prints the median time of `solve` and `solve_poses_into` for each, and of
+//! parsing the problem's JSON text and solving it (what the wasm `solve` does
+//! from a JS object), as JSON.
 //!
 //!     cargo run --release --example bench_native < cases.json
 
@@ -46,7 +48,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut out = serde_json::Map::new();
     for case in &cases {
         let name = case["name"].as_str().ok_or("case without a name")?;
-        let problem = Problem::from_json(&case["problem"].to_string())?;
+        let text = case["problem"].to_string();
+        let problem = Problem::from_json(&text)?;
         let mut poses = vec![0.0; 16 * problem.samples()];
         let solve_s = median_seconds(budget, || {
             black_box(solve(black_box(&problem)).ok());
@@ -54,9 +57,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let into_s = median_seconds(budget, || {
             black_box(solve_poses_into(black_box(&problem), &mut poses).ok());
         });
+        let parse_solve_s = median_seconds(budget, || {
+            black_box(
+                Problem::from_json(black_box(&text))
+                    .and_then(|p| solve(&p))
+                    .ok(),
+            );
+        });
         out.insert(
             name.to_string(),
-            serde_json::json!({ "solve": solve_s, "solveInto": into_s }),
+            serde_json::json!({ "solve": solve_s, "solveInto": into_s, "parseAndSolve": parse_solve_s }),
         );
     }
     println!("{}", serde_json::Value::Object(out));

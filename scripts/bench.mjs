@@ -121,15 +121,18 @@ export async function bench() {
     const n = native[name];
     rows.push(
       `| ${name} | ${format(solveS)} | ${format(intoS)} | ${format(n.solve)} | ${format(n.solveInto)} | ` +
-        `${(solveS / n.solve).toFixed(2)}× | ${((intoS / problem.samples) * 1e9).toFixed(0)} ns |`,
+        `${format(n.parseAndSolve)} | ${(solveS / n.solve).toFixed(2)}× (${(solveS / n.parseAndSolve).toFixed(2)}×) | ` +
+        `${((intoS / problem.samples) * 1e9).toFixed(0)} ns |`,
     );
   }
   const baseline = {};
   for (const samples of [101, 1001]) baseline[samples] = median(threeBaseline(THREE, samples));
 
   console.log(`\n### se3-motion benchmark (Node ${process.version}, medians)\n`);
-  console.log('| case | wasm solve | wasm solveInto | native solve | native solve_poses_into | wasm/native | wasm solveInto per pose |');
-  console.log('| --- | --- | --- | --- | --- | --- | --- |');
+  console.log(
+    '| case | wasm solve | wasm solveInto | native solve | native solve_poses_into | native parse + solve | wasm/native (parse + solve) | wasm solveInto per pose |',
+  );
+  console.log('| --- | --- | --- | --- | --- | --- | --- | --- |');
   for (const row of rows) console.log(row);
   console.log(`\n| three.js baseline (slerp + lerp + compose into Float64Array) | per call | per pose |`);
   console.log('| --- | --- | --- |');
@@ -149,12 +152,15 @@ export async function bench() {
   }
   const slab101 = wasm['relaxation, slab geodesic, samples 101']?.solve;
   if (slab101 !== undefined) check(slab101 <= 0.3e-3, `relaxation slab geodesic, samples 101 ≤ 0.3 ms: ${format(slab101)}`);
-  let worst = ['', 0];
-  for (const { name } of list) {
-    const r = wasm[name].solve / native[name].solve;
-    if (r > worst[1]) worst = [name, r];
+  // wasm's solve parses a JS object; the native figure that does the same work parses JSON text.
+  for (const [key, label] of [['parseAndSolve', 'native parse + solve'], ['solve', 'native solve of a parsed problem']]) {
+    let worst = ['', 0];
+    for (const { name } of list) {
+      const r = wasm[name].solve / native[name][key];
+      if (r > worst[1]) worst = [name, r];
+    }
+    check(worst[1] <= 1.6, `wasm solve ≤ 1.6× ${label}: worst ${worst[1].toFixed(2)}× (${worst[0]})`);
   }
-  check(worst[1] <= 1.6, `wasm ≤ 1.6× native: worst ${worst[1].toFixed(2)}× (${worst[0]})`);
   for (const kind of ['slab geodesic', 'cube min. acceleration']) {
     const [fine, coarse] = [wasm[`relaxation, ${kind}, mesh 10000`], wasm[`relaxation, ${kind}, mesh 1000`]];
     if (!fine || !coarse) continue;
