@@ -1,7 +1,8 @@
-// The installed package in headless Chromium, as plain ES modules with no bundler:
-// solve() before init() throws a clear error, init() is idempotent, then solve works.
+// The installed package in headless Chromium, as plain ES modules with no bundler
+// (solve() before init() throws a clear error, init() is idempotent, then solve works),
+// and bundled by Vite the way a web app would use it.
 import assert from 'node:assert/strict';
-import { readFile } from 'node:fs/promises';
+import { mkdir, readFile, writeFile } from 'node:fs/promises';
 import { createServer } from 'node:http';
 import { extname, join, normalize } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -77,6 +78,30 @@ test('plain ESM in Chromium: init once, then solve and solveInto', async () => {
   assert.deepEqual(result.bad.isClass, true);
   assert.equal(result.bad.field, 'samples');
   // The browser computes what Node computes.
+  const { solve } = await import('se3-motion');
+  assert.deepEqual(result.poses, Array.from(solve(slabProblem({ samples: 11 })).poses));
+});
+
+test('bundled by Vite (production build): the .wasm is emitted as an asset and loads', async () => {
+  const { build } = await import(pathToFileURL(join(repo, 'node_modules', 'vite', 'dist', 'node', 'index.js')).href);
+  const app = join(project, 'vite-app');
+  await mkdir(app, { recursive: true });
+  await writeFile(join(app, 'index.html'), '<!doctype html><script type="module" src="./main.js"></script>');
+  await writeFile(
+    join(app, 'main.js'),
+    `import { init, solve } from 'se3-motion';
+     await init();
+     const motion = solve(${JSON.stringify(slabProblem({ samples: 11 }))});
+     window.result = { poses: Array.from(motion.poses), method: motion.method };`,
+  );
+  await build({ root: app, base: './', logLevel: 'silent', build: { outDir: 'dist', target: 'es2022' } });
+  const tab = await browser.newPage();
+  const errors = [];
+  tab.on('pageerror', (error) => errors.push(error.message));
+  await tab.goto(`http://127.0.0.1:${server.address().port}/vite-app/dist/index.html`);
+  await tab.waitForFunction(() => window.result !== undefined, null, { timeout: 30_000 });
+  const result = await tab.evaluate(() => window.result);
+  assert.deepEqual(errors, []);
   const { solve } = await import('se3-motion');
   assert.deepEqual(result.poses, Array.from(solve(slabProblem({ samples: 11 })).poses));
 });
