@@ -23,13 +23,14 @@ function log(message) {
   console.log(`[test-js] ${message}`);
 }
 
-/** Runs the wasm_bindgen_test suites headless under Node. */
+/**
+ * Runs the wasm_bindgen_test suites (tests/wasm_*.rs) headless under Node: the
+ * issue's `cargo test --target wasm32-unknown-unknown`, with the runner from
+ * .cargo/config.toml; the native-only suites compile to nothing there.
+ */
 export function testWasm() {
-  const suites = readdirSync(join(root, 'tests'))
-    .filter((name) => /^wasm_.*\.rs$/.test(name))
-    .flatMap((name) => ['--test', name.slice(0, -3)]);
-  log(`cargo test --target wasm32-unknown-unknown ${suites.join(' ')}`);
-  run('cargo', ['test', '--target', 'wasm32-unknown-unknown', ...suites], {
+  log('cargo test --target wasm32-unknown-unknown');
+  run('cargo', ['test', '--target', 'wasm32-unknown-unknown'], {
     env: { ...process.env, SE3_MOTION_CLI: cliPath },
   });
 }
