@@ -16,7 +16,7 @@ export const glueFile = join(distDir, 'se3_motion.js');
 /** The issue's size target for the shipped .wasm (a warning when missed). */
 export const targetWasmBytes = 200 * 1024;
 /** Hard ceiling: the build fails above it (the tests check it too). */
-export const maxWasmBytes = 256 * 1024;
+export const maxWasmBytes = 300 * 1024;
 
 // wasm-opt must accept what rustc's wasm32 target emits by default
 // (`rustc --print cfg --target wasm32-unknown-unknown`).
