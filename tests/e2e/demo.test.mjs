@@ -165,37 +165,63 @@ test('each preset loads and solves', async () => {
   });
 });
 
+/**
+ * Sets each bad value in turn and checks: a message beside the field, the status line, the field marked invalid,
+ * the last good motion kept (readout, picture, no solve accepted); then restores the value and the message goes.
+ */
+async function checkInvalid(page, cases) {
+  const good = { pixels: await canvasPixels(page), readout: await text(page, 'readout'), solves: await solves(page) };
+  for (const [field, value, messageId, pattern, marked = field] of cases) {
+    const select = (await page.getByTestId(field).evaluate((node) => node.tagName)) === 'SELECT';
+    const original = await page.getByTestId(field).inputValue();
+    if (select) await choose(page, field, value);
+    else await setField(page, field, value);
+    const message = await text(page, messageId);
+    assert.match(message, pattern, `${field} = ${value}: message "${message}"`);
+    assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'error', `${field} = ${value}`);
+    assert.match(await text(page, 'status'), pattern);
+    assert.equal(await page.getByTestId(marked).getAttribute('aria-invalid'), 'true', `${marked} not marked`);
+    // The last good motion stays: same readout, same picture, no new solve accepted.
+    assert.equal(await text(page, 'readout'), good.readout, `${field} = ${value}: readout changed`);
+    assert.equal(await solves(page), good.solves);
+    assert.ok(difference(good.pixels, await canvasPixels(page, `invalid-${field}.png`)) < 0.0005, `${field} = ${value}: picture changed`);
+    if (select) await choose(page, field, original);
+    else await setField(page, field, original);
+    assert.equal(await text(page, messageId), '', `${field}: message not cleared`);
+    assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok');
+    assert.equal(await page.locator('[aria-invalid="true"]').count(), 0);
+    // The restored value is solved again (fresh timings in the readout): the new baseline.
+    good.solves = await solves(page);
+    good.readout = await text(page, 'readout');
+    good.pixels = await canvasPixels(page);
+  }
+}
+
 test('an invalid value shows a message beside the field and in the status line, and keeps the last motion', async () => {
   await onPage({ hash: 'paper-fig-3' }, async (page) => {
     await choose(page, 'method', 'relaxation');
-    const good = { pixels: await canvasPixels(page), energy: await text(page, 'readout-energy'), solves: await solves(page) };
-
-    const cases = [
-      // [field, value, message shown beside, where, expected text]
+    // [field, value, message beside, expected text]: rejected by the panel (not a number) or by the package; the last element, when given, is the field marked.
+    await checkInvalid(page, [
       ['end-rotation-0', 'abc', 'message-end-rotation', /end\.rotation/],
-      ['mass', '-1', 'message-mass', /body\.mass/],
-      ['samples', '3.5', 'message-samples', /samples/],
-      ['samples', '1', 'message-samples', /samples/],
-      ['box-b', '0', 'message-box-b', /body\.box/],
+      ['start-velocity-2', '', 'message-start-velocity', /start\.velocity/],
+      ['mass', '-1', 'message-mass', /body\.mass: must be positive/],
+      ['samples', '3.5', 'message-samples', /samples: expected an integer/],
+      ['samples', '1', 'message-samples', /samples: must be at least 2/],
+      ['box-b', '0', 'message-box-b', /body\.box\[1\]: must be positive/],
       ['box-b', '1e999', 'message-box-b', /body\.box/],
-    ];
-    for (const [field, value, messageId, pattern] of cases) {
-      const original = await page.getByTestId(field).inputValue();
-      await setField(page, field, value);
-      const message = await text(page, messageId);
-      assert.match(message, pattern, `${field} = ${value}: message "${message}"`);
-      assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'error', `${field} = ${value}`);
-      assert.match(await text(page, 'status'), pattern);
-      assert.equal(await page.getByTestId(field).getAttribute('aria-invalid'), 'true');
-      // The last good motion stays: same readout, same picture, no new solve accepted.
-      assert.equal(await text(page, 'readout-energy'), good.energy);
-      assert.equal(await solves(page), good.solves);
-      assert.ok(difference(good.pixels, await canvasPixels(page, `invalid-${field}.png`)) < 0.0005, `${field} = ${value}: picture changed`);
-      await setField(page, field, original);
-      assert.equal(await text(page, messageId), '', `${field}: message not cleared`);
-      assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok');
-      good.solves = await solves(page);
-    }
+      ['method', 'closed-form', 'message-method', /isotropic/],
+      ['kind', 'minimum-acceleration', 'message-method', /projection/, 'method'],
+    ]);
+  });
+  await onPage({ hash: 'long-slab' }, async (page) => {
+    await choose(page, 'method', 'projection');
+    // The physical box goes to the package as a box: its own messages.
+    await checkInvalid(page, [
+      ['box-a', '-2', 'message-box-a', /body\.box\[0\]: must be positive/],
+      ['mass', '0', 'message-mass', /body\.mass/],
+    ]);
+    await choose(page, 'body-mode', 'inertia');
+    await checkInvalid(page, [['inertia-x', '1000', 'message-inertia-x', /body\.inertia: .*triangle/]]);
   });
 });
 

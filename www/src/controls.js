@@ -318,11 +318,16 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     if (params.bodyMode === 'inertia') for (const a of ['x', 'y', 'z']) check([`inertia-${a}`], `inertia-${a}`, 'body.inertia');
     else for (const a of ['a', 'b', 'c']) check([`box-${a}`], `box-${a}`, 'body.box');
     if (params.bodyMode === 'box-paper' && errors.length === 0 && !params.box.every((v) => v > 0)) {
-      // In the paper's convention the panel computes G itself, so the package never sees the box: check it here.
-      const bad = `box-${'abc'[params.box.findIndex((v) => !(v > 0))]}`;
-      errors.push({ id: bad, inputs: [bad], message: `body.box: expected 3 positive finite numbers, got ${params.box.join(', ')}` });
+      // In the paper's convention the panel computes G itself from the box and the mass, so the package never
+      // sees them as such: check them here, with the package's wording.
+      const index = params.box.findIndex((v) => !(v > 0));
+      const bad = `box-${'abc'[index]}`;
+      errors.push({ id: bad, inputs: [bad], message: `body.box[${index}]: must be positive, got ${params.box[index]}` });
     }
     check(['mass'], 'mass', 'body.mass');
+    if (params.bodyMode === 'box-paper' && errors.length === 0 && !(params.mass > 0)) {
+      errors.push({ id: 'mass', message: `body.mass: must be positive, got ${params.mass}` });
+    }
     check(['samples'], 'samples', 'samples');
     for (const prefix of ['start', 'end']) {
       for (const [key] of VECTORS) {
@@ -395,18 +400,26 @@ export function createControls(form, { onChange, onPreset, onAction }) {
    */
   function errorFor(field, text, params) {
     const path = String(field ?? '');
+    // A component index, as in "end.rotation[0]" or "body.box[1]", marks just that input.
+    const index = Number(path.match(/\[(\d)\]/)?.[1] ?? NaN);
+    const pick = (ids) => (index >= 0 && index < ids.length ? [ids[index]] : ids);
     const vectorMatch = path.match(/^(start|end)\.(rotation|quaternion|position|angularVelocity|velocity)/);
     if (vectorMatch) {
       const key = vectorMatch[2] === 'quaternion' ? 'rotation' : vectorMatch[2];
       const id = `${vectorMatch[1]}-${key}`;
-      return { id, inputs: [0, 1, 2].map((i) => `${id}-${i}`), message: text };
+      return { id, inputs: pick([0, 1, 2].map((i) => `${id}-${i}`)), message: text };
     }
     if (path.startsWith('body.mass')) return { id: 'mass', message: text };
+    const boxIds = ['box-a', 'box-b', 'box-c'];
     if (path.startsWith('body.box') || (path.startsWith('body.inertia') && params.bodyMode !== 'inertia')) {
       // In the paper-convention mode the inertia is computed from the box, so its errors belong to a, b, c.
-      return { id: 'box-a', inputs: ['box-a', 'box-b', 'box-c'], message: text };
+      const inputsHit = pick(boxIds);
+      return { id: inputsHit.length === 1 ? inputsHit[0] : 'box-a', inputs: inputsHit, message: text };
     }
-    if (path.startsWith('body.inertia')) return { id: 'inertia-x', inputs: ['inertia-x', 'inertia-y', 'inertia-z'], message: text };
+    if (path.startsWith('body.inertia')) {
+      const inputsHit = pick(['inertia-x', 'inertia-y', 'inertia-z']);
+      return { id: inputsHit.length === 1 ? inputsHit[0] : 'inertia-x', inputs: inputsHit, message: text };
+    }
     if (path.startsWith('body')) return { id: 'body-mode', message: text };
     if (path.startsWith('samples')) return { id: 'samples', message: text };
     if (path.startsWith('kind')) return { id: 'kind', message: text };
