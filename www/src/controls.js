@@ -5,20 +5,20 @@ import { presets } from './presets.js';
 import { boxInertia, equivalentBox } from './inertia.js';
 
 const KINDS = [
-  ['geodesic', 'geodesic (minimum energy)'],
+  ['geodesic', 'geodesic (min. energy)'],
   ['minimum-acceleration', 'minimum acceleration'],
 ];
 const METHODS = [
-  ['compare', 'compare: relaxation vs projection'],
+  ['compare', 'compare relax. + proj.'],
   ['relaxation', 'relaxation (§4.1)'],
   ['projection', 'projection (§4.2)'],
   ['closed-form', 'closed form (G = αI)'],
   ['auto', 'auto'],
 ];
 const BODY_MODES = [
-  ['box-physical', 'box a × b × c, physical m/12'],
-  ['box-paper', 'box a × b × c, paper §5 m/24'],
-  ['inertia', 'inertia Gxx, Gyy, Gzz (advanced)'],
+  ['box-physical', 'box, m/12 (physical)'],
+  ['box-paper', 'box, m/24 (paper §5)'],
+  ['inertia', 'inertia G (advanced)'],
 ];
 
 const VECTORS = [

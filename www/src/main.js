@@ -20,7 +20,7 @@ const status = createStatus(document.getElementById('status'));
 const query = new URLSearchParams(location.search);
 
 /** Read-only figures for the end-to-end tests and for the curious (window.se3demo in the console). */
-const stats = { ready: false, solves: 0, rejected: 0, lastFrameMs: null, frameMs: [], motions: [] };
+const stats = { ready: false, solves: 0, rejected: 0, lastFrameMs: null, frameMs: [], breakdown: {}, motions: [] };
 window.se3demo = stats;
 
 function usedInertia(params) {
@@ -34,6 +34,18 @@ async function main() {
   } catch (error) {
     status.error(`Could not load the se3-motion WebAssembly module: ${error.message}`);
     throw error;
+  }
+
+  // The first calls into a fresh wasm module run in the baseline compiler; warm it up so the readout's
+  // per-solve figures are the steady state a user sees while dragging (the measure button gives medians).
+  for (const id of ['paper-fig-3', 'paper-fig-2']) {
+    for (const method of ['relaxation', 'projection']) {
+      try {
+        for (let i = 0; i < 3; i++) timedSolve(buildProblem(preset(id).values, method));
+      } catch {
+        // A preset the package rejects is reported when it is loaded, not here.
+      }
+    }
   }
 
   const stage = createStage(document.getElementById('viewport'));
@@ -106,8 +118,12 @@ async function main() {
     controls.clearErrors();
     const dims = drawnBox(params) ?? [1, 1, 1];
     const motions = entries.map((e) => e.motion);
+    const t0 = performance.now();
     view.setMotions(motions, dims);
+    const t1 = performance.now();
     plots.setMotions(motions, usedInertia(params), params.mass);
+    const t2 = performance.now();
+    stats.breakdown = { solve: entries.reduce((sum, e) => sum + e.ms, 0), scene: t1 - t0, plots: t2 - t1 };
     showLegend(motions.map((m) => m.method));
     if (entries.length === 2) {
       const largest = largestAngle(motions[0], motions[1]);
@@ -132,12 +148,14 @@ async function main() {
     stage.frame(bounds);
   }
 
+  // A preset is solved in the next frame like any edit (so its solve + redraw is measured), then framed.
+  let fitPending = false;
   function loadPreset(id) {
     const p = preset(id) ?? preset(defaultPresetId);
     controls.selectPreset(p);
     history.replaceState(null, '', `#${p.id}`);
-    if (solveNow()) fit();
-    dirty = false;
+    dirty = true;
+    fitPending = true;
   }
 
   function act(name) {
@@ -193,9 +211,25 @@ async function main() {
       if (current) stage.layout(view.bounds());
     }
     playback.tick(now);
+    const renderStart = performance.now();
     stage.renderIfNeeded();
+    if (solved) stats.breakdown.render = performance.now() - renderStart;
+    if (!stats.ready) {
+      // Ready once the first preset was solved (or rejected) and drawn.
+      stats.ready = true;
+      document.documentElement.dataset.ready = 'true';
+    }
     if (solved) {
       const elapsed = performance.now() - start;
+      stats.breakdown.total = elapsed;
+      if (fitPending) {
+        // A preset's first frame also builds materials and compiles shaders: frame it, and re-solve once
+        // more in the next frame so the readout shows the steady-state figure of an edit.
+        fitPending = false;
+        fit();
+        stage.renderIfNeeded();
+        dirty = true;
+      }
       stats.lastFrameMs = elapsed;
       stats.frameMs.push(elapsed);
       if (stats.frameMs.length > 500) stats.frameMs.shift();
@@ -203,8 +237,6 @@ async function main() {
     }
   }
   requestAnimationFrame(frame);
-  stats.ready = true;
-  document.documentElement.dataset.ready = 'true';
 }
 
 main().catch((error) => {

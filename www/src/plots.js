@@ -18,6 +18,7 @@ function axisStyle(extra = {}) {
   };
 }
 
+const fromZero = (u, min, max) => [0, max > 0 ? max * 1.15 : 1];
 const caption = (host) => host.closest('figure').querySelector('figcaption');
 
 export function createPlots(sigmaHost, energyHost, { onSeek }) {
@@ -67,7 +68,8 @@ export function createPlots(sigmaHost, energyHost, { onSeek }) {
       height: Math.max(80, host.clientHeight),
       legend: { show: false },
       cursor: { drag: { x: false, y: false }, points: { show: false } },
-      scales: { x: { time: false, range: [0, 1] } },
+      // Magnitudes from zero, so that a constant ‖ω‖ or T (a geodesic of an axisymmetric body) reads as such.
+      scales: { x: { time: false, range: [0, 1] }, w: { range: fromZero }, T: { range: fromZero } },
     });
     charts.push(
       new uPlot(

@@ -61,7 +61,7 @@ registerPreset({
 registerPreset({
   id: 'long-slab',
   name: 'long slab, geodesic',
-  note: 'A 0.5 × 14 × 1 bar: strongly anisotropic inertia. The true geodesic spins about the long axis, where rotation is cheap; the projection does not.',
+  note: 'A 0.5 × 14 × 1 bar, G ≈ diag(197, 1.25, 196): so anisotropic that the projection strays far from the true geodesic, costs clearly more, and nears singular (see σmin).',
   values: {
     kind: 'geodesic',
     method: 'compare',
@@ -95,7 +95,7 @@ registerPreset({
 registerPreset({
   id: 'spinning-cube',
   name: 'spinning cube, minimum acceleration',
-  note: 'A cube with strong boundary spins: the cheapest minimum-acceleration motion may go the long way round (see the branch readout).',
+  note: 'A cube with strong boundary spins about z: the cheapest minimum-acceleration motion goes the long way round (branch readout), the projection the short way.',
   values: {
     kind: 'minimum-acceleration',
     method: 'compare',
