@@ -7,7 +7,8 @@
 //! ([`Problem::from_json`], [`Problem::from_value`]) or with the builder
 //! ([`Problem::geodesic`], [`Problem::minimum_acceleration`], `with_*`).
 //! Both paths run the same checks, so a `Problem` that exists can be solved
-//! without computing anything from garbage.
+//! without computing anything from garbage. [`Problem::to_json`] writes a
+//! problem back in the same format.
 //!
 //! # The problem format (JSON, camelCase)
 //!
@@ -68,13 +69,13 @@
 
 use crate::body::Body;
 use crate::boundary::{BoundaryConditions, Endpoint};
+use crate::closed_form::{self, ClosedFormGeodesic};
 use crate::error::{Error, Result};
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::so3;
 use crate::value::{format_number, Value};
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::PI;
 use std::str::FromStr;
 
 /// Default number of output samples.
@@ -95,8 +96,9 @@ pub const MAX_TOLERANCE: f64 = 1e-3;
 pub const MAX_MAGNITUDE: f64 = 1e15;
 /// A quaternion whose norm is within this of 1 is normalised; otherwise rejected.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-3;
-/// A relative rotation within this many radians of π counts as a half-turn.
-pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+/// A relative rotation within this many radians of π counts as a half-turn
+/// (the closed form's constant: both report the same error).
+pub use crate::closed_form::HALF_TURN_TOLERANCE;
 /// Largest accepted max |RᵀR − I| of a rotation matrix given to the builder; the
 /// matrix is then replaced by the nearest rotation (polar decomposition).
 pub const ORTHONORMALITY_TOLERANCE: f64 = 1e-6;
@@ -390,18 +392,23 @@ impl Problem {
                      use \"relaxation\" (G = αI) or \"projection\"",
                 ))
             }
-            (Method::ClosedForm, Kind::Geodesic) if !isotropic => {
-                return Err(closed_form_anisotropic(&self.body))
+            (Method::ClosedForm, Kind::Geodesic) => {
+                // The closed form's own checks (G = αI, half-turn): one logarithm,
+                // and the same messages as when it runs.
+                ClosedFormGeodesic::new(&self.body, &self.boundary)?;
             }
             (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
+                // Word for word the relaxation's own error (tests/solve.rs checks).
+                let g = self.body.inertia();
                 return Err(Error::unsupported(
                     "method",
                     format!(
-                        "the relaxation solves minimum-acceleration motions (20) for isotropic \
-                         bodies (G = αI) only, got inertia {}; use \"projection\"",
-                        format_vector(&self.body.inertia())
+                        "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
+                         not in the paper's method: the relaxation solves (20), which holds for \
+                         G = αI only; use \"projection\"",
+                        g.x, g.y, g.z
                     ),
-                ))
+                ));
             }
             _ => {}
         }
@@ -414,6 +421,83 @@ impl Problem {
     }
 }
 
+impl Problem {
+    /// The problem in the problem format, compact JSON. Rotations are written as
+    /// principal rotation vectors (so3::log), a box body as its inertia, and
+    /// every field explicitly, so that [`Problem::from_json`] reads back the same
+    /// problem (rotations to rounding, ~1e-16).
+    pub fn to_json(&self) -> String {
+        // Serializing numbers and strings into a String cannot fail.
+        serde_json::to_string(self).unwrap_or_default()
+    }
+}
+
+#[derive(serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+struct EndpointJson {
+    rotation: [f64; 3],
+    position: [f64; 3],
+    angular_velocity: [f64; 3],
+    velocity: [f64; 3],
+}
+
+impl From<&Endpoint> for EndpointJson {
+    fn from(e: &Endpoint) -> Self {
+        EndpointJson {
+            rotation: so3::log(&e.rotation).into(),
+            position: e.position.into(),
+            angular_velocity: e.angular_velocity.into(),
+            velocity: e.velocity.into(),
+        }
+    }
+}
+
+#[derive(serde::Serialize)]
+struct BodyJson {
+    inertia: [f64; 3],
+    mass: f64,
+}
+
+#[derive(serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+struct ProblemJson {
+    kind: &'static str,
+    method: &'static str,
+    body: BodyJson,
+    start: EndpointJson,
+    end: EndpointJson,
+    samples: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    mesh: Option<usize>,
+    tolerance: f64,
+    max_iterations: usize,
+    kinematics: &'static str,
+}
+
+impl serde::Serialize for Problem {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        ProblemJson {
+            kind: self.kind.as_str(),
+            method: self.method.as_str(),
+            body: BodyJson {
+                inertia: self.body.inertia().into(),
+                mass: self.body.mass(),
+            },
+            start: (&self.boundary.start).into(),
+            end: (&self.boundary.end).into(),
+            samples: self.samples,
+            mesh: self.relaxation.mesh,
+            tolerance: self.relaxation.tolerance,
+            max_iterations: self.relaxation.max_iterations,
+            kinematics: match self.relaxation.kinematics {
+                Kinematics::Exact => KINEMATICS[0],
+                Kinematics::TruncatedSeries => KINEMATICS[1],
+            },
+        }
+        .serialize(serializer)
+    }
+}
+
 impl FromStr for Problem {
     type Err = Error;
 
@@ -423,32 +507,10 @@ impl FromStr for Problem {
     }
 }
 
-/// `Unsupported` on `method`: the closed form asked for with G ≠ αI.
-fn closed_form_anisotropic(body: &Body) -> Error {
-    Error::unsupported(
-        "method",
-        format!(
-            "the closed form (15)-(18) requires an isotropic body (G = αI), got inertia {}; \
-             use \"relaxation\" or \"projection\"",
-            format_vector(&body.inertia())
-        ),
-    )
-}
-
-/// Errors on `end.rotation` when R(0)ᵀR(1) is within [`HALF_TURN_TOLERANCE`] of a half-turn.
-pub fn check_not_half_turn(boundary: &BoundaryConditions) -> Result<()> {
-    let angle = so3::angle_between(&boundary.start.rotation, &boundary.end.rotation);
-    if angle >= PI - HALF_TURN_TOLERANCE {
-        return Err(Error::invalid(
-            "end.rotation",
-            format!(
-                "the relative rotation R(0)ᵀR(1) is a half-turn (angle {angle:.9} rad, within \
-                 {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; move the end \
-                 rotation off the half-turn"
-            ),
-        ));
-    }
-    Ok(())
+/// Errors on `end.rotation` when R(0)ᵀR(1) is within [`HALF_TURN_TOLERANCE`] of a
+/// half-turn, with the closed form's message.
+fn check_not_half_turn(boundary: &BoundaryConditions) -> Result<()> {
+    closed_form::relative_rotation_off_half_turn(boundary).map(|_| ())
 }
 
 fn check_samples(samples: usize) -> Result<()> {
@@ -603,15 +665,6 @@ fn nearest_rotation(r: &Matrix3<f64>) -> Matrix3<f64> {
     r
 }
 
-fn format_vector(v: &Vector3<f64>) -> String {
-    format!(
-        "[{}, {}, {}]",
-        format_number(v.x),
-        format_number(v.y),
-        format_number(v.z)
-    )
-}
-
 /// The entries of an object, checked against its allowed field names.
 struct Fields<'a> {
     entries: &'a [(String, Value)],
@@ -661,9 +714,26 @@ impl<'a> Fields<'a> {
     }
 }
 
+/// The dotted path of `key` in the object at `prefix`. A key that is not a
+/// plain name (empty, or with spaces, dots, control characters) is quoted and
+/// escaped, and a long one shortened, so that every message stays one short line.
 fn join(prefix: &str, key: &str) -> String {
-    if prefix.is_empty() {
+    const MAX: usize = 40;
+    let plain = !key.is_empty()
+        && key.len() <= MAX
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    let key = if plain {
         key.to_owned()
+    } else if key.chars().count() > MAX {
+        let head: String = key.chars().take(MAX).collect();
+        format!("{head:?}…")
+    } else {
+        format!("{key:?}")
+    };
+    if prefix.is_empty() {
+        key
     } else {
         format!("{prefix}.{key}")
     }
@@ -946,6 +1016,34 @@ mod tests {
             .max();
         assert!(deviation < 1e-15, "deviation {deviation}");
         assert!((polished - r).abs().max() < 1e-6);
+    }
+
+    #[test]
+    fn to_json_reads_back_as_the_same_problem() {
+        let json = r#"{"kind": "minimum-acceleration", "method": "projection",
+            "body": {"box": [0.4, 0.2, 0.1], "mass": 2},
+            "start": {"quaternion": [0, 0, 0.6, 0.8], "position": [1, 2, 3],
+                      "angularVelocity": [0.1, 0.2, 0.3], "velocity": [1, 0, 0]},
+            "end": {"rotation": [3.0, -0.5, 0.25], "position": [0, 0, 1],
+                    "angularVelocity": [0, 0, 1], "velocity": [0, 1, 0]},
+            "samples": 7, "mesh": 30, "tolerance": 1e-9, "maxIterations": 20,
+            "kinematics": "truncated-series"}"#;
+        let p = Problem::from_json(json).expect("valid");
+        let q = Problem::from_json(&p.to_json()).expect("reads back");
+        assert_eq!(
+            (q.kind, q.method, q.body, q.samples, q.relaxation),
+            (p.kind, p.method, p.body, p.samples, p.relaxation)
+        );
+        for (a, b) in [
+            (&p.boundary.start, &q.boundary.start),
+            (&p.boundary.end, &q.boundary.end),
+        ] {
+            assert!((a.rotation - b.rotation).abs().max() < 1e-15);
+            assert_eq!(
+                (a.position, a.angular_velocity, a.velocity),
+                (b.position, b.angular_velocity, b.velocity)
+            );
+        }
     }
 
     #[test]
