@@ -14,10 +14,9 @@ export async function testE2e() {
   const dist = join(root, 'www', 'dist');
   // Test the site as built from the current sources: build the package if it is missing, then the site.
   const { packageBrowserEntry } = await import('../www/vite.config.js');
-  // (SE3_MOTION_ENTRY, as in www/vite.config.js, points the site at another build of the package.)
-  let built = Boolean(process.env.SE3_MOTION_ENTRY);
+  let built = true;
   try {
-    if (!built) built = Boolean(packageBrowserEntry());
+    packageBrowserEntry();
   } catch {
     built = false;
   }

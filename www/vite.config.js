@@ -46,7 +46,7 @@ export function packageBrowserEntry() {
 export default defineConfig({
   root: here,
   base: './',
-  resolve: { alias: { 'se3-motion': process.env.SE3_MOTION_ENTRY || packageBrowserEntry() } },
+  resolve: { alias: { 'se3-motion': packageBrowserEntry() } },
   server: { host: '127.0.0.1', port: 5173, strictPort: true, fs: { allow: [root] } },
   preview: { host: '127.0.0.1', port: 5173, strictPort: true },
   build: {
