@@ -128,13 +128,15 @@ async function main() {
     if (entries.length === 2) {
       const largest = largestAngle(motions[0], motions[1]);
       readout.compare({ relaxation: entries[0], projection: entries[1], largest });
+      const f = motions[0].kind === 'minimum-acceleration' ? 'L_a' : 'E';
       status.ok(
-        `${motions[0].kind}: relaxation E = ${motions[0].energy.toPrecision(6)}, projection E = ${motions[1].energy.toPrecision(6)}, ` +
+        `${motions[0].kind}: relaxation ${f} = ${motions[0].energy.toPrecision(6)}, projection ${f} = ${motions[1].energy.toPrecision(6)}, ` +
           `largest angle between them ${largest.angle.toPrecision(3)} rad`,
       );
     } else {
       readout.single(entries[0]);
-      status.ok(`${motions[0].kind} by ${motions[0].method}: E = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`);
+      const f = motions[0].kind === 'minimum-acceleration' ? 'L_a' : 'E';
+      status.ok(`${motions[0].kind} by ${motions[0].method}: ${f} = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`);
     }
     current = { params, entries, dims };
     stats.solves++;

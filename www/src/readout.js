@@ -11,6 +11,10 @@ const fmt = (value, digits = 4) => {
 };
 const ms = (value) => (value === null || value === undefined ? '—' : `${value < 10 ? value.toFixed(2) : value.toFixed(1)} ms`);
 
+/** What `energy` holds: the minimized functional, E (11) for geodesics, L_a (19) for minimum acceleration. */
+export const functionalLabel = (kind) => (kind === 'minimum-acceleration' ? 'accel. L<sub>a</sub> (19)' : 'energy E (11)');
+const functionalTitle = (kind) => (kind === 'minimum-acceleration' ? '∫ aᵀGa + m‖d̈‖² dt, a the covariant acceleration' : '∫ ωᵀGω + m‖ḋ‖² dt');
+
 function row(label, value, id, title) {
   return `<tr${title ? ` title="${title}"` : ''}><th>${label}</th><td data-testid="readout-${id}">${value}</td></tr>`;
 }
@@ -32,7 +36,7 @@ export function createReadout(node) {
       render(`<table>
         ${row('method', `${swatch}${motion.method}`, 'method')}
         ${row('kind', motion.kind, 'kind')}
-        ${row('energy E (11)', fmt(motion.energy, 6), 'energy', '∫ ωᵀGω + m‖ḋ‖² dt')}
+        ${row(functionalLabel(motion.kind), fmt(motion.energy, 6), 'energy', functionalTitle(motion.kind))}
         ${row('branch', motion.branch ?? '—', 'branch', 'short or long way round to the end rotation')}
         ${motion.method === 'relaxation' ? row('iterations', fmt(motion.iterations), 'iterations') + row('residual', fmt(motion.residual), 'residual') + row('mesh', fmt(motion.mesh), 'mesh') : ''}
         ${motion.method === 'projection' ? row('σ<sub>min</sub>(M W)', fmt(motion.minSingularValue), 'min-singular', 'nearness to singular: smallest singular value of M(t)W over the motion') : ''}
@@ -46,7 +50,7 @@ export function createReadout(node) {
       const head = (m) => `<span class="swatch${m === 'projection' ? ' translucent' : ''}" style="background:${cssColourOf(m)}"></span>${m}`;
       render(`<table class="compare">
         <tr><th></th><th>${head('relaxation')}</th><th>${head('projection')}</th></tr>
-        <tr><th>energy E (11)</th><td data-testid="readout-energy-relaxation">${fmt(relaxation.motion.energy, 6)}</td><td data-testid="readout-energy-projection">${fmt(projection.motion.energy, 6)}</td></tr>
+        <tr title="${functionalTitle(relaxation.motion.kind)}"><th>${functionalLabel(relaxation.motion.kind)}</th><td data-testid="readout-energy-relaxation">${fmt(relaxation.motion.energy, 6)}</td><td data-testid="readout-energy-projection">${fmt(projection.motion.energy, 6)}</td></tr>
         <tr><th>solve</th><td data-testid="readout-solve-relaxation">${ms(relaxation.ms)}</td><td data-testid="readout-solve-projection">${ms(projection.ms)}</td></tr>
         <tr><th>iterations</th><td data-testid="readout-iterations">${fmt(relaxation.motion.iterations)}</td><td>—</td></tr>
         <tr title="nearness to singular: smallest singular value of M(t)W over the motion"><th>σ<sub>min</sub>(M W)</th><td>—</td><td data-testid="readout-min-singular">${fmt(projection.motion.minSingularValue)}</td></tr>
