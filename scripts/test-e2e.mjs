@@ -8,7 +8,8 @@ import { chromiumPath, ensureChromium, ensureNodeModules, root } from './setup.m
 import { serveStatic } from './static-server.mjs';
 import { buildSite } from './build-site.mjs';
 
-export async function testE2e() {
+/** Builds the site, serves it and runs tests/e2e; `args` go to `node --test` (e.g. --test-name-pattern=...). */
+export async function testE2e({ args = [] } = {}) {
   ensureNodeModules();
   ensureChromium();
   const dist = join(root, 'www', 'dist');
@@ -35,7 +36,7 @@ export async function testE2e() {
       .map((f) => join('tests', 'e2e', f));
     // Asynchronous child: this process keeps serving the site while the tests run.
     const status = await new Promise((resolve, reject) => {
-      const child = spawn(process.execPath, ['--test', '--test-concurrency=1', ...files], {
+      const child = spawn(process.execPath, ['--test', '--test-concurrency=1', ...args, ...files], {
         cwd: root,
         stdio: 'inherit',
         env: { ...process.env, E2E_BASE_URL: url, E2E_RESULTS: results, E2E_CHROMIUM: chromiumPath },
@@ -51,7 +52,7 @@ export async function testE2e() {
 }
 
 if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
-  testE2e().catch((error) => {
+  testE2e({ args: process.argv.slice(2) }).catch((error) => {
     console.error(error.message);
     process.exit(1);
   });

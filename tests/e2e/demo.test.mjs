@@ -274,6 +274,11 @@ test('dragging a slider re-solves on every frame of the drag', async () => {
     writeFileSync(join(resultsDir, 'drag-timings.json'), JSON.stringify(summary, null, 2));
     console.log(`# drag re-solve + redraw at 201 samples: ${JSON.stringify(summary)}`);
     assert.match(summary.readout, /ms$/);
+    // The in-page measurement: medians of many solves of the current problem.
+    await page.getByTestId('measure').click();
+    const measured = await text(page, 'readout-measured');
+    assert.match(measured, /^relaxation \d+\.\d+ ms median, \d+\.\d+ ms mean of \d+/);
+    console.log(`# in-page measurement, paper slab geodesic relaxation at 201 samples: ${measured}`);
   });
 });
 
