@@ -273,7 +273,7 @@ test('dragging a slider re-solves on every frame of the drag', async () => {
     const summary = { solves: during - before, medianFrameMs: frames[frames.length >> 1], maxFrameMs: frames[frames.length - 1], readout: await text(page, 'readout-frame-ms') };
     writeFileSync(join(resultsDir, 'drag-timings.json'), JSON.stringify(summary, null, 2));
     console.log(`# drag re-solve + redraw at 201 samples: ${JSON.stringify(summary)}`);
-    assert.match(summary.readout, /ms$/);
+    assert.match(summary.readout, /^\d+\.\d+ ms \(median \d+\.\d+ ms of \d+\)$/);
     // The in-page measurement: medians of many solves of the current problem.
     await page.getByTestId('measure').click();
     const measured = await text(page, 'readout-measured');

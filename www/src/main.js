@@ -225,17 +225,20 @@ async function main() {
       const elapsed = performance.now() - start;
       stats.breakdown.total = elapsed;
       if (fitPending) {
-        // A preset's first frame also builds materials and compiles shaders: frame it, and re-solve once
-        // more in the next frame so the readout shows the steady-state figure of an edit.
+        // A preset's first frame also builds materials and compiles shaders: it is not an edit's cost.
+        // Frame the motion, and re-solve once in the next frame as an edit would.
         fitPending = false;
         fit();
         stage.renderIfNeeded();
         dirty = true;
+      } else {
+        stats.lastFrameMs = elapsed;
+        stats.frameMs.push(elapsed);
+        if (stats.frameMs.length > 500) stats.frameMs.shift();
+        // The last edit's figure and the median of recent ones (a single frame can catch a GC pause).
+        const recent = stats.frameMs.slice(-30).sort((a, b) => a - b);
+        readout.frame(elapsed, recent[recent.length >> 1], recent.length);
       }
-      stats.lastFrameMs = elapsed;
-      stats.frameMs.push(elapsed);
-      if (stats.frameMs.length > 500) stats.frameMs.shift();
-      readout.frame(elapsed);
     }
   }
   requestAnimationFrame(frame);

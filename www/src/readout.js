@@ -63,8 +63,8 @@ export function createReadout(node) {
         ${row('measured', '<button type="button" data-testid="measure">measure</button>', 'measured', 'median of many solves of this problem')}
       </table>`);
     },
-    frame(value) {
-      if (frameCell) frameCell.textContent = ms(value);
+    frame(value, median, count) {
+      if (frameCell) frameCell.textContent = count > 1 ? `${ms(value)} (median ${ms(median)} of ${count})` : ms(value);
     },
     measured(text) {
       if (measureCell) measureCell.textContent = text;
