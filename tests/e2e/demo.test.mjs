@@ -64,6 +64,23 @@ test('loads with no console errors and draws a non-blank, many-coloured canvas',
   });
 });
 
+test('resizes with the window and draws at the device pixel ratio (high-DPI)', async () => {
+  await onPage({ scale: 2, viewport: { width: 1280, height: 800 } }, async (page) => {
+    const size = () =>
+      page.getByTestId('canvas').evaluate((canvas) => ({ width: canvas.width, height: canvas.height, css: canvas.clientWidth, cssHeight: canvas.clientHeight }));
+    const wide = await size();
+    assert.equal(wide.width, 2 * wide.css, 'drawing buffer is not at 2× the CSS size');
+    assert.equal(wide.height, 2 * wide.cssHeight);
+    await page.setViewportSize({ width: 960, height: 720 });
+    await settle(page);
+    await settle(page);
+    const narrow = await size();
+    assert.ok(narrow.css < wide.css, 'the canvas did not follow the window');
+    assert.equal(narrow.width, 2 * narrow.css);
+    assert.ok(colourStats(await canvasPixels(page, 'resized-2x.png')).distinct > 300);
+  });
+});
+
 test('playback: play, pause, scrubber and the strip of frames', async () => {
   await onPage({ autoplay: true }, async (page) => {
     // The page opens playing.

@@ -25,8 +25,8 @@ export async function launch() {
 }
 
 /** A page on the demo, paused (autoplay=0) so that pictures change only when the motion does. */
-export async function openDemo(browser, { hash = '', autoplay = false, viewport = { width: 1440, height: 900 } } = {}) {
-  const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
+export async function openDemo(browser, { hash = '', autoplay = false, viewport = { width: 1440, height: 900 }, scale = 1 } = {}) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
   const page = await context.newPage();
   const errors = [];
   page.on('console', (message) => {

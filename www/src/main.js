@@ -3,7 +3,7 @@
 // slider re-solves on every frame without queueing work.
 import '../style.css';
 import { createControls } from './controls.js';
-import { preset, presets, defaultPresetId } from './presets.js';
+import { preset, defaultPresetId } from './presets.js';
 import { buildProblem, drawnBox } from './problem.js';
 import { boxInertia } from './inertia.js';
 import { loadSolver, timedSolve, measure, describeError } from './solver.js';
@@ -247,5 +247,3 @@ async function main() {
 main().catch((error) => {
   console.error(error);
 });
-
-export { presets };

@@ -172,7 +172,7 @@ export function createMotionView(stage) {
       box.expandByScalar(reach);
       return box.union(new THREE.Box3(new THREE.Vector3(-0.5, -0.5, -0.5), new THREE.Vector3(0.5, 0.5, 0.5)));
     },
-    /** The bodies currently drawn, for the glTF export. */
+    /** The box dimensions drawn, for the glTF export. */
     get dims() {
       return dims;
     },
