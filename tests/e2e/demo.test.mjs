@@ -35,9 +35,9 @@ after(async () => {
 
 /** Runs `body` on a fresh paused page and fails on any console error or uncaught exception. */
 async function onPage(options, body) {
-  const { page, context, errors } = await openDemo(browser, options);
+  const { page, context, errors, wasm } = await openDemo(browser, options);
   try {
-    await body(page);
+    await body(page, { wasm });
     await settle(page);
     assert.deepEqual(errors, [], 'the page logged errors');
   } finally {
@@ -51,8 +51,12 @@ const number = (s) => {
 };
 
 test('loads with no console errors and draws a non-blank, many-coloured canvas', async () => {
-  await onPage({}, async (page) => {
+  await onPage({}, async (page, { wasm }) => {
     assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok', await text(page, 'status'));
+    // The solver is the package's WebAssembly build, fetched from the site's assets.
+    assert.equal(wasm.length, 1, JSON.stringify(wasm));
+    assert.match(wasm[0].url, /\/assets\/se3_motion_bg-[\w-]+\.wasm$/);
+    assert.equal(wasm[0].status, 200);
     const pixels = await canvasPixels(page, 'load.png');
     const { distinct, nonBackground } = colourStats(pixels);
     assert.ok(distinct > 300, `only ${distinct} distinct colours`);

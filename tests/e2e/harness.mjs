@@ -29,6 +29,10 @@ export async function openDemo(browser, { hash = '', autoplay = false, viewport 
   const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
   const page = await context.newPage();
   const errors = [];
+  const wasm = [];
+  page.on('response', (response) => {
+    if (/\.wasm$/.test(new URL(response.url()).pathname)) wasm.push({ url: response.url(), status: response.status() });
+  });
   page.on('console', (message) => {
     if (message.type() === 'error') errors.push(`console.error: ${message.text()}`);
   });
@@ -37,7 +41,7 @@ export async function openDemo(browser, { hash = '', autoplay = false, viewport 
   await page.goto(`${baseUrl}${autoplay ? '' : '?autoplay=0'}${hash ? `#${hash}` : ''}`);
   await page.waitForFunction(() => window.se3demo?.ready === true, null, { timeout: 30000 });
   await settle(page);
-  return { page, context, errors };
+  return { page, context, errors, wasm };
 }
 
 /** Waits for two animation frames: the pending solve and its render have happened. */
