@@ -269,7 +269,7 @@ test('compare mode on the slab preset shows both bodies and a non-zero largest a
   });
 });
 
-test('dragging a slider re-solves on every frame of the drag', async () => {
+test('dragging a slider or a number field re-solves on every frame of the drag', async () => {
   await onPage({ hash: 'paper-fig-3' }, async (page) => {
     await choose(page, 'method', 'relaxation');
     const slider = page.getByTestId('box-a-slider');
@@ -295,6 +295,21 @@ test('dragging a slider re-solves on every frame of the drag', async () => {
     writeFileSync(join(resultsDir, 'drag-timings.json'), JSON.stringify(summary, null, 2));
     console.log(`# drag re-solve + redraw at 201 samples: ${JSON.stringify(summary)}`);
     assert.match(summary.readout, /^\d+\.\d+ ms \(median \d+\.\d+ ms of \d+\)$/);
+    // Number fields scrub too: drag sideways on one (here σz at the end, 0.01 rad per pixel).
+    const field = page.getByTestId('end-rotation-2');
+    const where = await field.boundingBox();
+    const value = Number(await field.inputValue());
+    const solvesBefore = await solves(page);
+    await page.mouse.move(where.x + where.width / 2, where.y + where.height / 2);
+    await page.mouse.down();
+    for (let i = 1; i <= 10; i++) {
+      await page.mouse.move(where.x + where.width / 2 + 4 * i, where.y + where.height / 2);
+      await settle(page);
+    }
+    await page.mouse.up();
+    assert.ok(Math.abs(Number(await field.inputValue()) - (value + 0.4)) < 0.02, `scrubbed to ${await field.inputValue()}`);
+    assert.ok((await solves(page)) - solvesBefore >= 5, 'scrubbing a number field did not re-solve while dragging');
+
     // The in-page measurement: medians of many solves of the current problem.
     await page.getByTestId('measure').click();
     const measured = await text(page, 'readout-measured');
