@@ -3,7 +3,7 @@
 // slider re-solves on every frame without queueing work.
 import '../style.css';
 import { createControls } from './controls.js';
-import { preset, presets, defaultPresetId } from './presets.js';
+import { preset, defaultPresetId } from './presets.js';
 import { buildProblem, drawnBox } from './problem.js';
 import { boxInertia } from './inertia.js';
 import { loadSolver, timedSolve, measure, describeError } from './solver.js';
@@ -20,7 +20,7 @@ const status = createStatus(document.getElementById('status'));
 const query = new URLSearchParams(location.search);
 
 /** Read-only figures for the end-to-end tests and for the curious (window.se3demo in the console). */
-const stats = { ready: false, solves: 0, rejected: 0, lastFrameMs: null, frameMs: [], motions: [] };
+const stats = { ready: false, solves: 0, rejected: 0, lastFrameMs: null, frameMs: [], breakdown: {}, motions: [] };
 window.se3demo = stats;
 
 function usedInertia(params) {
@@ -34,6 +34,18 @@ async function main() {
   } catch (error) {
     status.error(`Could not load the se3-motion WebAssembly module: ${error.message}`);
     throw error;
+  }
+
+  // The first calls into a fresh wasm module run in the baseline compiler; warm it up so the readout's
+  // per-solve figures are the steady state a user sees while dragging (the measure button gives medians).
+  for (const id of ['paper-fig-3', 'paper-fig-2']) {
+    for (const method of ['relaxation', 'projection']) {
+      try {
+        for (let i = 0; i < 3; i++) timedSolve(buildProblem(preset(id).values, method));
+      } catch {
+        // A preset the package rejects is reported when it is loaded, not here.
+      }
+    }
   }
 
   const stage = createStage(document.getElementById('viewport'));
@@ -106,19 +118,25 @@ async function main() {
     controls.clearErrors();
     const dims = drawnBox(params) ?? [1, 1, 1];
     const motions = entries.map((e) => e.motion);
+    const t0 = performance.now();
     view.setMotions(motions, dims);
+    const t1 = performance.now();
     plots.setMotions(motions, usedInertia(params), params.mass);
+    const t2 = performance.now();
+    stats.breakdown = { solve: entries.reduce((sum, e) => sum + e.ms, 0), scene: t1 - t0, plots: t2 - t1 };
     showLegend(motions.map((m) => m.method));
     if (entries.length === 2) {
       const largest = largestAngle(motions[0], motions[1]);
       readout.compare({ relaxation: entries[0], projection: entries[1], largest });
+      const f = motions[0].kind === 'minimum-acceleration' ? 'L_a' : 'E';
       status.ok(
-        `${motions[0].kind}: relaxation E = ${motions[0].energy.toPrecision(6)}, projection E = ${motions[1].energy.toPrecision(6)}, ` +
+        `${motions[0].kind}: relaxation ${f} = ${motions[0].energy.toPrecision(6)}, projection ${f} = ${motions[1].energy.toPrecision(6)}, ` +
           `largest angle between them ${largest.angle.toPrecision(3)} rad`,
       );
     } else {
       readout.single(entries[0]);
-      status.ok(`${motions[0].kind} by ${motions[0].method}: E = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`);
+      const f = motions[0].kind === 'minimum-acceleration' ? 'L_a' : 'E';
+      status.ok(`${motions[0].kind} by ${motions[0].method}: ${f} = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`);
     }
     current = { params, entries, dims };
     stats.solves++;
@@ -132,12 +150,14 @@ async function main() {
     stage.frame(bounds);
   }
 
+  // A preset is solved in the next frame like any edit (so its solve + redraw is measured), then framed.
+  let fitPending = false;
   function loadPreset(id) {
     const p = preset(id) ?? preset(defaultPresetId);
     controls.selectPreset(p);
     history.replaceState(null, '', `#${p.id}`);
-    if (solveNow()) fit();
-    dirty = false;
+    dirty = true;
+    fitPending = true;
   }
 
   function act(name) {
@@ -193,22 +213,37 @@ async function main() {
       if (current) stage.layout(view.bounds());
     }
     playback.tick(now);
+    const renderStart = performance.now();
     stage.renderIfNeeded();
+    if (solved) stats.breakdown.render = performance.now() - renderStart;
+    if (!stats.ready) {
+      // Ready once the first preset was solved (or rejected) and drawn.
+      stats.ready = true;
+      document.documentElement.dataset.ready = 'true';
+    }
     if (solved) {
       const elapsed = performance.now() - start;
-      stats.lastFrameMs = elapsed;
-      stats.frameMs.push(elapsed);
-      if (stats.frameMs.length > 500) stats.frameMs.shift();
-      readout.frame(elapsed);
+      stats.breakdown.total = elapsed;
+      if (fitPending) {
+        // A preset's first frame also builds materials and compiles shaders: it is not an edit's cost.
+        // Frame the motion, and re-solve once in the next frame as an edit would.
+        fitPending = false;
+        fit();
+        stage.renderIfNeeded();
+        dirty = true;
+      } else {
+        stats.lastFrameMs = elapsed;
+        stats.frameMs.push(elapsed);
+        if (stats.frameMs.length > 500) stats.frameMs.shift();
+        // The last edit's figure and the median of recent ones (a single frame can catch a GC pause).
+        const recent = stats.frameMs.slice(-30).sort((a, b) => a - b);
+        readout.frame(elapsed, recent[recent.length >> 1], recent.length);
+      }
     }
   }
   requestAnimationFrame(frame);
-  stats.ready = true;
-  document.documentElement.dataset.ready = 'true';
 }
 
 main().catch((error) => {
   console.error(error);
 });
-
-export { presets };
