@@ -11,23 +11,32 @@ import { fileURLToPath } from 'node:url';
 import { buildPackage, targetDir } from './build.mjs';
 import { chromiumPath, ensureChromium, root, run } from './setup.mjs';
 
+/** The native CLI, for the native-vs-wasm comparisons of both suites. */
+const cliPath = join(targetDir, 'release', 'se3-motion');
+
+function buildCli() {
+  log('cargo build --release --bin se3-motion (for the native-vs-wasm comparisons)');
+  run('cargo', ['build', '--release', '--bin', 'se3-motion']);
+}
+
 function log(message) {
   console.log(`[test-js] ${message}`);
 }
 
-/** Runs the wasm_bindgen_test suites headless under Node. */
+/**
+ * Runs the wasm_bindgen_test suites (tests/wasm_*.rs) headless under Node: the
+ * issue's `cargo test --target wasm32-unknown-unknown`, with the runner from
+ * .cargo/config.toml; the native-only suites compile to nothing there.
+ */
 export function testWasm() {
-  const suites = readdirSync(join(root, 'tests'))
-    .filter((name) => /^wasm_.*\.rs$/.test(name))
-    .flatMap((name) => ['--test', name.slice(0, -3)]);
-  log(`cargo test --target wasm32-unknown-unknown ${suites.join(' ')}`);
-  run('cargo', ['test', '--target', 'wasm32-unknown-unknown', ...suites]);
+  log('cargo test --target wasm32-unknown-unknown');
+  run('cargo', ['test', '--target', 'wasm32-unknown-unknown'], {
+    env: { ...process.env, SE3_MOTION_CLI: cliPath },
+  });
 }
 
 /** Packs the package, installs it into a fresh project and runs the node --test suites there. */
 export function testPackage() {
-  log('cargo build --release --bin se3-motion (for the native-vs-wasm comparison)');
-  run('cargo', ['build', '--release', '--bin', 'se3-motion']);
   ensureChromium();
   const project = mkdtempSync(join(tmpdir(), 'se3-motion-consumer-'));
   try {
@@ -51,7 +60,7 @@ export function testPackage() {
       env: {
         ...process.env,
         SE3_MOTION_REPO: root,
-        SE3_MOTION_CLI: join(targetDir, 'release', 'se3-motion'),
+        SE3_MOTION_CLI: cliPath,
         SE3_MOTION_CHROMIUM: chromiumPath,
       },
     });
@@ -62,6 +71,7 @@ export function testPackage() {
 
 export async function testJs() {
   await buildPackage();
+  buildCli();
   testWasm();
   testPackage();
 }

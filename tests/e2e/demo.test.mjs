@@ -35,9 +35,9 @@ after(async () => {
 
 /** Runs `body` on a fresh paused page and fails on any console error or uncaught exception. */
 async function onPage(options, body) {
-  const { page, context, errors } = await openDemo(browser, options);
+  const { page, context, errors, wasm } = await openDemo(browser, options);
   try {
-    await body(page);
+    await body(page, { wasm });
     await settle(page);
     assert.deepEqual(errors, [], 'the page logged errors');
   } finally {
@@ -51,8 +51,12 @@ const number = (s) => {
 };
 
 test('loads with no console errors and draws a non-blank, many-coloured canvas', async () => {
-  await onPage({}, async (page) => {
+  await onPage({}, async (page, { wasm }) => {
     assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok', await text(page, 'status'));
+    // The solver is the package's WebAssembly build, fetched from the site's assets.
+    assert.equal(wasm.length, 1, JSON.stringify(wasm));
+    assert.match(wasm[0].url, /\/assets\/se3_motion_bg-[\w-]+\.wasm$/);
+    assert.equal(wasm[0].status, 200);
     const pixels = await canvasPixels(page, 'load.png');
     const { distinct, nonBackground } = colourStats(pixels);
     assert.ok(distinct > 300, `only ${distinct} distinct colours`);
@@ -61,6 +65,23 @@ test('loads with no console errors and draws a non-blank, many-coloured canvas',
     // The plots are drawn too (uPlot canvases with curves).
     assert.equal(await page.locator('#plots canvas').count(), 2);
     save('page.png', await page.screenshot());
+  });
+});
+
+test('resizes with the window and draws at the device pixel ratio (high-DPI)', async () => {
+  await onPage({ scale: 2, viewport: { width: 1280, height: 800 } }, async (page) => {
+    const size = () =>
+      page.getByTestId('canvas').evaluate((canvas) => ({ width: canvas.width, height: canvas.height, css: canvas.clientWidth, cssHeight: canvas.clientHeight }));
+    const wide = await size();
+    assert.equal(wide.width, 2 * wide.css, 'drawing buffer is not at 2× the CSS size');
+    assert.equal(wide.height, 2 * wide.cssHeight);
+    await page.setViewportSize({ width: 960, height: 720 });
+    await settle(page);
+    await settle(page);
+    const narrow = await size();
+    assert.ok(narrow.css < wide.css, 'the canvas did not follow the window');
+    assert.equal(narrow.width, 2 * narrow.css);
+    assert.ok(colourStats(await canvasPixels(page, 'resized-2x.png')).distinct > 300);
   });
 });
 
@@ -165,37 +186,63 @@ test('each preset loads and solves', async () => {
   });
 });
 
+/**
+ * Sets each bad value in turn and checks: a message beside the field, the status line, the field marked invalid,
+ * the last good motion kept (readout, picture, no solve accepted); then restores the value and the message goes.
+ */
+async function checkInvalid(page, cases) {
+  const good = { pixels: await canvasPixels(page), readout: await text(page, 'readout'), solves: await solves(page) };
+  for (const [field, value, messageId, pattern, marked = field] of cases) {
+    const select = (await page.getByTestId(field).evaluate((node) => node.tagName)) === 'SELECT';
+    const original = await page.getByTestId(field).inputValue();
+    if (select) await choose(page, field, value);
+    else await setField(page, field, value);
+    const message = await text(page, messageId);
+    assert.match(message, pattern, `${field} = ${value}: message "${message}"`);
+    assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'error', `${field} = ${value}`);
+    assert.match(await text(page, 'status'), pattern);
+    assert.equal(await page.getByTestId(marked).getAttribute('aria-invalid'), 'true', `${marked} not marked`);
+    // The last good motion stays: same readout, same picture, no new solve accepted.
+    assert.equal(await text(page, 'readout'), good.readout, `${field} = ${value}: readout changed`);
+    assert.equal(await solves(page), good.solves);
+    assert.ok(difference(good.pixels, await canvasPixels(page, `invalid-${field}.png`)) < 0.0005, `${field} = ${value}: picture changed`);
+    if (select) await choose(page, field, original);
+    else await setField(page, field, original);
+    assert.equal(await text(page, messageId), '', `${field}: message not cleared`);
+    assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok');
+    assert.equal(await page.locator('[aria-invalid="true"]').count(), 0);
+    // The restored value is solved again (fresh timings in the readout): the new baseline.
+    good.solves = await solves(page);
+    good.readout = await text(page, 'readout');
+    good.pixels = await canvasPixels(page);
+  }
+}
+
 test('an invalid value shows a message beside the field and in the status line, and keeps the last motion', async () => {
   await onPage({ hash: 'paper-fig-3' }, async (page) => {
     await choose(page, 'method', 'relaxation');
-    const good = { pixels: await canvasPixels(page), energy: await text(page, 'readout-energy'), solves: await solves(page) };
-
-    const cases = [
-      // [field, value, message shown beside, where, expected text]
+    // [field, value, message beside, expected text]: rejected by the panel (not a number) or by the package; the last element, when given, is the field marked.
+    await checkInvalid(page, [
       ['end-rotation-0', 'abc', 'message-end-rotation', /end\.rotation/],
-      ['mass', '-1', 'message-mass', /body\.mass/],
-      ['samples', '3.5', 'message-samples', /samples/],
-      ['samples', '1', 'message-samples', /samples/],
-      ['box-b', '0', 'message-box-b', /body\.box/],
+      ['start-velocity-2', '', 'message-start-velocity', /start\.velocity/],
+      ['mass', '-1', 'message-mass', /body\.mass: must be positive/],
+      ['samples', '3.5', 'message-samples', /samples: expected an integer/],
+      ['samples', '1', 'message-samples', /samples: must be at least 2/],
+      ['box-b', '0', 'message-box-b', /body\.box\[1\]: must be positive/],
       ['box-b', '1e999', 'message-box-b', /body\.box/],
-    ];
-    for (const [field, value, messageId, pattern] of cases) {
-      const original = await page.getByTestId(field).inputValue();
-      await setField(page, field, value);
-      const message = await text(page, messageId);
-      assert.match(message, pattern, `${field} = ${value}: message "${message}"`);
-      assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'error', `${field} = ${value}`);
-      assert.match(await text(page, 'status'), pattern);
-      assert.equal(await page.getByTestId(field).getAttribute('aria-invalid'), 'true');
-      // The last good motion stays: same readout, same picture, no new solve accepted.
-      assert.equal(await text(page, 'readout-energy'), good.energy);
-      assert.equal(await solves(page), good.solves);
-      assert.ok(difference(good.pixels, await canvasPixels(page, `invalid-${field}.png`)) < 0.0005, `${field} = ${value}: picture changed`);
-      await setField(page, field, original);
-      assert.equal(await text(page, messageId), '', `${field}: message not cleared`);
-      assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok');
-      good.solves = await solves(page);
-    }
+      ['method', 'closed-form', 'message-method', /isotropic/],
+      ['kind', 'minimum-acceleration', 'message-method', /projection/, 'method'],
+    ]);
+  });
+  await onPage({ hash: 'long-slab' }, async (page) => {
+    await choose(page, 'method', 'projection');
+    // The physical box goes to the package as a box: its own messages.
+    await checkInvalid(page, [
+      ['box-a', '-2', 'message-box-a', /body\.box\[0\]: must be positive/],
+      ['mass', '0', 'message-mass', /body\.mass/],
+    ]);
+    await choose(page, 'body-mode', 'inertia');
+    await checkInvalid(page, [['inertia-x', '1000', 'message-inertia-x', /body\.inertia: .*triangle/]]);
   });
 });
 
@@ -222,7 +269,7 @@ test('compare mode on the slab preset shows both bodies and a non-zero largest a
   });
 });
 
-test('dragging a slider re-solves on every frame of the drag', async () => {
+test('dragging a slider or a number field re-solves on every frame of the drag', async () => {
   await onPage({ hash: 'paper-fig-3' }, async (page) => {
     await choose(page, 'method', 'relaxation');
     const slider = page.getByTestId('box-a-slider');
@@ -247,7 +294,27 @@ test('dragging a slider re-solves on every frame of the drag', async () => {
     const summary = { solves: during - before, medianFrameMs: frames[frames.length >> 1], maxFrameMs: frames[frames.length - 1], readout: await text(page, 'readout-frame-ms') };
     writeFileSync(join(resultsDir, 'drag-timings.json'), JSON.stringify(summary, null, 2));
     console.log(`# drag re-solve + redraw at 201 samples: ${JSON.stringify(summary)}`);
-    assert.match(summary.readout, /ms$/);
+    assert.match(summary.readout, /^\d+\.\d+ ms \(median \d+\.\d+ ms of \d+\)$/);
+    // Number fields scrub too: drag sideways on one (here σz at the end, 0.01 rad per pixel).
+    const field = page.getByTestId('end-rotation-2');
+    const where = await field.boundingBox();
+    const value = Number(await field.inputValue());
+    const solvesBefore = await solves(page);
+    await page.mouse.move(where.x + where.width / 2, where.y + where.height / 2);
+    await page.mouse.down();
+    for (let i = 1; i <= 10; i++) {
+      await page.mouse.move(where.x + where.width / 2 + 4 * i, where.y + where.height / 2);
+      await settle(page);
+    }
+    await page.mouse.up();
+    assert.ok(Math.abs(Number(await field.inputValue()) - (value + 0.4)) < 0.02, `scrubbed to ${await field.inputValue()}`);
+    assert.ok((await solves(page)) - solvesBefore >= 5, 'scrubbing a number field did not re-solve while dragging');
+
+    // The in-page measurement: medians of many solves of the current problem.
+    await page.getByTestId('measure').click();
+    const measured = await text(page, 'readout-measured');
+    assert.match(measured, /^relaxation \d+\.\d+ ms median, \d+\.\d+ ms mean of \d+/);
+    console.log(`# in-page measurement, paper slab geodesic relaxation at 201 samples: ${measured}`);
   });
 });
 
