@@ -21,14 +21,18 @@
 //!
 //! Every candidate is first solved on the initial mesh; a further candidate
 //! is carried to the final mesh (the requested one, or the automatic
-//! refinement) only when its energy there is within [`SCREEN_MARGIN`] of the best. A candidate whose Newton iteration fails
-//! (also after continuation) is an error unless its class is excluded by the
-//! bound or represented by another candidate that converged.
+//! refinement) only when its energy there is within [`SCREEN_MARGIN`] of the
+//! best. A candidate whose Newton iteration fails (also after continuation)
+//! is an error unless its class is excluded by the bound or represented by
+//! another candidate that converged. For minimum
+//! acceleration, a short class that failed at k = 0 is tried once more at
+//! k = −2 (4π − θ the other way round) when that fits the chart.
 
 use super::chart::{branch_of, ChartedProblem};
 use super::continuation::solve_by_continuation;
 use super::mesh::{
     initial_mesh, refine, solve_fixed, transfer, BranchFailure, BranchSolution, Settings,
+    CHART_LIMIT,
 };
 use super::ode::Ode;
 use super::options::Kinematics;
@@ -167,15 +171,30 @@ impl BranchRequest<'_> {
         let class_index = |b: Branch| usize::from(b == Branch::Long);
         let mut pending: Vec<(i32, BranchFailure)> = Vec::new();
         let windings = self.windings(class);
-        for pass in 0..2 {
-            let todo: Vec<(i32, Option<BranchFailure>)> = if pass == 0 {
-                windings.iter().map(|&w| (w, None)).collect()
-            } else {
-                std::mem::take(&mut pending)
+        for pass in 0..3 {
+            let todo: Vec<(i32, Option<BranchFailure>)> = match pass {
+                0 => windings.iter().map(|&w| (w, None)).collect(),
+                1 => std::mem::take(&mut pending)
                     .into_iter()
                     .filter(|(w, _)| !converged[class_index(branch_of(*w))])
                     .map(|(w, f)| (w, Some(f)))
-                    .collect()
+                    .collect(),
+                // Last resort for the short class: turning on the other way
+                // through 4π − θ (k = −2), where the chart has room for it.
+                _ => {
+                    let theta = self.short.norm();
+                    let fits = 4.0 * PI - theta <= 2.0 * (CHART_LIMIT - 0.5);
+                    let wanted = class != Some(Branch::Long) && !converged[0];
+                    if fits
+                        && wanted
+                        && matches!(self.ode, Ode::MinimumAcceleration(_))
+                        && windings.contains(&-1)
+                    {
+                        vec![(-2, None)]
+                    } else {
+                        Vec::new()
+                    }
+                }
             };
             for (winding, earlier) in todo {
                 let branch = branch_of(winding);
@@ -184,9 +203,12 @@ impl BranchRequest<'_> {
                         continue;
                     }
                 }
-                let attempt = match earlier {
-                    None => self.coarse(winding),
-                    Some(f) => self.coarse_by_continuation(winding, f),
+                let attempt = match (earlier, pass) {
+                    (None, 2) => self
+                        .coarse(winding)
+                        .or_else(|f| self.coarse_by_continuation(winding, f)),
+                    (None, _) => self.coarse(winding),
+                    (Some(f), _) => self.coarse_by_continuation(winding, f),
                 };
                 let coarse = match attempt {
                     Ok(c) => c,
