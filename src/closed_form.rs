@@ -9,6 +9,7 @@ use crate::boundary::BoundaryConditions;
 use crate::error::{Error, Result};
 use crate::motion::{Branch, State, Trajectory};
 use crate::so3;
+use crate::value::format_significant;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -56,8 +57,9 @@ pub(crate) fn check_boundary(boundary: &BoundaryConditions) -> Result<()> {
             return Err(Error::invalid(
                 format!("{name}.rotation"),
                 format!(
-                    "not a rotation matrix (|RᵀR − I| = {defect:.3e}, det = {:.6})",
-                    r.determinant()
+                    "not a rotation matrix (|RᵀR − I| = {}, det = {})",
+                    format_significant(defect, 3),
+                    format_significant(r.determinant(), 7)
                 ),
             ));
         }
@@ -75,9 +77,10 @@ pub(crate) fn relative_rotation_off_half_turn(
         return Err(Error::invalid(
             "end.rotation",
             format!(
-                "the rotation from start to end is a half-turn ({theta:.9} rad, within \
+                "the rotation from start to end is a half-turn ({} rad, within \
                  {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
-                 move the end rotation off the half-turn"
+                 move the end rotation off the half-turn",
+                format_significant(theta, 10)
             ),
         ));
     }

@@ -27,7 +27,8 @@ pub enum Error {
     /// Newton iteration of the relaxation did not reach the tolerance.
     #[error(
         "{field}: relaxation did not converge after {iterations} iterations \
-         (residual {residual:.3e}); {hint}"
+         (residual {}); {hint}",
+        crate::value::format_significant(*.residual, 3)
     )]
     NotConverged {
         /// The field to change, usually `maxIterations` or the boundary velocities.

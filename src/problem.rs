@@ -74,7 +74,7 @@ use crate::error::{Error, Result};
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::so3;
-use crate::value::{format_number, Value};
+use crate::value::{format_number, quote, Value};
 use nalgebra::{Matrix3, Vector3};
 use std::str::FromStr;
 
@@ -728,9 +728,9 @@ fn join(prefix: &str, key: &str) -> String {
         key.to_owned()
     } else if key.chars().count() > MAX {
         let head: String = key.chars().take(MAX).collect();
-        format!("{head:?}…")
+        format!("{}…", quote(&head))
     } else {
-        format!("{key:?}")
+        quote(key)
     };
     if prefix.is_empty() {
         key
@@ -757,10 +757,10 @@ fn missing(field: &str, expected: &str) -> Error {
 
 /// The allowed name closest to `key` in edit distance, if it is close enough to be a typo.
 fn suggestion<'n>(key: &str, allowed: &[&'n str]) -> Option<&'n str> {
-    let lower = key.to_lowercase();
+    let lower = key.to_ascii_lowercase();
     allowed
         .iter()
-        .map(|&name| (edit_distance(&lower, &name.to_lowercase()), name))
+        .map(|&name| (edit_distance(&lower, &name.to_ascii_lowercase()), name))
         .filter(|&(d, name)| d <= 2.max(name.len() / 4))
         .min_by_key(|&(d, _)| d)
         .map(|(_, name)| name)

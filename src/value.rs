@@ -59,9 +59,9 @@ impl Value {
                 const MAX: usize = 24;
                 if s.chars().count() > MAX {
                     let head: String = s.chars().take(MAX).collect();
-                    format!("the string {:?}…", head)
+                    format!("the string {}…", quote(&head))
                 } else {
-                    format!("the string {s:?}")
+                    format!("the string {}", quote(s))
                 }
             }
             Value::Array(items) if items.is_empty() => "an empty array".to_owned(),
@@ -83,6 +83,41 @@ pub fn format_number(x: f64) -> String {
     } else {
         format!("{x}")
     }
+}
+
+/// `x` rounded to `digits` significant digits, in the style of [`format_number`].
+///
+/// Messages use this instead of `{:.3e}`: Rust's fixed-precision float formatting
+/// pulls a second float-printing algorithm into the wasm binary.
+pub fn format_significant(x: f64, digits: i32) -> String {
+    if !x.is_finite() || x == 0.0 {
+        return format_number(x);
+    }
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    let rounded = (x * scale).round() / scale;
+    format_number(if rounded.is_finite() { rounded } else { x })
+}
+
+/// `s` in double quotes with JSON escapes, for error messages. (Rust's `{:?}` would
+/// pull Unicode printability tables into the wasm binary.)
+pub fn quote(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            c if (c as u32) < 0x20 || c == '\u{7f}' => {
+                out.push_str(&format!("\\u{:04x}", c as u32));
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
 }
 
 impl fmt::Display for Value {
