@@ -51,12 +51,11 @@ use crate::boundary::BoundaryConditions;
 use crate::error::{Error, Result};
 use crate::motion::{Branch, Kind, State, Trajectory};
 use crate::so3;
+use crate::value::format_significant;
 use branches::BranchRequest;
 use geodesic::GeodesicOde;
 use interpolation::MeshSolution;
-use mesh::{
-    BranchFailure, BranchFailureReason, BranchSolution, Settings, CHART_LIMIT, MAX_AUTO_MESH,
-};
+use mesh::{BranchFailure, BranchFailureReason, BranchSolution, Settings, MAX_AUTO_MESH};
 use minimum_acceleration::MinimumAccelerationOde;
 use nalgebra::{Matrix3, Vector3};
 use newton::{FailureReason, LinearSolver};
@@ -289,8 +288,9 @@ fn check_boundary(kind: Kind, boundary: &BoundaryConditions) -> Result<()> {
             return Err(Error::invalid(
                 format!("{name}.rotation"),
                 format!(
-                    "not a rotation matrix (|RᵀR − I| = {defect:.3e}, det = {:.6})",
-                    r.determinant()
+                    "not a rotation matrix (|RᵀR − I| = {}, det = {})",
+                    format_significant(defect, 3),
+                    format_significant(r.determinant(), 7)
                 ),
             ));
         }
@@ -327,7 +327,7 @@ fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure) -> Error {
             velocity_field,
             format!(
                 "the {which}-branch motion turns further than the exponential chart of (7) \
-                 reaches (‖τ‖ must stay below 2π − 0.3 = {CHART_LIMIT:.3}); reduce the boundary \
+                 reaches (‖τ‖ must stay below 2π − 0.3 ≈ 5.983); reduce the boundary \
                  velocities, or use \"projection\""
             ),
         ),
@@ -387,9 +387,10 @@ fn solve_with(
         return Err(Error::invalid(
             "end.rotation",
             format!(
-                "the rotation from start to end is a half-turn ({theta:.9} rad, within \
+                "the rotation from start to end is a half-turn ({} rad, within \
                  {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
-                 move the end rotation off the half-turn"
+                 move the end rotation off the half-turn",
+                format_significant(theta, 10)
             ),
         ));
     }
