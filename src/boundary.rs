@@ -1,7 +1,18 @@
 //! Boundary conditions (14) of a motion: the pose, and for minimum-acceleration
 //! motions the velocity, at t = 0 and t = 1.
 
+use crate::error::{Error, Result};
+use crate::so3;
+use crate::value::format_significant;
 use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+
+/// Relative rotations within this angle (rad) of π count as a half-turn: there the
+/// logarithm (18) is not unique, and neither is the geodesic of an isotropic body.
+pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+
+/// Largest entry of |RᵀR − I| accepted for a boundary rotation.
+const ROTATION_TOLERANCE: f64 = 1e-9;
 
 /// The state of the body at one end of the motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,4 +48,65 @@ pub struct BoundaryConditions {
     pub start: Endpoint,
     /// The state at t = 1.
     pub end: Endpoint,
+}
+
+impl BoundaryConditions {
+    /// Rejects non-finite data and end rotations that are not rotation matrices
+    /// (to 1e-9), naming the field. Velocities are checked when `with_velocities`.
+    pub fn validate(&self, with_velocities: bool) -> Result<()> {
+        for (name, end) in [("start", &self.start), ("end", &self.end)] {
+            let mut fields: [(&str, &[f64]); 4] = [
+                ("rotation", end.rotation.as_slice()),
+                ("position", end.position.as_slice()),
+                ("angularVelocity", end.angular_velocity.as_slice()),
+                ("velocity", end.velocity.as_slice()),
+            ];
+            let used = if with_velocities { 4 } else { 2 };
+            for (field, values) in &mut fields[..used] {
+                if values.iter().any(|v| !v.is_finite()) {
+                    return Err(Error::invalid(
+                        format!("{name}.{field}"),
+                        "expected finite numbers",
+                    ));
+                }
+            }
+            let r = &end.rotation;
+            let defect = (r.transpose() * r - Matrix3::identity()).abs().max();
+            if defect > ROTATION_TOLERANCE || r.determinant() <= 0.0 {
+                return Err(Error::invalid(
+                    format!("{name}.rotation"),
+                    format!(
+                        "not a rotation matrix (|RᵀR − I| = {}, det = {})",
+                        format_significant(defect, 3),
+                        format_significant(r.determinant(), 7)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// R(0)ᵀR(1), or an error on `end.rotation` when it is within
+    /// [`HALF_TURN_TOLERANCE`] of a half-turn.
+    pub fn relative_rotation_off_half_turn(&self) -> Result<Matrix3<f64>> {
+        let relative = self.start.rotation.transpose() * self.end.rotation;
+        let theta = so3::angle(&relative);
+        if theta > PI - HALF_TURN_TOLERANCE {
+            return Err(half_turn_error(theta));
+        }
+        Ok(relative)
+    }
+}
+
+/// The error for a half-turn between the ends, the same from every method.
+pub(crate) fn half_turn_error(theta: f64) -> Error {
+    Error::invalid(
+        "end.rotation",
+        format!(
+            "the rotation from start to end is a half-turn ({} rad, within \
+             {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
+             move the end rotation off the half-turn",
+            format_significant(theta, 10)
+        ),
+    )
 }

@@ -6,19 +6,11 @@
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
+pub use crate::boundary::HALF_TURN_TOLERANCE;
 use crate::error::{Error, Result};
 use crate::motion::{Branch, State, Trajectory};
 use crate::so3;
-use crate::value::format_significant;
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::PI;
-
-/// Relative rotations within this angle (rad) of π are rejected: at the
-/// half-turn the logarithm (18) is not unique, so neither is the geodesic.
-pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
-
-/// Largest entry of |RᵀR − I| accepted for a boundary rotation.
-const ROTATION_TOLERANCE: f64 = 1e-9;
 
 /// The geodesic R(t) = R(0) exp(t ω̂₀), d(t) = d(0) + t (d(1) − d(0)), eqs. (15)–(18).
 #[derive(Debug, Clone)]
@@ -31,60 +23,6 @@ pub struct ClosedFormGeodesic {
     displacement: Vector3<f64>,
     inertia: Vector3<f64>,
     mass: f64,
-}
-
-/// Rejects non-finite boundary data and end rotations that are not rotation
-/// matrices (to 1e-9), naming the field.
-pub(crate) fn check_boundary(boundary: &BoundaryConditions) -> Result<()> {
-    for (name, end) in [("start", &boundary.start), ("end", &boundary.end)] {
-        let fields: [(&str, &[f64]); 4] = [
-            ("rotation", end.rotation.as_slice()),
-            ("position", end.position.as_slice()),
-            ("angularVelocity", end.angular_velocity.as_slice()),
-            ("velocity", end.velocity.as_slice()),
-        ];
-        for (field, values) in fields {
-            if values.iter().any(|v| !v.is_finite()) {
-                return Err(Error::invalid(
-                    format!("{name}.{field}"),
-                    "expected finite numbers",
-                ));
-            }
-        }
-        let r = &end.rotation;
-        let defect = (r.transpose() * r - Matrix3::identity()).abs().max();
-        if defect > ROTATION_TOLERANCE || r.determinant() <= 0.0 {
-            return Err(Error::invalid(
-                format!("{name}.rotation"),
-                format!(
-                    "not a rotation matrix (|RᵀR − I| = {}, det = {})",
-                    format_significant(defect, 3),
-                    format_significant(r.determinant(), 7)
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// The relative rotation R(0)ᵀR(1), checked to be away from the half-turn.
-pub(crate) fn relative_rotation_off_half_turn(
-    boundary: &BoundaryConditions,
-) -> Result<Matrix3<f64>> {
-    let relative = boundary.start.rotation.transpose() * boundary.end.rotation;
-    let theta = so3::angle(&relative);
-    if theta > PI - HALF_TURN_TOLERANCE {
-        return Err(Error::invalid(
-            "end.rotation",
-            format!(
-                "the rotation from start to end is a half-turn ({} rad, within \
-                 {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
-                 move the end rotation off the half-turn",
-                format_significant(theta, 10)
-            ),
-        ));
-    }
-    Ok(relative)
 }
 
 impl ClosedFormGeodesic {
@@ -111,8 +49,8 @@ impl ClosedFormGeodesic {
     /// The same bi-invariant interpolant for any body. For G ≠ αI it is not a
     /// geodesic of metric (8); its energy is still evaluated under the body's metric.
     pub fn bi_invariant(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
-        check_boundary(boundary)?;
-        let relative = relative_rotation_off_half_turn(boundary)?;
+        boundary.validate(true)?;
+        let relative = boundary.relative_rotation_off_half_turn()?;
         Ok(ClosedFormGeodesic {
             start_rotation: boundary.start.rotation,
             start_position: boundary.start.position,

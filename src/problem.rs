@@ -69,7 +69,7 @@
 
 use crate::body::Body;
 use crate::boundary::{BoundaryConditions, Endpoint};
-use crate::closed_form::{self, ClosedFormGeodesic};
+use crate::closed_form::ClosedFormGeodesic;
 use crate::error::{Error, Result};
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
@@ -510,7 +510,7 @@ impl FromStr for Problem {
 /// Errors on `end.rotation` when R(0)ᵀR(1) is within [`HALF_TURN_TOLERANCE`] of a
 /// half-turn, with the closed form's message.
 fn check_not_half_turn(boundary: &BoundaryConditions) -> Result<()> {
-    closed_form::relative_rotation_off_half_turn(boundary).map(|_| ())
+    boundary.relative_rotation_off_half_turn().map(|_| ())
 }
 
 fn check_samples(samples: usize) -> Result<()> {

@@ -25,7 +25,6 @@
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
-use crate::closed_form::{check_boundary, relative_rotation_off_half_turn};
 use crate::error::Result;
 use crate::functionals;
 use crate::motion::{Kind, State, Trajectory};
@@ -636,8 +635,8 @@ impl Projection {
     /// is singular exactly when that rotation is a half-turn (at t = ½, rank 1),
     /// and nowhere else.
     pub fn geodesic(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
-        check_boundary(boundary)?;
-        relative_rotation_off_half_turn(boundary)?;
+        boundary.validate(true)?;
+        boundary.relative_rotation_off_half_turn()?;
         let r0 = boundary.start.rotation;
         let r1 = boundary.end.rotation;
         let w = body.projection_weight();
@@ -662,8 +661,8 @@ impl Projection {
     /// Large boundary velocities can make M(t)W singular inside (0, 1); that is
     /// not an error: [`Projection::min_singular_value`] reports it.
     pub fn minimum_acceleration(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
-        check_boundary(boundary)?;
-        relative_rotation_off_half_turn(boundary)?;
+        boundary.validate(true)?;
+        boundary.relative_rotation_off_half_turn()?;
         let (s, e) = (&boundary.start, &boundary.end);
         let (r0, r1) = (s.rotation, e.rotation);
         let v0 = r0 * so3::hat(&s.angular_velocity);

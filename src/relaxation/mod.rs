@@ -51,7 +51,6 @@ use crate::boundary::BoundaryConditions;
 use crate::error::{Error, Result};
 use crate::motion::{Branch, Kind, State, Trajectory};
 use crate::so3;
-use crate::value::format_significant;
 use branches::BranchRequest;
 use geodesic::GeodesicOde;
 use interpolation::MeshSolution;
@@ -62,16 +61,11 @@ use newton::{FailureReason, LinearSolver};
 use ode::Ode;
 use std::f64::consts::PI;
 
-/// Relative rotations within this angle (rad) of π are rejected for
-/// isotropic geodesics, where the two half-turn geodesics tie.
-pub const HALF_TURN_TOLERANCE: f64 = 1e-6;
+pub use crate::boundary::HALF_TURN_TOLERANCE;
 
 /// Largest mesh accepted in `options.mesh` (memory grows as M·N², about
 /// 5 kB per point for minimum acceleration).
 pub const MAX_MESH: usize = 20_000;
-
-/// Largest entry of |RᵀR − I| accepted for a boundary rotation.
-const ROTATION_TOLERANCE: f64 = 1e-9;
 
 /// The polynomial translation: (13) for geodesics, the cubic Hermite (21) otherwise.
 #[derive(Debug, Clone, Copy)]
@@ -264,40 +258,6 @@ fn check_options(options: &RelaxationOptions) -> Result<()> {
     Ok(())
 }
 
-fn check_boundary(kind: Kind, boundary: &BoundaryConditions) -> Result<()> {
-    for (name, end) in [("start", &boundary.start), ("end", &boundary.end)] {
-        let mut fields: Vec<(&str, &[f64])> = vec![
-            ("rotation", end.rotation.as_slice()),
-            ("position", end.position.as_slice()),
-        ];
-        if kind == Kind::MinimumAcceleration {
-            fields.push(("angularVelocity", end.angular_velocity.as_slice()));
-            fields.push(("velocity", end.velocity.as_slice()));
-        }
-        for (field, values) in fields {
-            if values.iter().any(|v| !v.is_finite()) {
-                return Err(Error::invalid(
-                    format!("{name}.{field}"),
-                    "expected finite numbers",
-                ));
-            }
-        }
-        let r = &end.rotation;
-        let defect = (r.transpose() * r - Matrix3::identity()).abs().max();
-        if defect > ROTATION_TOLERANCE || r.determinant() <= 0.0 {
-            return Err(Error::invalid(
-                format!("{name}.rotation"),
-                format!(
-                    "not a rotation matrix (|RᵀR − I| = {}, det = {})",
-                    format_significant(defect, 3),
-                    format_significant(r.determinant(), 7)
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// The field a failure is most likely due to, for the error message.
 fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure) -> Error {
     let velocity_field = match kind {
@@ -356,7 +316,7 @@ fn solve_with(
     solver: LinearSolver,
 ) -> Result<RelaxedMotion> {
     check_options(options)?;
-    check_boundary(kind, boundary)?;
+    boundary.validate(kind == Kind::MinimumAcceleration)?;
     let inertia = body.inertia();
     let ode = match kind {
         Kind::Geodesic => Ode::Geodesic(GeodesicOde {
@@ -384,15 +344,7 @@ fn solve_with(
     let short = so3::log(&relative);
     let theta = short.norm();
     if kind == Kind::Geodesic && body.is_isotropic() && theta > PI - HALF_TURN_TOLERANCE {
-        return Err(Error::invalid(
-            "end.rotation",
-            format!(
-                "the rotation from start to end is a half-turn ({} rad, within \
-                 {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
-                 move the end rotation off the half-turn",
-                format_significant(theta, 10)
-            ),
-        ));
+        return Err(crate::boundary::half_turn_error(theta));
     }
     let request = BranchRequest {
         ode: &ode,
