@@ -152,6 +152,7 @@ async function main() {
 
   // A preset is solved in the next frame like any edit (so its solve + redraw is measured), then framed.
   let fitPending = false;
+  let resolveIn = 0; // frames until the measured re-solve after a preset
   function loadPreset(id) {
     const p = preset(id) ?? preset(defaultPresetId);
     controls.selectPreset(p);
@@ -204,6 +205,7 @@ async function main() {
     requestAnimationFrame(frame);
     const start = performance.now();
     let solved = false;
+    if (resolveIn > 0 && --resolveIn === 0) dirty = true;
     if (dirty) {
       dirty = false;
       solved = solveNow();
@@ -225,12 +227,12 @@ async function main() {
       const elapsed = performance.now() - start;
       stats.breakdown.total = elapsed;
       if (fitPending) {
-        // A preset's first frame also builds materials and compiles shaders: it is not an edit's cost.
-        // Frame the motion, and re-solve once in the next frame as an edit would.
+        // A preset's first frames also build materials, compile shaders and upload textures: not an edit's
+        // cost. Frame the motion, and re-solve once a few frames later, as an edit would.
         fitPending = false;
         fit();
         stage.renderIfNeeded();
-        dirty = true;
+        resolveIn = 8;
       } else {
         stats.lastFrameMs = elapsed;
         stats.frameMs.push(elapsed);
