@@ -70,6 +70,8 @@ async function main() {
   const controls = createControls(document.getElementById('controls'), {
     onChange: () => {
       dirty = true;
+      // The panel no longer shows the preset in the address: a reload must not silently undo the edits.
+      if (location.hash) history.replaceState(null, '', `${location.pathname}${location.search}`);
     },
     onPreset: (id) => loadPreset(id),
     onAction: (name) => act(name),
@@ -196,6 +198,10 @@ async function main() {
     if ((event.key === 'f' || event.key === 'F') && !event.target.closest?.('input, select, textarea')) fit();
   });
 
+  window.addEventListener('hashchange', () => {
+    const id = location.hash.slice(1);
+    if (preset(id)) loadPreset(id);
+  });
   const initial = location.hash.slice(1);
   loadPreset(preset(initial) ? initial : defaultPresetId);
   playback.setTime(0.5);
