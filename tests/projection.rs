@@ -239,6 +239,13 @@ fn energy_matches_an_independent_quadrature() {
             .collect();
         let reference = simpson_uniform(&density);
         let e = p.energy();
+        // The fixed 16 × 8-point Gauss–Legendre rule over the sampled ω(t).
+        let mut q = Projection::geodesic(&body, &bc).unwrap();
+        let gauss = functionals::integrate(|t| {
+            let s = q.state(t);
+            functionals::energy_density(&body, &s.angular_velocity, &s.velocity)
+        });
+        assert!((e - gauss).abs() < 1e-12 * e, "{e} vs {gauss}");
         assert!(
             (e - reference).abs() < 1e-7 * reference,
             "{e} vs {reference}"
@@ -409,8 +416,10 @@ fn rank_one_interior_pose_is_survived_and_reported() {
 #[test]
 fn state_survives_non_finite_times() {
     let mut p = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
-    let _ = p.state(f64::NAN);
+    let before = p.min_singular_value();
+    assert!(p.state(f64::NAN).rotation[(0, 0)].is_nan());
     let _ = p.state(f64::INFINITY);
+    assert_eq!(p.min_singular_value(), before);
     let s = p.state(0.5);
     let mut fresh = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
     assert!((s.rotation - fresh.state(0.5).rotation).abs().max() < 1e-12);
