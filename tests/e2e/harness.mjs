@@ -20,8 +20,8 @@ const FLAGS = [
   '--enable-unsafe-swiftshader',
 ];
 
-export async function launch() {
-  return chromium.launch({ executablePath: process.env.E2E_CHROMIUM ?? '/usr/bin/chromium', args: FLAGS });
+export async function launch(extraFlags = []) {
+  return chromium.launch({ executablePath: process.env.E2E_CHROMIUM ?? '/usr/bin/chromium', args: [...FLAGS, ...extraFlags] });
 }
 
 /** A page on the demo, paused (autoplay=0) so that pictures change only when the motion does. */

@@ -28,6 +28,26 @@ function usedInertia(params) {
   return boxInertia(params.box, params.mass, params.bodyMode === 'box-paper' ? 24 : 12);
 }
 
+/**
+ * The three.js scene, or, where WebGL is unavailable (blocked, or no GPU and no software fallback), a notice in
+ * its place: the solver, the readouts, the plots and the exports keep working without it.
+ */
+function createScene(host) {
+  try {
+    const stage = createStage(host);
+    return { stage, view: createMotionView(stage) };
+  } catch (error) {
+    const notice = document.createElement('p');
+    notice.className = 'no-webgl';
+    notice.dataset.testid = 'no-webgl';
+    notice.textContent = `WebGL is not available here (${error.message}), so the 3-D view is off; the solver, readouts, plots and exports still work.`;
+    host.append(notice);
+    const stage = { invalidate() {}, renderIfNeeded: () => false, layout() {}, frame() {}, onResize() {} };
+    const view = { setMotions() {}, setTime() {}, setStrip() {}, bounds: () => null };
+    return { stage, view };
+  }
+}
+
 async function main() {
   try {
     await loadSolver();
@@ -48,8 +68,7 @@ async function main() {
     }
   }
 
-  const stage = createStage(document.getElementById('viewport'));
-  const view = createMotionView(stage);
+  const { stage, view } = createScene(document.getElementById('viewport'));
   const readout = createReadout(document.getElementById('readout'));
   const legend = document.getElementById('legend');
   const plots = createPlots(document.getElementById('plot-sigma'), document.getElementById('plot-energy'), {

@@ -1,0 +1,32 @@
+// Without WebGL (blocked by policy, or no GPU and no software fallback) the page says so in place of the 3-D
+// view, and everything else still works: the solver, the readouts, the plots, the validation.
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+import { choose, launch, openDemo, setField, text } from './harness.mjs';
+
+let browser;
+before(async () => {
+  browser = await launch(['--disable-webgl', '--disable-3d-apis']);
+});
+after(async () => {
+  await browser?.close();
+});
+
+test('without WebGL the page explains it and still solves, plots and validates', async () => {
+  const { page, context, errors } = await openDemo(browser, { hash: 'paper-fig-3' });
+  try {
+    assert.equal(await page.evaluate(() => Boolean(document.createElement('canvas').getContext('webgl2'))), false, 'WebGL was not disabled');
+    assert.match(await text(page, 'no-webgl'), /WebGL is not available/);
+    assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok', await text(page, 'status'));
+    assert.ok(Number(await text(page, 'readout-largest-angle').then((s) => s.split(' ')[0])) > 0);
+    assert.equal(await page.locator('#plots canvas').count(), 2);
+    await choose(page, 'method', 'projection');
+    assert.match(await text(page, 'readout-method'), /projection/);
+    await setField(page, 'mass', 'x');
+    assert.match(await text(page, 'message-mass'), /body\.mass/);
+    // The only console errors are three.js reporting that it could not create a WebGL context.
+    assert.deepEqual(errors.filter((e) => !/WebGL/i.test(e)), []);
+  } finally {
+    await context.close();
+  }
+});
