@@ -28,6 +28,26 @@ function usedInertia(params) {
   return boxInertia(params.box, params.mass, params.bodyMode === 'box-paper' ? 24 : 12);
 }
 
+/**
+ * The three.js scene, or, where WebGL is unavailable (blocked, or no GPU and no software fallback), a notice in
+ * its place: the solver, the readouts, the plots and the exports keep working without it.
+ */
+function createScene(host) {
+  try {
+    const stage = createStage(host);
+    return { stage, view: createMotionView(stage) };
+  } catch (error) {
+    const notice = document.createElement('p');
+    notice.className = 'no-webgl';
+    notice.dataset.testid = 'no-webgl';
+    notice.textContent = `WebGL is not available here (${error.message}), so the 3-D view is off; the solver, readouts, plots and exports still work.`;
+    host.append(notice);
+    const stage = { invalidate() {}, renderIfNeeded: () => false, layout() {}, frame() {}, onResize() {} };
+    const view = { setMotions() {}, setTime() {}, setStrip() {}, bounds: () => null };
+    return { stage, view };
+  }
+}
+
 async function main() {
   try {
     await loadSolver();
@@ -48,8 +68,7 @@ async function main() {
     }
   }
 
-  const stage = createStage(document.getElementById('viewport'));
-  const view = createMotionView(stage);
+  const { stage, view } = createScene(document.getElementById('viewport'));
   const readout = createReadout(document.getElementById('readout'));
   const legend = document.getElementById('legend');
   const plots = createPlots(document.getElementById('plot-sigma'), document.getElementById('plot-energy'), {
@@ -70,6 +89,8 @@ async function main() {
   const controls = createControls(document.getElementById('controls'), {
     onChange: () => {
       dirty = true;
+      // The panel no longer shows the preset in the address: a reload must not silently undo the edits.
+      if (location.hash) history.replaceState(null, '', `${location.pathname}${location.search}`);
     },
     onPreset: (id) => loadPreset(id),
     onAction: (name) => act(name),
@@ -152,6 +173,7 @@ async function main() {
 
   // A preset is solved in the next frame like any edit (so its solve + redraw is measured), then framed.
   let fitPending = false;
+  let resolveIn = 0; // frames until the measured re-solve after a preset
   function loadPreset(id) {
     const p = preset(id) ?? preset(defaultPresetId);
     controls.selectPreset(p);
@@ -195,6 +217,10 @@ async function main() {
     if ((event.key === 'f' || event.key === 'F') && !event.target.closest?.('input, select, textarea')) fit();
   });
 
+  window.addEventListener('hashchange', () => {
+    const id = location.hash.slice(1);
+    if (preset(id)) loadPreset(id);
+  });
   const initial = location.hash.slice(1);
   loadPreset(preset(initial) ? initial : defaultPresetId);
   playback.setTime(0.5);
@@ -204,6 +230,7 @@ async function main() {
     requestAnimationFrame(frame);
     const start = performance.now();
     let solved = false;
+    if (resolveIn > 0 && --resolveIn === 0) dirty = true;
     if (dirty) {
       dirty = false;
       solved = solveNow();
@@ -225,12 +252,12 @@ async function main() {
       const elapsed = performance.now() - start;
       stats.breakdown.total = elapsed;
       if (fitPending) {
-        // A preset's first frame also builds materials and compiles shaders: it is not an edit's cost.
-        // Frame the motion, and re-solve once in the next frame as an edit would.
+        // A preset's first frames also build materials, compile shaders and upload textures: not an edit's
+        // cost. Frame the motion, and re-solve once a few frames later, as an edit would.
         fitPending = false;
         fit();
         stage.renderIfNeeded();
-        dirty = true;
+        resolveIn = 8;
       } else {
         stats.lastFrameMs = elapsed;
         stats.frameMs.push(elapsed);
