@@ -9,6 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 mod json;
 mod sampling;
 
+pub(crate) use sampling::check_samples;
 pub use sampling::sample_poses_into;
 
 /// Which functional the motion minimizes.

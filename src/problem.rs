@@ -71,6 +71,7 @@ use crate::body::Body;
 use crate::boundary::{BoundaryConditions, Endpoint};
 use crate::closed_form::ClosedFormGeodesic;
 use crate::error::{Error, Result};
+use crate::motion::check_samples;
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::so3;
@@ -83,8 +84,8 @@ pub const DEFAULT_SAMPLES: usize = 101;
 /// Largest accepted `samples`: 100,000 samples are 28.8 MB of output arrays
 /// (36 numbers per sample), far more than any display or controller needs.
 pub const MAX_SAMPLES: usize = 100_000;
-/// Largest accepted relaxation `mesh`.
-pub const MAX_MESH: usize = 100_000;
+/// Largest relaxation mesh accepted (the relaxation's own limit: memory grows as M·N²).
+pub use crate::relaxation::MAX_MESH;
 /// Largest accepted `maxIterations`.
 pub const MAX_ITERATIONS: usize = 1_000;
 /// Smallest accepted `tolerance`: below it the collocation residual is rounding noise.
@@ -511,22 +512,6 @@ impl FromStr for Problem {
 /// half-turn, with the closed form's message.
 fn check_not_half_turn(boundary: &BoundaryConditions) -> Result<()> {
     boundary.relative_rotation_off_half_turn().map(|_| ())
-}
-
-fn check_samples(samples: usize) -> Result<()> {
-    if samples < 2 {
-        return Err(Error::invalid(
-            "samples",
-            format!("must be at least 2, got {samples}"),
-        ));
-    }
-    if samples > MAX_SAMPLES {
-        return Err(Error::invalid(
-            "samples",
-            format!("must be at most {MAX_SAMPLES}, got {samples}"),
-        ));
-    }
-    Ok(())
 }
 
 fn check_tolerance(tolerance: f64) -> Result<()> {

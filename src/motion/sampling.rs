@@ -10,7 +10,8 @@ use nalgebra::{Matrix3, Vector3};
 /// Numbers per sample in [`Motion::poses`].
 pub const POSE_STRIDE: usize = 16;
 
-fn check_samples(samples: usize) -> Result<()> {
+/// Errors on `samples` outside 2..=[`MAX_SAMPLES`].
+pub(crate) fn check_samples(samples: usize) -> Result<()> {
     if samples < 2 {
         return Err(Error::invalid(
             "samples",
