@@ -118,7 +118,7 @@ fn gauss_panel(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> f64 {
 const MAX_BISECTIONS: u32 = 40;
 
 /// Panels of the first sweep of [`integrate_adaptive`].
-const KRONROD_PANELS: usize = 8;
+const KRONROD_PANELS: usize = 4;
 
 /// The 15-point Gauss–Kronrod rule on [−1, 1] (QUADPACK's qk15): nodes
 /// (positive half, outermost first; the last is the centre) and weights, and the

@@ -48,7 +48,7 @@ const NEGLIGIBLE_STEP: f64 = 1e-13;
 const DEFINITENESS_TOLERANCE: f64 = 1e-10;
 
 /// Relative tolerance of the energy quadrature.
-const ENERGY_TOLERANCE: f64 = 1e-12;
+const ENERGY_TOLERANCE: f64 = 1e-10;
 
 /// Poses between re-orthonormalizations of the warm start (rounding drift).
 const REORTHONORMALIZE_EVERY: u32 = 32;
@@ -709,7 +709,7 @@ impl Projection {
 
     /// The functional of the kind, (11) or (19), by quadrature independent of the samples.
     ///
-    /// Evaluated by [`functionals::integrate_adaptive`] (relative tolerance 1e-12,
+    /// Evaluated by [`functionals::integrate_adaptive`] (relative tolerance 1e-10,
     /// so that a peak near a nearly singular M(t)W is resolved) over the exact ω(t), and for (19)
     /// the exact ω̇(t): differentiating (tr(P)I − P)ω = vee(RᵀȦ − ȦᵀR) once more.
     /// Does not change the warm start or [`Projection::min_singular_value`].
