@@ -33,7 +33,7 @@ export function solve(problem) {
   if (!ready) throw notReady();
   const plain = snapshot(problem);
   try {
-    return wasm.solvePlain(plain);
+    return wasm.solve(plain);
   } catch (error) {
     return rethrow(error);
   }
@@ -47,7 +47,7 @@ export function solveInto(problem, poses) {
   if (!ready) throw notReady();
   const plain = snapshot(problem);
   try {
-    return wasm.solveIntoPlain(plain, poses);
+    return wasm.solveInto(plain, poses);
   } catch (error) {
     return rethrow(error);
   }

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::so3;
-use crate::value::format_significant;
+use crate::value::{format_exponential, format_significant};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -104,9 +104,10 @@ pub(crate) fn half_turn_error(theta: f64) -> Error {
         "end.rotation",
         format!(
             "the rotation from start to end is a half-turn ({} rad, within \
-             {HALF_TURN_TOLERANCE:e} of π): the geodesic is not unique; \
+             {tolerance} of π): the geodesic is not unique; \
              move the end rotation off the half-turn",
-            format_significant(theta, 10)
+            format_significant(theta, 10),
+            tolerance = format_exponential(HALF_TURN_TOLERANCE),
         ),
     )
 }

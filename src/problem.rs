@@ -75,7 +75,7 @@ use crate::motion::check_samples;
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::so3;
-use crate::value::{format_number, quote, Value};
+use crate::value::{format_exponential, format_number, quote, Value};
 use nalgebra::{Matrix3, Vector3};
 use std::str::FromStr;
 
@@ -525,7 +525,8 @@ fn check_tolerance(tolerance: f64) -> Result<()> {
         return Err(Error::invalid(
             "tolerance",
             format!(
-                "must be at least {MIN_TOLERANCE:e}, got {}",
+                "must be at least {}, got {}",
+                format_exponential(MIN_TOLERANCE),
                 format_number(tolerance)
             ),
         ));
@@ -534,7 +535,8 @@ fn check_tolerance(tolerance: f64) -> Result<()> {
         return Err(Error::invalid(
             "tolerance",
             format!(
-                "must be at most {MAX_TOLERANCE:e}, got {}",
+                "must be at most {}, got {}",
+                format_exponential(MAX_TOLERANCE),
                 format_number(tolerance)
             ),
         ));
@@ -577,7 +579,8 @@ fn check_finite(field: &str, x: f64) -> Result<f64> {
         return Err(Error::invalid(
             field,
             format!(
-                "magnitude must be at most {MAX_MAGNITUDE:e}, got {}",
+                "magnitude must be at most {}, got {}",
+                format_exponential(MAX_MAGNITUDE),
                 format_number(x)
             ),
         ));
@@ -877,7 +880,10 @@ fn parse_body(v: &Value) -> Result<Body> {
             check_body(&body).map_err(|_| {
                 Error::invalid(
                     "body.box",
-                    format!("the moments of inertia exceed {MAX_MAGNITUDE:e}"),
+                    format!(
+                        "the moments of inertia exceed {}",
+                        format_exponential(MAX_MAGNITUDE)
+                    ),
                 )
             })?;
             Ok(body)
@@ -960,8 +966,9 @@ fn unit_quaternion(field: &str, q: &[f64; 4]) -> Result<[f64; 4]> {
             field,
             format!(
                 "expected a unit quaternion [x, y, z, w], got norm {}; norms within \
-                 {QUATERNION_NORM_TOLERANCE:e} of 1 are normalised",
-                format_number(norm)
+                 {} of 1 are normalised",
+                format_number(norm),
+                format_exponential(QUATERNION_NORM_TOLERANCE)
             ),
         ));
     }

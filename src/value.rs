@@ -3,12 +3,12 @@
 //! [`crate::problem::Problem`] is parsed from a [`Value`] rather than by a derived
 //! `Deserialize`, so that every error can name the field path and say what was
 //! expected and what was found. Unlike `serde_json::Value`, a [`Value`] keeps
-//! non-finite numbers (a JS `NaN` arriving through `serde-wasm-bindgen` stays
-//! `NaN` instead of becoming `null`), keeps object keys in input order and keeps
+//! non-finite numbers (a JS `NaN` read by the wasm bindings stays `NaN` instead
+//! of becoming `null`), keeps object keys in input order and keeps
 //! duplicate keys, so that the problem parser can reject them.
 //!
 //! The `Deserialize` implementation only calls `deserialize_any`, so it works
-//! with any self-describing format: `serde_json` and `serde_wasm_bindgen` alike.
+//! with any self-describing format such as `serde_json`.
 //!
 //! ```
 //! use se3_motion::Value;
@@ -79,10 +79,48 @@ pub fn format_number(x: f64) -> String {
     } else if x.is_infinite() {
         if x > 0.0 { "Infinity" } else { "-Infinity" }.to_owned()
     } else if x != 0.0 && (x.abs() >= 1e16 || x.abs() < 1e-6) {
-        format!("{x:e}")
+        format_exponential(x)
     } else {
         format!("{x}")
     }
+}
+
+/// `x` as Rust's `{:e}` writes it (`1e300`, `-1.5e-7`), built from the digits
+/// of `{}`: `{:e}` links a second set of float-printing routines into the wasm
+/// binary. `{}` writes the shortest round-trip digits, padded with zeros, so
+/// dropping the point and the outer zeros leaves exactly the digits `{:e}` uses.
+pub fn format_exponential(x: f64) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
+    let mut digits = String::new();
+    let mut exponent: i32 = -1;
+    let mut fraction = false;
+    for c in format!("{}", x.abs()).chars() {
+        if c == '.' {
+            fraction = true;
+        } else if digits.is_empty() && c == '0' {
+            exponent -= i32::from(fraction); // a leading zero of the fraction
+        } else {
+            exponent += i32::from(!fraction);
+            digits.push(c);
+        }
+    }
+    // No slicing by index: its panic path would link Debug string escaping.
+    let mut digits = digits.trim_end_matches('0').chars();
+    let Some(first) = digits.next() else {
+        out.push_str("0e0");
+        return out;
+    };
+    out.push(first);
+    if !digits.as_str().is_empty() {
+        out.push('.');
+        out.push_str(digits.as_str());
+    }
+    out.push('e');
+    out.push_str(&exponent.to_string());
+    out
 }
 
 /// `x` rounded to `digits` significant digits, in the style of [`format_number`].
@@ -250,6 +288,39 @@ impl<'de> Deserialize<'de> for Value {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn format_exponential_matches_rust_lower_exp() {
+        let mut values = vec![0.0, -0.0, 1.0, -1.0, 0.1, 1.5e-7, 123.45, 1e300, -2.5e20];
+        values.extend([
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::EPSILON,
+            1e16,
+            1e-6,
+        ]);
+        values.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
+        // A deterministic spread over every decade, with all 17 digits in play.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = f64::from_bits(state);
+            if x.is_finite() {
+                values.push(x);
+            }
+        }
+        for x in values {
+            assert_eq!(
+                super::format_exponential(x),
+                format!("{x:e}"),
+                "bits {:x}",
+                x.to_bits()
+            );
+        }
+    }
+
     use super::*;
     use serde::de::value::{Error as DeError, F64Deserializer, U8Deserializer, UnitDeserializer};
 

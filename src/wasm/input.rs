@@ -1,13 +1,13 @@
 //! Reading a problem from an arbitrary, possibly hostile, JS value.
 //!
-//! serde-wasm-bindgen reads objects through imports that do not catch: a
-//! getter that throws, or a Proxy trap, would unwind a JS exception through
-//! the wasm frames, skipping their destructors and leaving the shadow stack
-//! pointer moved. So the value is first copied into plain data — objects with
-//! a null prototype, arrays, numbers, strings, booleans and null — through
-//! imports that catch every exception, and only that copy is handed to
-//! serde-wasm-bindgen. Everything the user can influence fails here as a
-//! [`crate::Error`] with the field path, never as a trap.
+//! The value is read straight into a [`crate::value::Value`] through imports
+//! that catch every exception: a getter that throws, or a Proxy trap, fails
+//! here as a [`crate::Error`] with the field path. An import that did not
+//! catch would unwind the JS exception through the wasm frames, skipping their
+//! destructors and leaving the shadow stack pointer moved. The npm entry
+//! points first make a plain copy in JS (npm/snapshot.js, faster for hostile
+//! values and with the same messages); this reader is what keeps every export
+//! safe for any value all the same.
 
 use crate::error::{Error, Result};
 use crate::problem::Problem;
@@ -32,21 +32,18 @@ extern "C" {
     fn object_keys(value: &JsValue) -> core::result::Result<Array, JsValue>;
 }
 
-/// Parses plain data (see [`plain_copy`]) with serde-wasm-bindgen into
-/// [`Value`], then validates it into a [`Problem`] with the core's messages.
-pub fn problem_from_plain(plain: JsValue) -> Result<Problem> {
-    // Plain data always deserializes into a Value; map the error all the same.
-    let value: Value = serde_wasm_bindgen::from_value(plain)
-        .map_err(|e| Error::invalid("problem", format!("cannot be read: {e}")))?;
-    Problem::from_value(&value)
+/// Reads `input` (see [`read`]), then validates it into a [`Problem`] with
+/// the core's messages.
+pub fn problem(input: &JsValue) -> Result<Problem> {
+    Problem::from_value(&read(input)?)
 }
 
-/// A copy of `input` made of plain data only (see the module docs).
+/// `input` as a [`Value`] (see the module docs).
 ///
 /// As in `JSON.stringify`, object properties whose value is `undefined` are
 /// left out, and `undefined` elsewhere becomes `null`. Typed arrays are read
 /// as arrays of numbers, so `rotation: new Float64Array([…])` works.
-pub fn plain_copy(input: &JsValue) -> Result<JsValue> {
+pub fn read(input: &JsValue) -> Result<Value> {
     let mut copier = Copier { nodes: 0 };
     copier.copy(input, &mut Path::root(), 0)
 }
@@ -119,7 +116,7 @@ fn unreadable(path: &Path, exception: &JsValue) -> Error {
 }
 
 impl Copier {
-    fn copy(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<JsValue> {
+    fn copy(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<Value> {
         self.nodes += 1;
         if self.nodes > MAX_NODES {
             return Err(Error::invalid(
@@ -128,11 +125,17 @@ impl Copier {
             ));
         }
         if value.is_undefined() || value.is_null() {
-            return Ok(JsValue::NULL);
+            return Ok(Value::Null);
         }
-        if value.as_f64().is_some() || value.as_bool().is_some() || value.is_string() {
-            // Primitives: immutable, no user code can run on them.
-            return Ok(value.clone());
+        // Primitives: immutable, no user code can run on them.
+        if let Some(x) = value.as_f64() {
+            return Ok(Value::Number(x));
+        }
+        if let Some(b) = value.as_bool() {
+            return Ok(Value::Bool(b));
+        }
+        if let Some(text) = value.as_string() {
+            return Ok(Value::String(text));
         }
         if value.is_bigint() {
             return Err(Error::invalid(
@@ -173,7 +176,7 @@ impl Copier {
         }
     }
 
-    fn copy_array(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<JsValue> {
+    fn copy_array(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<Value> {
         let length = Reflect::get(value, &"length".into())
             .map_err(|e| unreadable(path, &e))?
             .as_f64()
@@ -186,21 +189,19 @@ impl Copier {
             ));
         }
         let length = length as u32;
-        let copy = Array::new_with_length(length);
+        let mut items = Vec::with_capacity(length as usize);
         for index in 0..length {
-            let element = path.with_index(index, |path| {
+            items.push(path.with_index(index, |path| {
                 let element = Reflect::get_u32(value, index).map_err(|e| unreadable(path, &e))?;
                 self.copy(&element, path, depth + 1)
-            })?;
-            copy.set(index, element);
+            })?);
         }
-        Ok(copy.into())
+        Ok(Value::Array(items))
     }
 
-    fn copy_object(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<JsValue> {
+    fn copy_object(&mut self, value: &JsValue, path: &mut Path, depth: usize) -> Result<Value> {
         let keys = object_keys(value).map_err(|e| unreadable(path, &e))?;
-        // A null prototype: a key such as `__proto__` stays an ordinary property.
-        let copy: Object = Object::create(JsValue::NULL.unchecked_ref());
+        let mut entries = Vec::with_capacity(keys.length() as usize);
         for key in keys.iter() {
             let Some(name) = key.as_string() else {
                 continue; // Object.keys gives strings only; a Proxy may lie.
@@ -211,10 +212,10 @@ impl Copier {
                     return Ok(());
                 }
                 let element = self.copy(&element, path, depth + 1)?;
-                Reflect::set(&copy, &key, &element).map_err(|e| unreadable(path, &e))?;
+                entries.push((name.clone(), element));
                 Ok(())
             })?;
         }
-        Ok(copy.into())
+        Ok(Value::Object(entries))
     }
 }

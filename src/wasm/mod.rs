@@ -1,6 +1,6 @@
 //! WebAssembly bindings (wasm32 only): thin wrappers over the core.
 //!
-//! JS value → plain copy ([`input`]) → [`crate::value::Value`] (serde-wasm-bindgen)
+//! JS value → [`crate::value::Value`] ([`input`], through imports that catch)
 //! → [`crate::problem::Problem`] → [`crate::solve`] → plain JS object of
 //! `Float64Array`s ([`output`]). Errors become a thrown JS `Error` ([`error`]).
 //! Nothing here unwraps what JS controls, and every import that can run user
@@ -36,40 +36,22 @@ fn thrown(error: crate::Error) -> JsValue {
 
 /// `solve(problem)`: the whole motion, as `{ kind, method, samples, times, poses,
 /// positions, quaternions, rotationVectors, angularVelocities, velocities, energy,
-/// iterations, residual, mesh?, branch?, minSingularValue? }`. Safe for any JS value.
+/// iterations, residual, mesh?, branch?, minSingularValue? }`. Safe for any JS
+/// value; the npm entry points pass it the plain copy npm/snapshot.js made.
 #[wasm_bindgen]
 pub fn solve(problem: JsValue) -> Result<JsValue, JsValue> {
-    let plain = input::plain_copy(&problem).map_err(thrown)?;
-    solve_plain(plain)
-}
-
-/// `solveInto(problem, poses)`: writes the poses (16 per sample, column-major)
-/// into `poses`, a `Float64Array` of length 16·samples, and returns the scalar
-/// fields. The problem is checked first, then the buffer, before any solving.
-/// Safe for any JS values.
-#[wasm_bindgen(js_name = solveInto)]
-pub fn solve_into(problem: JsValue, poses: JsValue) -> Result<JsValue, JsValue> {
-    let plain = input::plain_copy(&problem).map_err(thrown)?;
-    solve_into_plain(plain, poses)
-}
-
-/// [`solve`] for a problem that is already plain data (npm/snapshot.js made it):
-/// what the npm entry points call. Not for other callers: serde-wasm-bindgen
-/// reads through imports that do not catch.
-#[doc(hidden)]
-#[wasm_bindgen(js_name = solvePlain)]
-pub fn solve_plain(plain: JsValue) -> Result<JsValue, JsValue> {
-    let problem = input::problem_from_plain(plain).map_err(thrown)?;
+    let problem = input::problem(&problem).map_err(thrown)?;
     let motion = crate::solve(&problem).map_err(thrown)?;
     Ok(output::motion_to_js(&motion))
 }
 
-/// [`solve_into`] for plain data; see [`solve_plain`]. The buffer is still
-/// checked in full: it is never copied on the JS side.
-#[doc(hidden)]
-#[wasm_bindgen(js_name = solveIntoPlain)]
-pub fn solve_into_plain(plain: JsValue, poses: JsValue) -> Result<JsValue, JsValue> {
-    let problem = input::problem_from_plain(plain).map_err(thrown)?;
+/// `solveInto(problem, poses)`: writes the poses (16 per sample, column-major)
+/// into `poses`, a `Float64Array` of length 16·samples, and returns the scalar
+/// fields. The problem is checked first, then the buffer (in full: it is never
+/// copied on the JS side), before any solving. Safe for any JS values.
+#[wasm_bindgen(js_name = solveInto)]
+pub fn solve_into(problem: JsValue, poses: JsValue) -> Result<JsValue, JsValue> {
+    let problem = input::problem(&problem).map_err(thrown)?;
     let length = 16 * problem.samples();
     let target = buffer::PoseBuffer::check(&poses, length).map_err(thrown)?;
     let summary = target
