@@ -2,6 +2,7 @@
 //! data of the kinetic-energy metric (8).
 
 use crate::error::{Error, Result};
+use crate::value::Plain;
 use nalgebra::{Matrix3, Vector3};
 
 /// Relative spread of the principal moments below which G counts as αI.
@@ -25,13 +26,13 @@ fn check_positive(field: &str, value: f64) -> Result<()> {
     if !value.is_finite() {
         return Err(Error::invalid(
             field,
-            format!("expected a finite number, got {value}"),
+            format!("expected a finite number, got {}", Plain(value)),
         ));
     }
     if value <= 0.0 {
         return Err(Error::invalid(
             field,
-            format!("must be positive, got {value}"),
+            format!("must be positive, got {}", Plain(value)),
         ));
     }
     Ok(())
@@ -57,10 +58,10 @@ impl Body {
                     format!(
                         "not a rigid body: {} = {} exceeds {} + {} = {} (triangle inequality)",
                         names[i],
-                        inertia[i],
+                        Plain(inertia[i]),
                         names[j],
                         names[k],
-                        inertia[j] + inertia[k]
+                        Plain(inertia[j] + inertia[k])
                     ),
                 ));
             }

@@ -10,6 +10,7 @@ pub use crate::boundary::HALF_TURN_TOLERANCE;
 use crate::error::{Error, Result};
 use crate::motion::{Branch, State, Trajectory};
 use crate::so3;
+use crate::value::Plain;
 use nalgebra::{Matrix3, Vector3};
 
 /// The geodesic R(t) = R(0) exp(t ω̂₀), d(t) = d(0) + t (d(1) − d(0)), eqs. (15)–(18).
@@ -39,7 +40,9 @@ impl ClosedFormGeodesic {
                 format!(
                     "the closed form (15)-(18) needs an isotropic inertia G = αI, got \
                      [{}, {}, {}]; use the relaxation (exact) or the projection (approximate)",
-                    g.x, g.y, g.z
+                    Plain(g.x),
+                    Plain(g.y),
+                    Plain(g.z)
                 ),
             ));
         }

@@ -12,6 +12,7 @@
 
 use crate::body::Body;
 use crate::error::{Error, Result};
+use crate::value::Plain;
 use nalgebra::Vector3;
 
 /// ωᵀGω + m‖ḋ‖², the integrand of (11).
@@ -350,14 +351,14 @@ fn check_samples(
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return Err(Error::invalid(
                 format!("{field}[{i}]"),
-                format!("expected a finite number, got {}", values[i]),
+                format!("expected a finite number, got {}", Plain(values[i])),
             ));
         }
     }
     if let Some(i) = times.iter().position(|v| !v.is_finite()) {
         return Err(Error::invalid(
             format!("times[{i}]"),
-            format!("expected a finite number, got {}", times[i]),
+            format!("expected a finite number, got {}", Plain(times[i])),
         ));
     }
     if let Some(i) = times.windows(2).position(|w| w[1] <= w[0]) {
@@ -365,8 +366,8 @@ fn check_samples(
             format!("times[{}]", i + 1),
             format!(
                 "times must increase strictly, got {} after {}",
-                times[i + 1],
-                times[i]
+                Plain(times[i + 1]),
+                Plain(times[i])
             ),
         ));
     }

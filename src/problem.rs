@@ -75,7 +75,7 @@ use crate::motion::check_samples;
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::so3;
-use crate::value::{format_exponential, format_number, quote, Value};
+use crate::value::{format_exponential, format_number, quote, Plain, Value};
 use nalgebra::{Matrix3, Vector3};
 use std::str::FromStr;
 
@@ -407,7 +407,9 @@ impl Problem {
                         "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
                          not in the paper's method: the relaxation solves (20), which holds for \
                          G = αI only; use \"projection\"",
-                        g.x, g.y, g.z
+                        Plain(g.x),
+                        Plain(g.y),
+                        Plain(g.z)
                     ),
                 ));
             }

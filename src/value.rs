@@ -71,6 +71,67 @@ impl Value {
     }
 }
 
+/// An `f64` shown as Rust's `{}` shows it (`0.0000001`, `-0`, `inf`), for messages.
+///
+/// On wasm the digits come from JS's `Number.prototype.toString`, which writes
+/// the same shortest round-trip digits, so core's float printer (about 15 KiB of
+/// wasm) is not linked. Every message formats its floats through this.
+#[derive(Clone, Copy)]
+pub struct Plain(pub f64);
+
+impl fmt::Display for Plain {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&format_plain(self.0))
+    }
+}
+
+/// [`Plain`] as a `String`.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn format_plain(x: f64) -> String {
+    x.to_string()
+}
+
+/// [`Plain`] as a `String`.
+#[cfg(target_arch = "wasm32")]
+pub fn format_plain(x: f64) -> String {
+    let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
+    if x.is_nan() {
+        return "NaN".to_owned();
+    }
+    if x.is_infinite() {
+        out.push_str("inf");
+        return out;
+    }
+    let js = js_sys::Number::from(x.abs())
+        .to_string_with_radix(10)
+        .ok()
+        .and_then(|s| s.as_string())
+        .unwrap_or_default();
+    // JS writes 1e+21 and 1.5e-7 in exponent form, with one digit before the point.
+    let Some((mantissa, exponent)) = js.split_once('e') else {
+        out.push_str(&js);
+        return out;
+    };
+    let point = exponent.parse::<i32>().unwrap_or(0) + 1; // digits before the point
+    let digits = mantissa.chars().filter(|c| *c != '.');
+    if point <= 0 {
+        out.push_str("0.");
+        out.extend((0..-point).map(|_| '0'));
+        out.extend(digits);
+    } else {
+        let mut count = 0;
+        for c in digits {
+            if count == point {
+                out.push('.');
+            }
+            out.push(c);
+            count += 1;
+        }
+        out.extend((count..point).map(|_| '0'));
+    }
+    out
+}
+
 /// Formats a number the way a JSON or JS user would write it: `3.5`, `1e300`,
 /// `NaN`, `Infinity`, `-Infinity`. Rust's `{}` would print 1e300 with 300 digits.
 pub fn format_number(x: f64) -> String {
@@ -81,7 +142,7 @@ pub fn format_number(x: f64) -> String {
     } else if x != 0.0 && (x.abs() >= 1e16 || x.abs() < 1e-6) {
         format_exponential(x)
     } else {
-        format!("{x}")
+        format_plain(x)
     }
 }
 
@@ -91,13 +152,13 @@ pub fn format_number(x: f64) -> String {
 /// dropping the point and the outer zeros leaves exactly the digits `{:e}` uses.
 pub fn format_exponential(x: f64) -> String {
     if !x.is_finite() {
-        return format!("{x}");
+        return format_plain(x);
     }
     let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
     let mut digits = String::new();
     let mut exponent: i32 = -1;
     let mut fraction = false;
-    for c in format!("{}", x.abs()).chars() {
+    for c in format_plain(x.abs()).chars() {
         if c == '.' {
             fraction = true;
         } else if digits.is_empty() && c == '0' {

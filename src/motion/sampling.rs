@@ -5,6 +5,7 @@ use super::{Motion, MotionSummary, State, Trajectory};
 use crate::error::{Error, Result};
 use crate::problem::MAX_SAMPLES;
 use crate::so3;
+use crate::value::Plain;
 use nalgebra::{Matrix3, Vector3};
 
 /// Numbers per sample in [`Motion::poses`].
@@ -60,8 +61,9 @@ fn not_finite(summary: &MotionSummary, t: f64) -> Error {
     Error::unsupported(
         "method",
         format!(
-            "the {} produced a non-finite state at t = {t}; try another method",
-            summary.method
+            "the {} produced a non-finite state at t = {}; try another method",
+            summary.method,
+            Plain(t)
         ),
     )
 }
@@ -220,7 +222,10 @@ pub fn sample_poses_into(
         if !(s.rotation.sum() + s.position.sum()).is_finite() {
             return Err(Error::unsupported(
                 "method",
-                format!("the motion produced a non-finite pose at t = {t}; try another method"),
+                format!(
+                    "the motion produced a non-finite pose at t = {}; try another method",
+                    Plain(t)
+                ),
             ));
         }
         write_pose(pose, &s.rotation, &s.position);

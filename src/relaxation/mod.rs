@@ -51,6 +51,7 @@ use crate::boundary::BoundaryConditions;
 use crate::error::{Error, Result};
 use crate::motion::{Branch, Kind, State, Trajectory};
 use crate::so3;
+use crate::value::Plain;
 use branches::BranchRequest;
 use geodesic::GeodesicOde;
 use interpolation::MeshSolution;
@@ -249,7 +250,7 @@ fn check_options(options: &RelaxationOptions) -> Result<()> {
     if !(tol.is_finite() && (1e-14..=1e-3).contains(&tol)) {
         return Err(Error::invalid(
             "tolerance",
-            format!("expected a number in [1e-14, 1e-3], got {tol}"),
+            format!("expected a number in [1e-14, 1e-3], got {}", Plain(tol)),
         ));
     }
     if options.max_iterations == 0 {
@@ -331,7 +332,9 @@ fn solve_with(
                         "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
                          not in the paper's method: the relaxation solves (20), which holds for \
                          G = αI only; use \"projection\"",
-                        inertia.x, inertia.y, inertia.z
+                        Plain(inertia.x),
+                        Plain(inertia.y),
+                        Plain(inertia.z)
                     ),
                 ));
             }

@@ -88,7 +88,11 @@ impl<'a> PoseBuffer<'a> {
         if actual != length as f64 {
             return Err(Error::invalid(
                 "poses",
-                format!("{}, got a Float64Array of length {actual}", expected()),
+                format!(
+                    "{}, got a Float64Array of length {}",
+                    expected(),
+                    crate::value::Plain(actual)
+                ),
             ));
         }
         Ok(PoseBuffer(array))

@@ -185,7 +185,7 @@ impl Copier {
         if length > MAX_NODES as f64 {
             return Err(Error::invalid(
                 path.field(),
-                format!("too long: {length} elements"),
+                format!("too long: {} elements", crate::value::Plain(length)),
             ));
         }
         let length = length as u32;
