@@ -124,12 +124,13 @@ impl Copier {
                 format!("too large: more than {MAX_NODES} values"),
             ));
         }
-        if value.is_undefined() || value.is_null() {
-            return Ok(Value::Null);
-        }
-        // Primitives: immutable, no user code can run on them.
+        // Primitives: immutable, no user code can run on them. Numbers first:
+        // nearly every value of a problem is one, and each test is a JS call.
         if let Some(x) = value.as_f64() {
             return Ok(Value::Number(x));
+        }
+        if value.is_undefined() || value.is_null() {
+            return Ok(Value::Null);
         }
         if let Some(b) = value.as_bool() {
             return Ok(Value::Bool(b));
