@@ -77,7 +77,7 @@ export async function buildPackage({ force = false } = {}) {
   const size = statSync(wasmFile).size;
   log(`se3_motion_bg.wasm: ${(size / 1024).toFixed(1)} KiB`);
   if (size > targetWasmBytes) {
-    log(`WARNING: over the ${targetWasmBytes / 1024} KiB target (opt-level "z" meets it but is 3-6x slower)`);
+    log(`WARNING: over the ${targetWasmBytes / 1024} KiB target (look for what links core::fmt float printing or serde error formatting)`);
   }
   if (size > maxWasmBytes) {
     throw new Error(`se3_motion_bg.wasm is ${size} bytes, over the ${maxWasmBytes}-byte ceiling`);
