@@ -75,6 +75,8 @@ pub struct Projection {
 #[derive(Debug, Clone)]
 struct Curve {
     a: [Matrix3<f64>; 4],
+    /// Ȧ's coefficients (A₁, 2A₂, 3A₃), for Horner without rescaling.
+    a_dot: [Matrix3<f64>; 3],
     d: [Vector3<f64>; 4],
     cubic: bool,
 }
@@ -121,6 +123,15 @@ impl Polar {
 }
 
 impl Curve {
+    fn new(a: [Matrix3<f64>; 4], d: [Vector3<f64>; 4], cubic: bool) -> Curve {
+        Curve {
+            a_dot: [a[1], a[2] * 2.0, a[3] * 3.0],
+            a,
+            d,
+            cubic,
+        }
+    }
+
     #[inline]
     fn a(&self, t: f64) -> Matrix3<f64> {
         if self.cubic {
@@ -133,7 +144,7 @@ impl Curve {
     #[inline]
     fn a_dot(&self, t: f64) -> Matrix3<f64> {
         if self.cubic {
-            (self.a[3] * (3.0 * t) + self.a[2] * 2.0) * t + self.a[1]
+            (self.a_dot[2] * t + self.a_dot[1]) * t + self.a_dot[0]
         } else {
             self.a[1]
         }
@@ -366,6 +377,18 @@ fn newton_polar(
         *r *= cayley(&phi);
     }
     None
+}
+
+/// vee(RᵀM − MᵀR) = 2 vee(RᵀM): only the six off-diagonal products r_i·m_j.
+#[inline]
+fn skew_of_tr_mul(r: &Matrix3<f64>, m: &Matrix3<f64>) -> Vector3<f64> {
+    let (r0, r1, r2) = (r.column(0), r.column(1), r.column(2));
+    let (m0, m1, m2) = (m.column(0), m.column(1), m.column(2));
+    Vector3::new(
+        r2.dot(&m1) - r1.dot(&m2),
+        r0.dot(&m2) - r2.dot(&m0),
+        r1.dot(&m0) - r0.dot(&m1),
+    )
 }
 
 /// R φ̂, column by column: (Rφ̂)e_j = R(φ × e_j).
@@ -693,11 +716,11 @@ impl Projection {
         Ok(Self::with_curve(
             Kind::Geodesic,
             body,
-            Curve {
-                a: [r0 * w, (r1 - r0) * w, z, z],
-                d: [d0, d1, Vector3::zeros(), Vector3::zeros()],
-                cubic: false,
-            },
+            Curve::new(
+                [r0 * w, (r1 - r0) * w, z, z],
+                [d0, d1, Vector3::zeros(), Vector3::zeros()],
+                false,
+            ),
         ))
     }
 
@@ -722,16 +745,16 @@ impl Projection {
         Ok(Self::with_curve(
             Kind::MinimumAcceleration,
             body,
-            Curve {
-                a: [r0 * w, v0 * w, m2 * w, m3 * w],
-                d: [
+            Curve::new(
+                [r0 * w, v0 * w, m2 * w, m3 * w],
+                [
                     d0,
                     dd0,
                     (d1 - d0) * 3.0 - dd0 * 2.0 - dd1,
                     (d0 - d1) * 2.0 + dd0 + dd1,
                 ],
-                cubic: true,
-            },
+                true,
+            ),
         ))
     }
 
@@ -855,8 +878,7 @@ impl Trajectory for Projection {
         // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
         // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
         // undefined: it is the least-norm solution and the next pose restarts by SVD.
-        let rt_a_dot = polar.rotation.tr_mul(&self.curve.a_dot(t));
-        let angular_velocity = polar.solve(&(so3::vee(&rt_a_dot) * 2.0));
+        let angular_velocity = polar.solve(&skew_of_tr_mul(&polar.rotation, &self.curve.a_dot(t)));
         self.warm
             .remember(t, polar.rotation, angular_velocity, polar.h.is_some());
         if sigma.is_nan() || polar.h.is_none() {
