@@ -47,11 +47,6 @@ const NEGLIGIBLE_STEP: f64 = 1e-13;
 /// non-unique and the SVD decides.
 const DEFINITENESS_TOLERANCE: f64 = 1e-10;
 
-/// The largest contraction ρ = ‖H₀⁻¹(H − H₀)‖ for which the Hessian factor from
-/// before the last (first-order) Newton step is kept: one refinement step in
-/// the ω solves then leaves a relative error of order ρ² = 1e-14.
-const STALE_FACTOR_CONTRACTION: f64 = 1e-7;
-
 /// Relative tolerance of the energy quadrature.
 const ENERGY_TOLERANCE: f64 = 1e-10;
 
@@ -98,9 +93,6 @@ struct Polar {
     p: Matrix3<f64>,
     /// tr(P)I − P, factored; `None` where the Procrustes maximizer is not unique.
     h: Option<SpdInverse>,
-    /// `h` is the factor of a neighbouring Hessian (before the final first-order
-    /// Newton step), close enough that one refinement step recovers full precision.
-    stale: bool,
 }
 
 impl Polar {
@@ -108,14 +100,6 @@ impl Polar {
     #[inline]
     fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
         match &self.h {
-            Some(h) if self.stale => {
-                // One step of iterative refinement with the exact H = tr(P)I − P:
-                // with ‖H₀⁻¹(H − H₀)‖ ≤ ρ the error drops from ρ to ρ² (≤ 1e-14).
-                let x = h.solve(b);
-                let p = &self.p;
-                let hx = x * p.trace() - p * x;
-                x + h.solve(&(b - hx))
-            }
             Some(h) => h.solve(b),
             None => least_norm_solve(&hessian(&self.p), b),
         }
@@ -185,10 +169,6 @@ impl Curve {
 struct SpdInverse {
     /// The six distinct entries of H⁻¹: (00, 11, 22, 01, 02, 12).
     inv: [f64; 6],
-    /// det H and tr H, for the bound λ_min(H) ≥ 4 det H / tr(H)² (the two larger
-    /// eigenvalues have product at most (tr H / 2)²).
-    det: f64,
-    trace: f64,
 }
 
 impl SpdInverse {
@@ -213,21 +193,7 @@ impl SpdInverse {
         let k = 1.0 / det;
         Some(SpdInverse {
             inv: [c00 * k, c11 * k, c22 * k, c01 * k, c02 * k, c12 * k],
-            det,
-            trace: a + b + c,
         })
-    }
-
-    /// Whether this factor of H₀ = H(S) still serves H = H(P) after the step φ,
-    /// P = sym((I − φ̂)S), with one refinement: ρ = ‖H₀⁻¹(H − H₀)‖ ≤ `STALE_FACTOR_CONTRACTION`.
-    /// ‖P − sym S‖_F ≤ ‖φ‖‖S‖_F, and ‖tr(ΔP)I − ΔP‖_F ≤ (1 + √3)‖ΔP‖_F < 2.75‖ΔP‖_F,
-    /// so ρ ≤ 2.75‖φ‖‖S‖_F tr(H₀)² / (4 det H₀); compared squared, without division.
-    #[inline]
-    fn serves_after_step(&self, step2: f64, s_norm2: f64) -> bool {
-        let t2 = self.trace * self.trace;
-        let lhs = (2.75 * 2.75 / 16.0) * step2 * s_norm2 * t2 * t2;
-        let rho = STALE_FACTOR_CONTRACTION;
-        lhs <= rho * rho * self.det * self.det
     }
 
     #[inline]
@@ -348,10 +314,7 @@ pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 /// or `None` if the Hessian is not safely positive definite or the iteration
 /// does not settle.
 #[inline]
-fn newton_polar(
-    r: &mut Matrix3<f64>,
-    a: &Matrix3<f64>,
-) -> Option<(Matrix3<f64>, SpdInverse, bool)> {
+fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>, SpdInverse)> {
     for _ in 0..MAX_NEWTON_STEPS {
         let s = r.tr_mul(a);
         let h = SpdInverse::new(&hessian(&s))?;
@@ -362,17 +325,13 @@ fn newton_polar(
             // of the same order) and skip the refactorization.
             *r += skew_product(r, &phi);
             let p = (s + s.transpose()) * 0.5;
-            return Some((p, h, false));
+            return Some((p, h));
         }
         if step2 <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
             *r += skew_product(r, &phi);
             let p = symmetric_part_after_step(&s, &phi);
-            // Keep the factor (refined in the solves) when it is provably close.
-            if h.serves_after_step(step2, s.norm_squared()) {
-                return Some((p, h, true));
-            }
             let h = SpdInverse::new(&hessian(&p))?;
-            return Some((p, h, false));
+            return Some((p, h));
         }
         *r *= cayley(&phi);
     }
@@ -654,12 +613,11 @@ impl WarmStart {
                 reorthonormalize(&mut r);
                 self.since_reorthonormalized = 0;
             }
-            if let Some((p, h, stale)) = newton_polar(&mut r, a) {
+            if let Some((p, h)) = newton_polar(&mut r, a) {
                 return Polar {
                     rotation: r,
                     p,
                     h: Some(h),
-                    stale,
                 };
             }
         }
@@ -669,19 +627,17 @@ impl WarmStart {
                 rotation: Matrix3::repeat(f64::NAN),
                 p: Matrix3::repeat(f64::NAN),
                 h: None,
-                stale: false,
             };
         };
         // The SVD leaves a residual of order ε·σ₁/(σ_i − σ_j) when the singular
         // values cluster (at t = 0, M(0)W = R(0)W); Newton from it removes that.
         // Where Newton cannot run (no unique maximizer), the SVD stands.
         let mut rotation = svd_rotation;
-        if let Some((p, h, stale)) = newton_polar(&mut rotation, a) {
+        if let Some((p, h)) = newton_polar(&mut rotation, a) {
             return Polar {
                 rotation,
                 p,
                 h: Some(h),
-                stale,
             };
         }
         let s = svd_rotation.tr_mul(a);
@@ -691,7 +647,6 @@ impl WarmStart {
             rotation: svd_rotation,
             p,
             h,
-            stale: false,
         }
     }
 }
