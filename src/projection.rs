@@ -167,8 +167,10 @@ impl Curve {
 /// much shorter in latency than a sequential factorization.
 #[derive(Debug, Clone, Copy)]
 struct SpdInverse {
-    /// The six distinct entries of H⁻¹: (00, 11, 22, 01, 02, 12).
-    inv: [f64; 6],
+    /// The six distinct cofactors of H, (00, 11, 22, 01, 02, 12): H⁻¹ = adj(H)/det H.
+    adj: [f64; 6],
+    /// 1/det H. Kept apart so that adj(H)b runs alongside the division.
+    inv_det: f64,
 }
 
 impl SpdInverse {
@@ -190,20 +192,20 @@ impl SpdInverse {
         if !definite {
             return None;
         }
-        let k = 1.0 / det;
         Some(SpdInverse {
-            inv: [c00 * k, c11 * k, c22 * k, c01 * k, c02 * k, c12 * k],
+            adj: [c00, c11, c22, c01, c02, c12],
+            inv_det: 1.0 / det,
         })
     }
 
     #[inline]
     fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
-        let [i00, i11, i22, i01, i02, i12] = self.inv;
+        let [i00, i11, i22, i01, i02, i12] = self.adj;
         Vector3::new(
             i00 * b.x + i01 * b.y + i02 * b.z,
             i01 * b.x + i11 * b.y + i12 * b.z,
             i02 * b.x + i12 * b.y + i22 * b.z,
-        )
+        ) * self.inv_det
     }
 }
 
