@@ -38,8 +38,8 @@ const MAX_NEWTON_STEPS: usize = 8;
 /// convergence the remaining error is of order its square, below 1e-15.
 const NEWTON_STEP_TOLERANCE: f64 = 1e-8;
 
-/// A final Newton step this small (rad) changes P = RᵀA by a relative 1e-13 or
-/// less, so P and its Hessian factor are kept as they are.
+/// A final Newton step this small (rad) changes R by 1e-13 rad and P = RᵀA by a
+/// relative 1e-13 or less, so R, P and its Hessian factor are kept as they are.
 const NEGLIGIBLE_STEP: f64 = 1e-13;
 
 /// The LDLᵀ pivots of tr(P)I − P (from its leading minors) must exceed this fraction of its trace for the
@@ -312,7 +312,8 @@ pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 ///
 /// Once a step is below `NEWTON_STEP_TOLERANCE` it is applied to first order,
 /// R ← R(I + φ̂) and P = sym((I − φ̂)S), both exact to O(‖φ‖²) < 1e-16, which
-/// saves recomputing RᵀA. Returns P and the factored tr(P)I − P at the final R,
+/// saves recomputing RᵀA. A step of at most `NEGLIGIBLE_STEP` is not applied at
+/// all: R is then within 1e-13 rad of the maximizer. Returns P and the factored tr(P)I − P at the final R,
 /// or `None` if the Hessian is not safely positive definite or the iteration
 /// does not settle.
 #[inline]
@@ -323,9 +324,8 @@ fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>,
         let phi = h.solve(&(so3::vee(&s) * 2.0));
         let step2 = phi.norm_squared();
         if step2 <= NEGLIGIBLE_STEP * NEGLIGIBLE_STEP {
-            // P and H move by O(‖φ‖‖S‖) ≤ 1e-13‖S‖: keep them (relative error in ω
-            // of the same order) and skip the refactorization.
-            *r += skew_product(r, &phi);
+            // R, P and H move by O(‖φ‖) ≤ 1e-13 (relative): keep them (relative error
+            // in ω of the same order), so that nothing downstream waits for the step.
             let p = (s + s.transpose()) * 0.5;
             return Some((p, h));
         }
