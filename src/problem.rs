@@ -399,16 +399,8 @@ impl Problem {
                 ClosedFormGeodesic::new(&self.body, &self.boundary)?;
             }
             (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
-                // Word for word the relaxation's own error (tests/solve.rs checks).
-                let g = self.body.inertia();
-                return Err(Error::unsupported(
-                    "method",
-                    format!(
-                        "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
-                         not in the paper's method: the relaxation solves (20), which holds for \
-                         G = αI only; use \"projection\"",
-                        g.x, g.y, g.z
-                    ),
+                return Err(crate::relaxation::anisotropic_minimum_acceleration(
+                    &self.body,
                 ));
             }
             _ => {}

@@ -230,6 +230,20 @@ pub fn solve_dense(
     solve_with(kind, body, boundary, options, None, LinearSolver::Dense)
 }
 
+/// `Unsupported` on `method`: minimum acceleration (20) is the paper's for G = αI only.
+pub(crate) fn anisotropic_minimum_acceleration(body: &Body) -> Error {
+    let g = body.inertia();
+    Error::unsupported(
+        "method",
+        format!(
+            "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
+             not in the paper's method: the relaxation solves (20), which holds for \
+             G = αI only; use \"projection\"",
+            g.x, g.y, g.z
+        ),
+    )
+}
+
 fn check_options(options: &RelaxationOptions) -> Result<()> {
     if let Some(m) = options.mesh {
         if m < 3 {
@@ -325,15 +339,7 @@ fn solve_with(
         }),
         Kind::MinimumAcceleration => {
             if !body.is_isotropic() {
-                return Err(Error::unsupported(
-                    "method",
-                    format!(
-                        "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
-                         not in the paper's method: the relaxation solves (20), which holds for \
-                         G = αI only; use \"projection\"",
-                        inertia.x, inertia.y, inertia.z
-                    ),
-                ));
+                return Err(anisotropic_minimum_acceleration(body));
             }
             Ode::MinimumAcceleration(MinimumAccelerationOde {
                 kinematics: options.kinematics,
