@@ -75,7 +75,7 @@ use crate::motion::check_samples;
 use crate::motion::{Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::so3;
-use crate::value::{format_exponential, format_number, quote, Plain, Value};
+use crate::value::{format_exponential, format_number, quote, Value};
 use nalgebra::{Matrix3, Vector3};
 use std::str::FromStr;
 
@@ -399,18 +399,8 @@ impl Problem {
                 ClosedFormGeodesic::new(&self.body, &self.boundary)?;
             }
             (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
-                // Word for word the relaxation's own error (tests/solve.rs checks).
-                let g = self.body.inertia();
-                return Err(Error::unsupported(
-                    "method",
-                    format!(
-                        "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
-                         not in the paper's method: the relaxation solves (20), which holds for \
-                         G = αI only; use \"projection\"",
-                        Plain(g.x),
-                        Plain(g.y),
-                        Plain(g.z)
-                    ),
+                return Err(crate::relaxation::anisotropic_minimum_acceleration(
+                    &self.body,
                 ));
             }
             _ => {}

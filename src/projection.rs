@@ -38,8 +38,8 @@ const MAX_NEWTON_STEPS: usize = 8;
 /// convergence the remaining error is of order its square, below 1e-15.
 const NEWTON_STEP_TOLERANCE: f64 = 1e-8;
 
-/// A final Newton step this small (rad) changes P = RᵀA by a relative 1e-13 or
-/// less, so P and its Hessian factor are kept as they are.
+/// A final Newton step this small (rad) changes R by 1e-13 rad and P = RᵀA by a
+/// relative 1e-13 or less, so R, P and its Hessian factor are kept as they are.
 const NEGLIGIBLE_STEP: f64 = 1e-13;
 
 /// The LDLᵀ pivots of tr(P)I − P (from its leading minors) must exceed this fraction of its trace for the
@@ -70,6 +70,8 @@ pub struct Projection {
 #[derive(Debug, Clone)]
 struct Curve {
     a: [Matrix3<f64>; 4],
+    /// Ȧ's coefficients (A₁, 2A₂, 3A₃), for Horner without rescaling.
+    a_dot: [Matrix3<f64>; 3],
     d: [Vector3<f64>; 4],
     cubic: bool,
 }
@@ -105,6 +107,15 @@ impl Polar {
 }
 
 impl Curve {
+    fn new(a: [Matrix3<f64>; 4], d: [Vector3<f64>; 4], cubic: bool) -> Curve {
+        Curve {
+            a_dot: [a[1], a[2] * 2.0, a[3] * 3.0],
+            a,
+            d,
+            cubic,
+        }
+    }
+
     #[inline]
     fn a(&self, t: f64) -> Matrix3<f64> {
         if self.cubic {
@@ -117,7 +128,7 @@ impl Curve {
     #[inline]
     fn a_dot(&self, t: f64) -> Matrix3<f64> {
         if self.cubic {
-            (self.a[3] * (3.0 * t) + self.a[2] * 2.0) * t + self.a[1]
+            (self.a_dot[2] * t + self.a_dot[1]) * t + self.a_dot[0]
         } else {
             self.a[1]
         }
@@ -156,8 +167,10 @@ impl Curve {
 /// much shorter in latency than a sequential factorization.
 #[derive(Debug, Clone, Copy)]
 struct SpdInverse {
-    /// The six distinct entries of H⁻¹: (00, 11, 22, 01, 02, 12).
-    inv: [f64; 6],
+    /// The six distinct cofactors of H, (00, 11, 22, 01, 02, 12): H⁻¹ = adj(H)/det H.
+    adj: [f64; 6],
+    /// 1/det H. Kept apart so that adj(H)b runs alongside the division.
+    inv_det: f64,
 }
 
 impl SpdInverse {
@@ -179,20 +192,20 @@ impl SpdInverse {
         if !definite {
             return None;
         }
-        let k = 1.0 / det;
         Some(SpdInverse {
-            inv: [c00 * k, c11 * k, c22 * k, c01 * k, c02 * k, c12 * k],
+            adj: [c00, c11, c22, c01, c02, c12],
+            inv_det: 1.0 / det,
         })
     }
 
     #[inline]
     fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
-        let [i00, i11, i22, i01, i02, i12] = self.inv;
+        let [i00, i11, i22, i01, i02, i12] = self.adj;
         Vector3::new(
             i00 * b.x + i01 * b.y + i02 * b.z,
             i01 * b.x + i11 * b.y + i12 * b.z,
             i02 * b.x + i12 * b.y + i22 * b.z,
-        )
+        ) * self.inv_det
     }
 }
 
@@ -254,7 +267,9 @@ fn rotation_of(phi: &Vector3<f64>) -> Matrix3<f64> {
             * (1.0 - x2 * (1.0 / 20.0) * (1.0 - x2 * (1.0 / 42.0) * (1.0 - x2 * (1.0 / 72.0))));
     let k = 0.5 * sx;
     let (x, y, z, w) = (k * phi.x, k * phi.y, k * phi.z, c);
-    let s = 2.0 / (x * x + y * y + z * z + w * w);
+    // 2/n for n = |q|² = 1 + O(3e-13): one Newton step for the reciprocal from 1,
+    // 2(2 − n), is exact to 2(1 − n)² < 1e-24 and spares the division.
+    let s = 2.0 * (2.0 - (x * x + y * y + z * z + w * w));
     Matrix3::new(
         1.0 - s * (y * y + z * z),
         s * (x * y - z * w),
@@ -297,7 +312,8 @@ pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 ///
 /// Once a step is below `NEWTON_STEP_TOLERANCE` it is applied to first order,
 /// R ← R(I + φ̂) and P = sym((I − φ̂)S), both exact to O(‖φ‖²) < 1e-16, which
-/// saves recomputing RᵀA. Returns P and the factored tr(P)I − P at the final R,
+/// saves recomputing RᵀA. A step of at most `NEGLIGIBLE_STEP` is not applied at
+/// all: R is then within 1e-13 rad of the maximizer. Returns P and the factored tr(P)I − P at the final R,
 /// or `None` if the Hessian is not safely positive definite or the iteration
 /// does not settle.
 #[inline]
@@ -308,9 +324,8 @@ fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>,
         let phi = h.solve(&(so3::vee(&s) * 2.0));
         let step2 = phi.norm_squared();
         if step2 <= NEGLIGIBLE_STEP * NEGLIGIBLE_STEP {
-            // P and H move by O(‖φ‖‖S‖) ≤ 1e-13‖S‖: keep them (relative error in ω
-            // of the same order) and skip the refactorization.
-            *r += skew_product(r, &phi);
+            // R, P and H move by O(‖φ‖) ≤ 1e-13 (relative): keep them (relative error
+            // in ω of the same order), so that nothing downstream waits for the step.
             let p = (s + s.transpose()) * 0.5;
             return Some((p, h));
         }
@@ -323,6 +338,18 @@ fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>,
         *r *= cayley(&phi);
     }
     None
+}
+
+/// vee(RᵀM − MᵀR) = 2 vee(RᵀM): only the six off-diagonal products r_i·m_j.
+#[inline]
+fn skew_of_tr_mul(r: &Matrix3<f64>, m: &Matrix3<f64>) -> Vector3<f64> {
+    let (r0, r1, r2) = (r.column(0), r.column(1), r.column(2));
+    let (m0, m1, m2) = (m.column(0), m.column(1), m.column(2));
+    Vector3::new(
+        r2.dot(&m1) - r1.dot(&m2),
+        r0.dot(&m2) - r2.dot(&m0),
+        r1.dot(&m0) - r0.dot(&m1),
+    )
 }
 
 /// R φ̂, column by column: (Rφ̂)e_j = R(φ × e_j).
@@ -646,11 +673,11 @@ impl Projection {
         Ok(Self::with_curve(
             Kind::Geodesic,
             body,
-            Curve {
-                a: [r0 * w, (r1 - r0) * w, z, z],
-                d: [d0, d1, Vector3::zeros(), Vector3::zeros()],
-                cubic: false,
-            },
+            Curve::new(
+                [r0 * w, (r1 - r0) * w, z, z],
+                [d0, d1, Vector3::zeros(), Vector3::zeros()],
+                false,
+            ),
         ))
     }
 
@@ -675,16 +702,16 @@ impl Projection {
         Ok(Self::with_curve(
             Kind::MinimumAcceleration,
             body,
-            Curve {
-                a: [r0 * w, v0 * w, m2 * w, m3 * w],
-                d: [
+            Curve::new(
+                [r0 * w, v0 * w, m2 * w, m3 * w],
+                [
                     d0,
                     dd0,
                     (d1 - d0) * 3.0 - dd0 * 2.0 - dd1,
                     (d0 - d1) * 2.0 + dd0 + dd1,
                 ],
-                cubic: true,
-            },
+                true,
+            ),
         ))
     }
 
@@ -808,8 +835,7 @@ impl Trajectory for Projection {
         // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
         // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
         // undefined: it is the least-norm solution and the next pose restarts by SVD.
-        let rt_a_dot = polar.rotation.tr_mul(&self.curve.a_dot(t));
-        let angular_velocity = polar.solve(&(so3::vee(&rt_a_dot) * 2.0));
+        let angular_velocity = polar.solve(&skew_of_tr_mul(&polar.rotation, &self.curve.a_dot(t)));
         self.warm
             .remember(t, polar.rotation, angular_velocity, polar.h.is_some());
         if sigma.is_nan() || polar.h.is_none() {
