@@ -8,27 +8,9 @@
 //! throughput is per pose. Target: ≤ 100 ns per pose natively.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
-use nalgebra::{Matrix3, Vector3};
+use se3_motion::paper::boundary as paper_boundary;
 use se3_motion::projection::Projection;
-use se3_motion::{so3, Body, BoundaryConditions, Endpoint, Trajectory};
-use std::f64::consts::PI;
-
-fn paper_boundary() -> BoundaryConditions {
-    BoundaryConditions {
-        start: Endpoint {
-            rotation: Matrix3::identity(),
-            position: Vector3::zeros(),
-            angular_velocity: Vector3::new(1.0, 2.0, 3.0),
-            velocity: Vector3::new(1.0, 1.0, 1.0),
-        },
-        end: Endpoint {
-            rotation: so3::exp(&Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0)),
-            position: Vector3::new(8.0, 10.0, 12.0),
-            angular_velocity: Vector3::new(2.0, 1.0, 1.0),
-            velocity: Vector3::new(1.0, 5.0, 3.0),
-        },
-    }
-}
+use se3_motion::{Body, Trajectory};
 
 fn sample(projection: &Projection, samples: usize) -> f64 {
     let mut p = projection.clone();

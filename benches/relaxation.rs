@@ -4,26 +4,8 @@
 //! slab solve with the dense O((MN)³) Newton step of the paper's section 6.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
-use nalgebra::{Matrix3, Vector3};
-use se3_motion::{relaxation, so3, Body, BoundaryConditions, Endpoint, Kind, RelaxationOptions};
-use std::f64::consts::PI;
-
-fn paper_boundary() -> BoundaryConditions {
-    BoundaryConditions {
-        start: Endpoint {
-            rotation: Matrix3::identity(),
-            position: Vector3::zeros(),
-            angular_velocity: Vector3::new(1.0, 2.0, 3.0),
-            velocity: Vector3::new(1.0, 1.0, 1.0),
-        },
-        end: Endpoint {
-            rotation: so3::exp(&Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0)),
-            position: Vector3::new(8.0, 10.0, 12.0),
-            angular_velocity: Vector3::new(2.0, 1.0, 1.0),
-            velocity: Vector3::new(1.0, 5.0, 3.0),
-        },
-    }
-}
+use se3_motion::paper::boundary as paper_boundary;
+use se3_motion::{relaxation, Body, Kind, RelaxationOptions};
 
 fn bench(c: &mut Criterion) {
     let slab = Body::from_inertia([52.0, 4.0, 52.0], 12.0).unwrap();

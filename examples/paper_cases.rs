@@ -6,30 +6,8 @@
 //! (the paper's "no noticeable difference between the true and the projected
 //! motions", in radians).
 
-use nalgebra::Vector3;
-use se3_motion::{
-    so3, solve, Body, BoundaryConditions, Endpoint, Kind, Method, MethodChoice, Motion, Problem,
-};
-use std::f64::consts::PI;
-
-/// σ(0) = 0, σ(1) = (π/6, π/3, π/2), ω(0) = (1, 2, 3), ω(1) = (2, 1, 1),
-/// d(0) = 0, d(1) = (8, 10, 12), ḋ(0) = (1, 1, 1), ḋ(1) = (1, 5, 3).
-fn paper_boundary() -> BoundaryConditions {
-    BoundaryConditions {
-        start: Endpoint {
-            rotation: so3::exp(&Vector3::zeros()),
-            position: Vector3::zeros(),
-            angular_velocity: Vector3::new(1.0, 2.0, 3.0),
-            velocity: Vector3::new(1.0, 1.0, 1.0),
-        },
-        end: Endpoint {
-            rotation: so3::exp(&Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0)),
-            position: Vector3::new(8.0, 10.0, 12.0),
-            angular_velocity: Vector3::new(2.0, 1.0, 1.0),
-            velocity: Vector3::new(1.0, 5.0, 3.0),
-        },
-    }
-}
+use se3_motion::paper::boundary as paper_boundary;
+use se3_motion::{so3, solve, Body, Kind, Method, MethodChoice, Motion, Problem};
 
 fn rotation_at(m: &Motion, k: usize) -> nalgebra::Matrix3<f64> {
     let p = &m.poses[16 * k..16 * k + 16];

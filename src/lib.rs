@@ -22,6 +22,7 @@ pub mod error;
 pub mod exponential_coordinates;
 pub mod functionals;
 pub mod motion;
+pub mod paper;
 pub mod problem;
 pub mod projection;
 pub mod relaxation;

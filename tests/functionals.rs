@@ -2,36 +2,16 @@
 //! The energy (11), the acceleration functional (19) and their quadratures,
 //! against closed forms and the properties of the Levi-Civita connection.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use se3_motion::closed_form::ClosedFormGeodesic;
 use se3_motion::functionals::{
     acceleration_density, acceleration_of_samples, covariant_acceleration, energy_density,
     energy_of_samples, integrate, integrate_adaptive,
 };
+use se3_motion::paper::{boundary as paper_boundary, slab};
 use se3_motion::projection::Projection;
-use se3_motion::{so3, Body, BoundaryConditions, Endpoint, Trajectory};
+use se3_motion::{Body, Trajectory};
 use std::f64::consts::PI;
-
-fn slab() -> Body {
-    Body::from_inertia([52.0, 4.0, 52.0], 12.0).unwrap()
-}
-
-fn paper_boundary() -> BoundaryConditions {
-    BoundaryConditions {
-        start: Endpoint {
-            rotation: Matrix3::identity(),
-            position: Vector3::zeros(),
-            angular_velocity: Vector3::new(1.0, 2.0, 3.0),
-            velocity: Vector3::new(1.0, 1.0, 1.0),
-        },
-        end: Endpoint {
-            rotation: so3::exp(&Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0)),
-            position: Vector3::new(8.0, 10.0, 12.0),
-            angular_velocity: Vector3::new(2.0, 1.0, 1.0),
-            velocity: Vector3::new(1.0, 5.0, 3.0),
-        },
-    }
-}
 
 #[test]
 fn gauss_legendre_integrates_polynomials_and_smooth_functions() {

@@ -6,34 +6,10 @@ use nalgebra::{Matrix3, Vector3, SVD};
 use proptest::prelude::*;
 use se3_motion::closed_form::ClosedFormGeodesic;
 use se3_motion::functionals;
+use se3_motion::paper::{boundary as paper_boundary, cube, slab};
 use se3_motion::projection::Projection;
 use se3_motion::{so3, Body, BoundaryConditions, Endpoint, Error, Kind, Trajectory};
 use std::f64::consts::PI;
-
-fn cube() -> Body {
-    Body::from_inertia([4.0, 4.0, 4.0], 12.0).unwrap()
-}
-
-fn slab() -> Body {
-    Body::from_inertia([52.0, 4.0, 52.0], 12.0).unwrap()
-}
-
-fn paper_boundary() -> BoundaryConditions {
-    BoundaryConditions {
-        start: Endpoint {
-            rotation: Matrix3::identity(),
-            position: Vector3::zeros(),
-            angular_velocity: Vector3::new(1.0, 2.0, 3.0),
-            velocity: Vector3::new(1.0, 1.0, 1.0),
-        },
-        end: Endpoint {
-            rotation: so3::exp(&Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0)),
-            position: Vector3::new(8.0, 10.0, 12.0),
-            angular_velocity: Vector3::new(2.0, 1.0, 1.0),
-            velocity: Vector3::new(1.0, 5.0, 3.0),
-        },
-    }
-}
 
 fn build(kind: Kind, body: &Body, bc: &BoundaryConditions) -> se3_motion::Result<Projection> {
     match kind {
