@@ -1,11 +1,10 @@
 //! The result format: a [`Motion`] as camelCase JSON with flat arrays.
 //!
 //! ```json
-//! { "kind": "geodesic", "method": "relaxation", "samples": 101, "times": [..], "poses": [..],
-//!   "positions": [..], "quaternions": [..], "rotationVectors": [..],
-//!   "angularVelocities": [..], "velocities": [..],
-//!   "energy": 1234.5, "iterations": 4, "residual": 1e-12,
-//!   "mesh": 40, "branch": "short" }
+//! { "kind": "geodesic", "method": "relaxation", "energy": 1234.5, "iterations": 4,
+//!   "residual": 1e-12, "mesh": 40, "branch": "short", "samples": 101,
+//!   "times": [..], "poses": [..], "positions": [..], "quaternions": [..],
+//!   "rotationVectors": [..], "angularVelocities": [..], "velocities": [..] }
 //! ```
 //!
 //! `samples` is the length of `times` (as in the JS result). `mesh` and `branch` appear when the method reports them (relaxation; the
@@ -14,30 +13,7 @@
 use super::{Motion, MotionSummary};
 use serde::ser::{Serialize, Serializer};
 
-#[derive(serde::Serialize)]
-#[serde(rename_all = "camelCase")]
-struct MotionJson<'a> {
-    kind: &'static str,
-    method: &'static str,
-    samples: usize,
-    times: &'a [f64],
-    poses: &'a [f64],
-    positions: &'a [f64],
-    quaternions: &'a [f64],
-    rotation_vectors: &'a [f64],
-    angular_velocities: &'a [f64],
-    velocities: &'a [f64],
-    energy: f64,
-    iterations: usize,
-    residual: f64,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    mesh: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    branch: Option<&'static str>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    min_singular_value: Option<f64>,
-}
-
+/// The scalar fields, shared by both results.
 #[derive(serde::Serialize)]
 #[serde(rename_all = "camelCase")]
 struct SummaryJson {
@@ -54,11 +30,40 @@ struct SummaryJson {
     min_singular_value: Option<f64>,
 }
 
+impl From<&MotionSummary> for SummaryJson {
+    fn from(summary: &MotionSummary) -> Self {
+        SummaryJson {
+            kind: summary.kind.as_str(),
+            method: summary.method.as_str(),
+            energy: summary.energy,
+            iterations: summary.iterations,
+            residual: summary.residual,
+            mesh: summary.mesh,
+            branch: summary.branch.map(|b| b.as_str()),
+            min_singular_value: summary.min_singular_value,
+        }
+    }
+}
+
+#[derive(serde::Serialize)]
+#[serde(rename_all = "camelCase")]
+struct MotionJson<'a> {
+    #[serde(flatten)]
+    summary: SummaryJson,
+    samples: usize,
+    times: &'a [f64],
+    poses: &'a [f64],
+    positions: &'a [f64],
+    quaternions: &'a [f64],
+    rotation_vectors: &'a [f64],
+    angular_velocities: &'a [f64],
+    velocities: &'a [f64],
+}
+
 impl Serialize for Motion {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         MotionJson {
-            kind: self.kind.as_str(),
-            method: self.method.as_str(),
+            summary: SummaryJson::from(&self.summary()),
             samples: self.times.len(),
             times: &self.times,
             poses: &self.poses,
@@ -67,12 +72,6 @@ impl Serialize for Motion {
             rotation_vectors: &self.rotation_vectors,
             angular_velocities: &self.angular_velocities,
             velocities: &self.velocities,
-            energy: self.energy,
-            iterations: self.iterations,
-            residual: self.residual,
-            mesh: self.mesh,
-            branch: self.branch.map(|b| b.as_str()),
-            min_singular_value: self.min_singular_value,
         }
         .serialize(serializer)
     }
@@ -80,17 +79,7 @@ impl Serialize for Motion {
 
 impl Serialize for MotionSummary {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        SummaryJson {
-            kind: self.kind.as_str(),
-            method: self.method.as_str(),
-            energy: self.energy,
-            iterations: self.iterations,
-            residual: self.residual,
-            mesh: self.mesh,
-            branch: self.branch.map(|b| b.as_str()),
-            min_singular_value: self.min_singular_value,
-        }
-        .serialize(serializer)
+        SummaryJson::from(self).serialize(serializer)
     }
 }
 
