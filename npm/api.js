@@ -1,7 +1,7 @@
 // The public API over the wasm-bindgen glue, shared by the Node and browser entries.
 import * as wasm from './dist/se3_motion.js';
 import { Se3MotionError } from './error.js';
-import { snapshot } from './snapshot.js';
+import { encode } from './encode.js';
 
 export { Se3MotionError };
 
@@ -31,9 +31,9 @@ function rethrow(error) {
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
 export function solve(problem) {
   if (!ready) throw notReady();
-  const plain = snapshot(problem);
+  const text = encode(problem); // one string: a single crossing into wasm
   try {
-    return wasm.solve(plain);
+    return wasm.solveText(text);
   } catch (error) {
     return rethrow(error);
   }
@@ -45,9 +45,9 @@ export function solve(problem) {
  */
 export function solveInto(problem, poses) {
   if (!ready) throw notReady();
-  const plain = snapshot(problem);
+  const text = encode(problem);
   try {
-    return wasm.solveInto(plain, poses);
+    return wasm.solveIntoText(text, poses);
   } catch (error) {
     return rethrow(error);
   }

@@ -20,6 +20,11 @@
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 
+mod decimal;
+mod parser;
+
+pub use parser::{parse, NonFinite};
+
 /// A JSON value, with numbers as `f64` (NaN and ±∞ allowed) and objects as
 /// ordered key–value lists (duplicates kept).
 #[derive(Debug, Clone, PartialEq, Default)]

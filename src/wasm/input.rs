@@ -4,14 +4,16 @@
 //! that catch every exception: a getter that throws, or a Proxy trap, fails
 //! here as a [`crate::Error`] with the field path. An import that did not
 //! catch would unwind the JS exception through the wasm frames, skipping their
-//! destructors and leaving the shadow stack pointer moved. The npm entry
-//! points first make a plain copy in JS (npm/snapshot.js, faster for hostile
-//! values and with the same messages); this reader is what keeps every export
-//! safe for any value all the same.
+//! destructors and leaving the shadow stack pointer moved.
+//!
+//! The npm entry points do not come here: they encode the problem in JS
+//! (npm/snapshot.js, the same walk with the same limits and messages) into one
+//! string for [`problem_from_text`]. This reader is what keeps the raw
+//! `solve` / `solveInto` exports safe for any value all the same.
 
 use crate::error::{Error, Result};
 use crate::problem::Problem;
-use crate::value::Value;
+use crate::value::{NonFinite, Value};
 use js_sys::{Array, ArrayBuffer, Object, Reflect};
 use wasm_bindgen::prelude::*;
 
@@ -36,6 +38,12 @@ extern "C" {
 /// the core's messages.
 pub fn problem(input: &JsValue) -> Result<Problem> {
     Problem::from_value(&read(input)?)
+}
+
+/// Parses a problem encoded by npm/snapshot.js (JSON with bare `NaN`,
+/// `Infinity` and `-Infinity`), then validates it as [`problem`] does.
+pub fn problem_from_text(text: &str) -> Result<Problem> {
+    Problem::from_value(&crate::value::parse(text, NonFinite::Accept)?)
 }
 
 /// `input` as a [`Value`] (see the module docs).

@@ -1,10 +1,19 @@
 //! WebAssembly bindings (wasm32 only): thin wrappers over the core.
 //!
-//! JS value → [`crate::value::Value`] ([`input`], through imports that catch)
-//! → [`crate::problem::Problem`] → [`crate::solve`] → plain JS object of
-//! `Float64Array`s ([`output`]). Errors become a thrown JS `Error` ([`error`]).
-//! Nothing here unwraps what JS controls, and every import that can run user
-//! code catches, so bad input never traps or poisons the module.
+//! JS value → [`crate::value::Value`] → [`crate::problem::Problem`] →
+//! [`crate::solve`] → plain JS object of `Float64Array`s ([`output`]). Errors
+//! become a thrown JS `Error` ([`error`]). Nothing here unwraps what JS
+//! controls, and every import that can run user code catches, so bad input
+//! never traps or poisons the module.
+//!
+//! The value reaches wasm one of two ways, with the same `Value` and so the
+//! same messages:
+//! - `solveText` / `solveIntoText`, what the npm entry points call: the problem
+//!   encoded in JS as one JSON string (npm/snapshot.js; non-finite numbers as
+//!   bare `NaN` / `Infinity` tokens), parsed by [`crate::value::parse`]. One
+//!   boundary crossing per call instead of one per value read.
+//! - `solve` / `solveInto`: any JS value, read through catching imports
+//!   ([`input`]); slower, but safe for whatever a direct caller passes.
 
 pub mod buffer;
 pub mod error;
@@ -37,12 +46,42 @@ fn thrown(error: crate::Error) -> JsValue {
 /// `solve(problem)`: the whole motion, as `{ kind, method, samples, times, poses,
 /// positions, quaternions, rotationVectors, angularVelocities, velocities, energy,
 /// iterations, residual, mesh?, branch?, minSingularValue? }`. Safe for any JS
-/// value; the npm entry points pass it the plain copy npm/snapshot.js made.
+/// value (the npm entry points call [`solve_text`] instead).
 #[wasm_bindgen]
 pub fn solve(problem: JsValue) -> Result<JsValue, JsValue> {
     let problem = input::problem(&problem).map_err(thrown)?;
     let motion = crate::solve(&problem).map_err(thrown)?;
     Ok(output::motion_to_js(&motion))
+}
+
+/// `solveText(text)`: [`solve`] for a problem already encoded by
+/// npm/snapshot.js (JSON with bare `NaN`, `Infinity`, `-Infinity`). Internal to
+/// the npm package; any string is safe (a malformed one is an error on field
+/// `problem`).
+#[doc(hidden)]
+#[wasm_bindgen(js_name = solveText)]
+pub fn solve_text(text: &str) -> Result<JsValue, JsValue> {
+    let problem = input::problem_from_text(text).map_err(thrown)?;
+    let motion = crate::solve(&problem).map_err(thrown)?;
+    Ok(output::motion_to_js(&motion))
+}
+
+/// `solveIntoText(text, poses)`: [`solve_into`] for an encoded problem (see
+/// [`solve_text`]). Internal to the npm package.
+#[doc(hidden)]
+#[wasm_bindgen(js_name = solveIntoText)]
+pub fn solve_into_text(text: &str, poses: JsValue) -> Result<JsValue, JsValue> {
+    let problem = input::problem_from_text(text).map_err(thrown)?;
+    into(&problem, &poses)
+}
+
+fn into(problem: &crate::Problem, poses: &JsValue) -> Result<JsValue, JsValue> {
+    let length = 16 * problem.samples();
+    let target = buffer::PoseBuffer::check(poses, length).map_err(thrown)?;
+    let summary = target
+        .write_with(length, |out| crate::solve_poses_into(problem, out))
+        .map_err(thrown)?;
+    Ok(output::summary_to_js(&summary, problem.samples()).into())
 }
 
 /// `solveInto(problem, poses)`: writes the poses (16 per sample, column-major)
@@ -52,10 +91,5 @@ pub fn solve(problem: JsValue) -> Result<JsValue, JsValue> {
 #[wasm_bindgen(js_name = solveInto)]
 pub fn solve_into(problem: JsValue, poses: JsValue) -> Result<JsValue, JsValue> {
     let problem = input::problem(&problem).map_err(thrown)?;
-    let length = 16 * problem.samples();
-    let target = buffer::PoseBuffer::check(&poses, length).map_err(thrown)?;
-    let summary = target
-        .write_with(length, |out| crate::solve_poses_into(&problem, out))
-        .map_err(thrown)?;
-    Ok(output::summary_to_js(&summary, problem.samples()).into())
+    into(&problem, &poses)
 }

@@ -1,0 +1,185 @@
+// Encodes a user's problem as one string for the wasm module (its `solveText`):
+// JSON, except that a non-finite number is written as the bare token NaN,
+// Infinity or -Infinity (JSON.stringify would write null and change the error
+// messages). Numbers are written with String(x), JS's shortest round-trip
+// digits, so the Rust side (src/value/parser.rs) reads back the exact double;
+// -0 is written as -0. Strings and keys go through JSON.stringify, which
+// escapes a lone surrogate (the parser turns it into U+FFFD, as the
+// TextEncoder that carries other JS strings into wasm does).
+//
+// This is the JS twin of src/wasm/input.rs, with the same limits, the same
+// field paths and the same messages: `undefined` properties are left out,
+// `undefined` elsewhere becomes null, typed arrays read as arrays, and getters
+// that throw, Proxy traps, BigInts, symbols, functions, cycles and oversized
+// values are errors naming the field. All user code (getters, Proxy traps)
+// runs here, before wasm is entered, and the problem crosses the boundary in
+// one call instead of one call per value read.
+
+import { Se3MotionError } from './error.js';
+
+const MAX_DEPTH = 8;
+const MAX_NODES = 1 << 16;
+
+class Failure {
+  constructor(field, reason) {
+    this.field = field;
+    this.reason = reason;
+  }
+}
+
+function describe(exception) {
+  if (typeof exception === 'string') return exception;
+  try {
+    if (exception instanceof Error) {
+      const message = Object.getOwnPropertyDescriptor(exception, 'message');
+      return message && typeof message.value === 'string' ? message.value : 'an Error';
+    }
+  } catch {
+    // A Proxy whose getPrototypeOf or getOwnPropertyDescriptor trap throws.
+  }
+  return 'a non-Error value';
+}
+
+class Encoder {
+  constructor() {
+    this.out = '';
+    this.nodes = 0;
+    // The path to the value being encoded, as keys (strings) and indices
+    // (numbers); spelled out only for an error, e.g. `end.rotation[1]`.
+    this.path = [];
+  }
+
+  field() {
+    let field = '';
+    for (const step of this.path) {
+      if (typeof step === 'number') field += `[${step}]`;
+      else field += field === '' ? step : `.${step}`;
+    }
+    return field === '' ? 'problem' : field;
+  }
+
+  fail(reason) {
+    return new Failure(this.field(), reason);
+  }
+
+  unreadable(exception) {
+    return this.fail(`cannot be read (it threw: ${describe(exception)})`);
+  }
+
+  value(value, depth) {
+    if (++this.nodes > MAX_NODES) throw new Failure('problem', `too large: more than ${MAX_NODES} values`);
+    switch (typeof value) {
+      case 'number':
+        // String(-0) is "0"; the messages tell -0 apart, as the Rust reader does.
+        this.out += value === 0 && 1 / value < 0 ? '-0' : String(value);
+        return;
+      case 'string':
+        this.out += JSON.stringify(value);
+        return;
+      case 'boolean':
+        this.out += value ? 'true' : 'false';
+        return;
+      case 'undefined':
+        this.out += 'null';
+        return;
+      case 'bigint':
+        throw this.fail('expected a number, got a BigInt');
+      case 'symbol':
+        throw this.fail('expected plain data, got a symbol');
+      case 'function':
+        throw this.fail('expected plain data, got a function');
+      case 'object':
+        break;
+      default:
+        throw this.fail('expected plain data (object, array, number, string, boolean or null)');
+    }
+    if (value === null) {
+      this.out += 'null';
+      return;
+    }
+    if (depth >= MAX_DEPTH) throw this.fail(`nested more than ${MAX_DEPTH} levels deep (a cycle?)`);
+    let array;
+    try {
+      array = Array.isArray(value); // throws on a revoked Proxy
+    } catch (exception) {
+      throw this.unreadable(exception);
+    }
+    if (array || (ArrayBuffer.isView(value) && !(value instanceof DataView))) this.array(value, depth);
+    else this.object(value, depth);
+  }
+
+  array(value, depth) {
+    let length;
+    try {
+      length = value.length;
+    } catch (exception) {
+      throw this.unreadable(exception);
+    }
+    if (typeof length !== 'number' || !Number.isInteger(length) || length < 0) {
+      throw this.fail('array has no valid length');
+    }
+    if (length > MAX_NODES) throw this.fail(`too long: ${length} elements`);
+    this.out += '[';
+    const path = this.path;
+    for (let i = 0; i < length; i++) {
+      if (i > 0) this.out += ',';
+      path.push(i);
+      let element;
+      try {
+        element = value[i];
+      } catch (exception) {
+        throw this.unreadable(exception);
+      }
+      this.value(element, depth + 1);
+      path.pop();
+    }
+    this.out += ']';
+  }
+
+  object(value, depth) {
+    let keys;
+    try {
+      keys = Object.keys(value);
+    } catch (exception) {
+      throw this.unreadable(exception);
+    }
+    this.out += '{';
+    const path = this.path;
+    let first = true;
+    for (const key of keys) {
+      if (typeof key !== 'string') continue;
+      path.push(key);
+      let element;
+      try {
+        element = value[key];
+      } catch (exception) {
+        throw this.unreadable(exception);
+      }
+      if (element !== undefined) {
+        this.out += first ? JSON.stringify(key) : `,${JSON.stringify(key)}`;
+        this.out += ':';
+        first = false;
+        this.value(element, depth + 1);
+      }
+      path.pop();
+    }
+    this.out += '}';
+  }
+}
+
+/**
+ * `value` as the text `solveText` parses (see the top of this file). Throws
+ * the bindings' error (field path, reason) for anything that is not plain data.
+ */
+export function encode(value) {
+  const encoder = new Encoder();
+  try {
+    encoder.value(value, 0);
+  } catch (failure) {
+    if (failure instanceof Failure) {
+      throw new Se3MotionError(`${failure.field}: ${failure.reason}`, { field: failure.field, code: 'invalid-input' });
+    }
+    throw failure;
+  }
+  return encoder.out;
+}

@@ -1,0 +1,430 @@
+//! Decimal digits → the nearest `f64` (ties to even), in little code.
+//!
+//! `str::parse::<f64>` is exact too, but it links about 18 KiB of tables and
+//! code into the wasm binary, which has a size budget. This is the textbook
+//! exact method: the value D·10ᵉ as a fraction P/Q of big integers, scaled by
+//! 2⁻ᵇ so that the quotient has 53 bits, then one division and a comparison
+//! of the remainder with Q/2 for the rounding. The numbers a JS problem
+//! carries (at most 17 digits, small exponents) take one `u128` division; long
+//! or extreme inputs take the big-integer path. Tested against
+//! `str::parse::<f64>` on random and adversarial inputs (see the tests).
+
+/// Significant digits kept; beyond them only whether any was nonzero matters
+/// (a halfway point between two doubles has at most 767 significant digits, so
+/// a nonzero tail can be replaced by one final `1` without changing the rounding).
+const MAX_DIGITS: usize = 800;
+
+/// The powers of ten that are exact in `f64`.
+const EXACT_POWERS: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The nearest `f64` to `±(integer.fraction) × 10^exponent`, where `integer`
+/// and `fraction` are ASCII digits. Overflow gives ±∞, underflow ±0.
+pub(crate) fn to_f64(negative: bool, integer: &[u8], fraction: &[u8], exponent: i64) -> f64 {
+    let magnitude = magnitude(integer, fraction, exponent);
+    if negative {
+        -magnitude
+    } else {
+        magnitude
+    }
+}
+
+fn magnitude(integer: &[u8], fraction: &[u8], exponent: i64) -> f64 {
+    // D (significant digits, leading zeros dropped) and e, the exponent of its last digit.
+    let mut digits: Vec<u8> = Vec::new();
+    let mut e = exponent.saturating_sub(fraction.len() as i64);
+    let mut sticky = false;
+    for &c in integer.iter().chain(fraction) {
+        let d = c.wrapping_sub(b'0');
+        if digits.is_empty() && d == 0 {
+            continue;
+        }
+        if digits.len() < MAX_DIGITS {
+            digits.push(d);
+        } else {
+            e = e.saturating_add(1);
+            sticky |= d != 0;
+        }
+    }
+    while digits.last() == Some(&0) {
+        digits.pop();
+        e = e.saturating_add(1);
+    }
+    if digits.is_empty() {
+        return 0.0;
+    }
+    if sticky {
+        digits.push(1);
+        e = e.saturating_sub(1);
+    }
+    // 10^(n+e-1) ≤ value < 10^(n+e): far outside the range of f64, or not.
+    let n = digits.len() as i64;
+    if n.saturating_add(e) > 310 {
+        return f64::INFINITY;
+    }
+    if n.saturating_add(e) < -325 {
+        return 0.0;
+    }
+    // Clinger's fast path: D and 10^|e| exact, so one correctly rounded operation.
+    if n <= 15 && (-22..=22).contains(&e) {
+        let d = digits.iter().fold(0u64, |acc, &x| acc * 10 + u64::from(x)) as f64;
+        let power = EXACT_POWERS
+            .get(e.unsigned_abs() as usize)
+            .copied()
+            .unwrap_or(1.0);
+        return if e >= 0 { d * power } else { d / power };
+    }
+    let d = Big::from_digits(&digits);
+    let (p, q) = if e >= 0 {
+        (d.times_pow10(e as u32), Big::from_u32(1))
+    } else {
+        (d, Big::from_u32(1).times_pow10(e.unsigned_abs() as u32))
+    };
+    // P/Q ∈ (2^(lp−lq−1), 2^(lp−lq+1)), so P/(Q·2^b) ∈ (2^52, 2^54) for this b.
+    let mut b = p.bits() as i64 - q.bits() as i64 - 53;
+    loop {
+        // Subnormals have fewer bits: the scale stops at 2^-1074.
+        let scale = b.max(-1074);
+        if scale > 971 {
+            return f64::INFINITY; // ≥ 2^52 · 2^972 = 2^1024
+        }
+        let (numerator, denominator) = if scale >= 0 {
+            (p.clone(), q.shifted_left(scale as u32))
+        } else {
+            (p.shifted_left(scale.unsigned_abs() as u32), q.clone())
+        };
+        let (mut quotient, twice_remainder) = divide(numerator, &denominator);
+        if quotient >= 1 << 53 && scale == b {
+            b += 1; // the quotient has 54 bits: one more halving
+            continue;
+        }
+        match twice_remainder.compare(&denominator) {
+            std::cmp::Ordering::Greater => quotient += 1,
+            std::cmp::Ordering::Equal => quotient += quotient & 1,
+            std::cmp::Ordering::Less => {}
+        }
+        // quotient ≤ 2^53 and quotient · 2^scale is representable (or overflows
+        // to ∞ as it should), so both conversions and the product are exact.
+        return quotient as f64 * power_of_two(scale);
+    }
+}
+
+/// 2^k for −1074 ≤ k ≤ 1023, built from its bits.
+fn power_of_two(k: i64) -> f64 {
+    if k >= -1022 {
+        f64::from_bits(((k + 1023) as u64) << 52)
+    } else {
+        f64::from_bits(1u64 << (k + 1074))
+    }
+}
+
+/// ⌊N/D⌋ (which is below 2^54 here) and 2·(N mod D), for the rounding.
+fn divide(numerator: Big, denominator: &Big) -> (u64, Big) {
+    if let (Some(n), Some(d)) = (numerator.to_u128(), denominator.to_u128()) {
+        // Below 2^126, twice the remainder (< 2·d) still fits.
+        if d != 0 && d >> 126 == 0 {
+            return ((n / d) as u64, Big::from_u128((n % d) << 1));
+        }
+    }
+    // Shift and subtract, one quotient bit at a time, in place.
+    let mut remainder = numerator;
+    let mut shifted = denominator.shifted_left(54);
+    let mut quotient = 0u64;
+    for bit in (0..=54).rev() {
+        if remainder.compare(&shifted) != std::cmp::Ordering::Less {
+            remainder.subtract(&shifted);
+            quotient |= 1 << bit;
+        }
+        shifted.halve();
+    }
+    (quotient, remainder.shifted_left(1))
+}
+
+/// A non-negative big integer: little-endian 32-bit limbs, no high zero limbs.
+#[derive(Clone, Debug)]
+struct Big(Vec<u32>);
+
+impl Big {
+    fn from_u32(x: u32) -> Big {
+        let mut big = Big(vec![x]);
+        big.trim();
+        big
+    }
+
+    fn from_u128(mut x: u128) -> Big {
+        let mut limbs = Vec::with_capacity(4);
+        while x != 0 {
+            limbs.push(x as u32);
+            x >>= 32;
+        }
+        Big(limbs)
+    }
+
+    fn from_digits(digits: &[u8]) -> Big {
+        let mut big = Big(Vec::new());
+        for chunk in digits.chunks(9) {
+            let value = chunk.iter().fold(0u32, |acc, &d| acc * 10 + u32::from(d));
+            big.multiply_add(10u32.pow(chunk.len() as u32), value);
+        }
+        big
+    }
+
+    fn trim(&mut self) {
+        while self.0.last() == Some(&0) {
+            self.0.pop();
+        }
+    }
+
+    fn bits(&self) -> u32 {
+        match self.0.last() {
+            Some(top) => 32 * (self.0.len() as u32 - 1) + (32 - top.leading_zeros()),
+            None => 0,
+        }
+    }
+
+    fn to_u128(&self) -> Option<u128> {
+        if self.0.len() > 4 {
+            return None;
+        }
+        Some(
+            self.0
+                .iter()
+                .rev()
+                .fold(0u128, |acc, &limb| (acc << 32) | u128::from(limb)),
+        )
+    }
+
+    /// self ← self·m + a.
+    fn multiply_add(&mut self, m: u32, a: u32) {
+        let mut carry = u64::from(a);
+        for limb in &mut self.0 {
+            let product = u64::from(*limb) * u64::from(m) + carry;
+            *limb = product as u32;
+            carry = product >> 32;
+        }
+        if carry != 0 {
+            self.0.push(carry as u32);
+        }
+        self.trim();
+    }
+
+    fn times_pow10(mut self, mut k: u32) -> Big {
+        while k >= 9 {
+            self.multiply_add(1_000_000_000, 0);
+            k -= 9;
+        }
+        self.multiply_add(10u32.pow(k), 0);
+        self
+    }
+
+    fn shifted_left(&self, bits: u32) -> Big {
+        let (limbs, bits) = ((bits / 32) as usize, bits % 32);
+        let mut out = vec![0u32; limbs];
+        out.reserve(self.0.len() + 1);
+        let mut carry = 0u32;
+        for &limb in &self.0 {
+            if bits == 0 {
+                out.push(limb);
+            } else {
+                out.push((limb << bits) | carry);
+                carry = limb >> (32 - bits);
+            }
+        }
+        out.push(carry);
+        let mut big = Big(out);
+        big.trim();
+        big
+    }
+
+    fn halve(&mut self) {
+        let mut carry = 0u32;
+        for limb in self.0.iter_mut().rev() {
+            let low = *limb & 1;
+            *limb = (*limb >> 1) | (carry << 31);
+            carry = low;
+        }
+        self.trim();
+    }
+
+    fn compare(&self, other: &Big) -> std::cmp::Ordering {
+        self.0
+            .len()
+            .cmp(&other.0.len())
+            .then_with(|| self.0.iter().rev().cmp(other.0.iter().rev()))
+    }
+
+    /// self ← self − other, for self ≥ other.
+    fn subtract(&mut self, other: &Big) {
+        let mut borrow = 0i64;
+        let mut others = other.0.iter();
+        for limb in &mut self.0 {
+            let difference =
+                i64::from(*limb) - i64::from(others.next().copied().unwrap_or(0)) - borrow;
+            *limb = difference.rem_euclid(1 << 32) as u32;
+            borrow = i64::from(difference < 0);
+        }
+        self.trim();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::to_f64;
+
+    /// Our conversion of `text` (a JSON number) against `str::parse::<f64>`.
+    fn check(text: &str) {
+        let (negative, rest) = match text.strip_prefix('-') {
+            Some(rest) => (true, rest),
+            None => (false, text),
+        };
+        let (mantissa, exponent) = match rest.split_once(['e', 'E']) {
+            Some((m, e)) => (m, e.parse::<i64>().unwrap_or(0)),
+            None => (rest, 0),
+        };
+        let (integer, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+        let ours = to_f64(negative, integer.as_bytes(), fraction.as_bytes(), exponent);
+        let core: f64 = text.parse().expect("a valid number");
+        assert_eq!(
+            ours.to_bits(),
+            core.to_bits(),
+            "{text}: {ours:e} vs {core:e}"
+        );
+    }
+
+    struct Xorshift(u64);
+
+    impl Xorshift {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+    }
+
+    #[test]
+    fn shortest_digits_of_random_doubles_round_trip() {
+        let mut random = Xorshift(0x853c_49e6_748f_ea9b);
+        for _ in 0..200_000 {
+            let x = f64::from_bits(random.next());
+            if x.is_finite() {
+                check(&format!("{x:e}"));
+                check(&format!("{x}"));
+            }
+        }
+    }
+
+    #[test]
+    fn random_digit_strings_at_every_scale() {
+        let mut random = Xorshift(0xdead_beef_cafe_f00d);
+        for _ in 0..100_000 {
+            let length = 1 + random.next() % 40;
+            let digits: String = (0..length)
+                .map(|_| char::from(b'0' + (random.next() % 10) as u8))
+                .collect();
+            let exponent = (random.next() % 720) as i64 - 360;
+            let point = (random.next() % (length + 1)) as usize;
+            let (integer, fraction) = digits.split_at(point);
+            let integer = if integer.is_empty() { "0" } else { integer };
+            if fraction.is_empty() {
+                check(&format!("{integer}e{exponent}"));
+            } else {
+                check(&format!("{integer}.{fraction}e{exponent}"));
+            }
+        }
+    }
+
+    #[test]
+    fn edges_of_the_range_and_halfway_points() {
+        for text in [
+            "0",
+            "-0",
+            "0.000",
+            "0e999999999999",
+            "5e-324",
+            "2.4703282292062327e-324",
+            "2.4703282292062328e-324",
+            "4.9406564584124654e-324",
+            "2.2250738585072011e-308",
+            "2.2250738585072014e-308",
+            "1.7976931348623157e308",
+            "1.7976931348623158e308",
+            "1.7976931348623159e308",
+            "1e309",
+            "1e-400",
+            "9007199254740993",
+            "9007199254740995",
+            "9007199254740992.5",
+            "123456789012345678901234567890",
+            "1e22",
+            "1e23",
+            "8.98846567431158e307",
+            "0.1",
+            "0.30000000000000004",
+            "1e+21",
+            "1.5e-7",
+            "100000000000000000000000000e-26",
+            "3.141592653589793238462643383279502884197169399375105820974944592307816406286",
+        ] {
+            check(text);
+        }
+        // Exact halfway points between consecutive doubles, and their neighbours
+        // just above and below (the 800-digit cut must not change the rounding).
+        let mut random = Xorshift(0x1234_5678_9abc_def1);
+        for _ in 0..400 {
+            let r = random.next();
+            let x = f64::from_bits((r & ((1 << 52) - 1)) | (((r >> 52) % 1075) << 52));
+            let (digits, exponent) = halfway_above(x, 0, false);
+            check(&format!("{digits}e{exponent}"));
+            check(&format!("{digits}0000001e{}", exponent - 7));
+            check(&format!("{digits}{}1e{}", "0".repeat(900), exponent - 901));
+            let (below, exponent) = halfway_above(x, 7, true);
+            check(&format!("{below}e{exponent}"));
+            check(&format!("{below}{}e{}", "9".repeat(900), exponent - 900));
+        }
+        check(&format!("1{}e-900", "0".repeat(900)));
+        check(&format!("0.{}1", "0".repeat(330)));
+        check(&format!("{}e-1000", "9".repeat(1200)));
+    }
+
+    /// The exact decimal digits and exponent of the midpoint between `x`
+    /// (0 ≤ x < 2^52) and the next double, times 10^`extra`, minus 1 if `below`.
+    fn halfway_above(x: f64, extra: u32, below: bool) -> (String, i64) {
+        // x = m·2^k with integer m; the midpoint is (2m+1)·2^(k−1) = (2m+1)·5^(1−k) · 10^(k−1).
+        let bits = x.to_bits();
+        let (exponent, fraction) = ((bits >> 52) as i64, bits & ((1 << 52) - 1));
+        let (m, k) = if exponent == 0 {
+            (fraction, -1074)
+        } else {
+            (fraction | 1 << 52, exponent - 1075)
+        };
+        assert!(k < 1, "{x}");
+        let odd = 2 * m + 1;
+        let mut digits = super::Big(vec![odd as u32, (odd >> 32) as u32]);
+        digits.trim();
+        for _ in 0..(1 - k) {
+            digits.multiply_add(5, 0);
+        }
+        let mut digits = digits.times_pow10(extra);
+        if below {
+            digits.subtract(&super::Big::from_u32(1));
+        }
+        // Decimal digits of the big integer, by repeated division by 10.
+        let mut decimal = Vec::new();
+        while !digits.0.is_empty() {
+            let mut remainder = 0u64;
+            for limb in digits.0.iter_mut().rev() {
+                let value = (remainder << 32) | u64::from(*limb);
+                *limb = (value / 10) as u32;
+                remainder = value % 10;
+            }
+            digits.trim();
+            decimal.push(b'0' + remainder as u8);
+        }
+        decimal.reverse();
+        let text = String::from_utf8(decimal).unwrap_or_default();
+        (text, k - 1 - i64::from(extra))
+    }
+}
