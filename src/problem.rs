@@ -664,19 +664,19 @@ impl<'a> Fields<'a> {
             }
         };
         for (i, (key, _)) in entries.iter().enumerate() {
-            let path = join(prefix, key);
+            let path = || join(prefix, key); // formatted only for an error
             if !allowed.contains(&key.as_str()) {
                 let hint = match suggestion(key, allowed) {
                     Some(s) => format!(" (did you mean \"{s}\"?)"),
                     None => String::new(),
                 };
                 return Err(Error::invalid(
-                    path,
+                    path(),
                     format!("unknown field{hint}; expected one of {}", quoted(allowed)),
                 ));
             }
             if entries[..i].iter().any(|(k, _)| k == key) {
-                return Err(Error::invalid(path, "duplicate field"));
+                return Err(Error::invalid(path(), "duplicate field"));
             }
         }
         Ok(Fields { entries })
@@ -841,7 +841,11 @@ fn numbers<const N: usize>(field: &str, v: &Value) -> Result<[f64; N]> {
     };
     let mut out = [0.0; N];
     for (i, (slot, item)) in out.iter_mut().zip(items).enumerate() {
-        *slot = number(&format!("{field}[{i}]"), item)?;
+        // The element's path is formatted only for its error (this runs on every call).
+        *slot = match item {
+            Value::Number(x) if x.abs() <= MAX_MAGNITUDE => *x, // as check_finite
+            _ => number(&format!("{field}[{i}]"), item)?,
+        };
     }
     Ok(out)
 }
