@@ -32,9 +32,75 @@ pub(crate) fn to_f64(negative: bool, integer: &[u8], fraction: &[u8], exponent: 
 }
 
 fn magnitude(integer: &[u8], fraction: &[u8], exponent: i64) -> f64 {
-    // D (significant digits, leading zeros dropped) and e, the exponent of its last digit.
+    let e = exponent.saturating_sub(fraction.len() as i64);
+    // Up to 19 significant digits (every number JS writes): D fits in a u64.
+    let mut d = 0u64;
+    let mut count = 0;
+    for &c in integer.iter().chain(fraction) {
+        let digit = u64::from(c.wrapping_sub(b'0'));
+        if count > 0 || digit != 0 {
+            count += 1;
+            d = d.wrapping_mul(10).wrapping_add(digit);
+        }
+    }
+    if count <= 19 {
+        if let Some(x) = short(d, e) {
+            return x;
+        }
+    }
+    long(integer, fraction, e)
+}
+
+/// D·10^e for a D of at most 19 digits, with native integers when they
+/// suffice (None otherwise).
+fn short(d: u64, e: i64) -> Option<f64> {
+    if d == 0 {
+        return Some(0.0);
+    }
+    // Clinger's fast path: D and 10^|e| exact, so one correctly rounded operation.
+    if d <= 1 << 53 && (-22..=22).contains(&e) {
+        let power = EXACT_POWERS.get(e.unsigned_abs() as usize).copied()?;
+        return Some(if e >= 0 {
+            d as f64 * power
+        } else {
+            d as f64 / power
+        });
+    }
+    // An integer below 2^128: Rust's u128 → f64 conversion rounds to nearest, ties to even.
+    if (0..=19).contains(&e) {
+        return Some((u128::from(d) * 10u128.pow(e as u32)) as f64);
+    }
+    if !(-38..0).contains(&e) {
+        return None;
+    }
+    // D/10^|e| ≥ 1e-38: a normal number, so the quotient always has 53 bits.
+    let (p, q) = (u128::from(d), 10u128.pow(e.unsigned_abs() as u32));
+    let bits = |x: u128| 128 - i64::from(x.leading_zeros());
+    let mut b = bits(p) - bits(q) - 53;
+    loop {
+        let (numerator, denominator) = if b >= 0 {
+            (p, q.checked_shl(b as u32).filter(|_| bits(q) + b <= 126)?)
+        } else {
+            let shift = b.unsigned_abs() as u32;
+            (p.checked_shl(shift).filter(|_| bits(p) - b <= 126)?, q)
+        };
+        let mut quotient = numerator / denominator;
+        if quotient >= 1 << 53 {
+            b += 1;
+            continue;
+        }
+        let twice_remainder = (numerator % denominator) << 1;
+        if twice_remainder > denominator || (twice_remainder == denominator && quotient & 1 == 1) {
+            quotient += 1;
+        }
+        return Some(quotient as f64 * power_of_two(b));
+    }
+}
+
+/// The general case, with big integers; `e` is the exponent of the last digit.
+fn long(integer: &[u8], fraction: &[u8], mut e: i64) -> f64 {
+    // D (significant digits, leading zeros dropped).
     let mut digits: Vec<u8> = Vec::new();
-    let mut e = exponent.saturating_sub(fraction.len() as i64);
     let mut sticky = false;
     for &c in integer.iter().chain(fraction) {
         let d = c.wrapping_sub(b'0');
@@ -66,15 +132,6 @@ fn magnitude(integer: &[u8], fraction: &[u8], exponent: i64) -> f64 {
     }
     if n.saturating_add(e) < -325 {
         return 0.0;
-    }
-    // Clinger's fast path: D and 10^|e| exact, so one correctly rounded operation.
-    if n <= 15 && (-22..=22).contains(&e) {
-        let d = digits.iter().fold(0u64, |acc, &x| acc * 10 + u64::from(x)) as f64;
-        let power = EXACT_POWERS
-            .get(e.unsigned_abs() as usize)
-            .copied()
-            .unwrap_or(1.0);
-        return if e >= 0 { d * power } else { d / power };
     }
     let d = Big::from_digits(&digits);
     let (p, q) = if e >= 0 {
