@@ -5,8 +5,9 @@
 //! exact method: the value D·10ᵉ as a fraction P/Q of big integers, scaled by
 //! 2⁻ᵇ so that the quotient has 53 bits, then one division and a comparison
 //! of the remainder with Q/2 for the rounding. The numbers a JS problem
-//! carries (at most 17 digits, small exponents) take one `u128` division; long
-//! or extreme inputs take the big-integer path. Tested against
+//! carries (at most 17 digits, small exponents) take one `u128` division
+//! ([`short`]); long or extreme inputs take the big-integer path ([`long`]),
+//! slower (a bit-by-bit division) but rare. Tested against
 //! `str::parse::<f64>` on random and adversarial inputs (see the tests).
 
 /// Significant digits kept; beyond them only whether any was nonzero matters
@@ -66,10 +67,6 @@ fn short(d: u64, e: i64) -> Option<f64> {
             d as f64 / power
         });
     }
-    // An integer below 2^128: Rust's u128 → f64 conversion rounds to nearest, ties to even.
-    if (0..=19).contains(&e) {
-        return Some((u128::from(d) * 10u128.pow(e as u32)) as f64);
-    }
     if !(-38..0).contains(&e) {
         return None;
     }
@@ -98,6 +95,8 @@ fn short(d: u64, e: i64) -> Option<f64> {
 }
 
 /// The general case, with big integers; `e` is the exponent of the last digit.
+#[cold]
+#[inline(never)]
 fn long(integer: &[u8], fraction: &[u8], mut e: i64) -> f64 {
     // D (significant digits, leading zeros dropped).
     let mut digits: Vec<u8> = Vec::new();
@@ -179,12 +178,6 @@ fn power_of_two(k: i64) -> f64 {
 
 /// ⌊N/D⌋ (which is below 2^54 here) and 2·(N mod D), for the rounding.
 fn divide(numerator: Big, denominator: &Big) -> (u64, Big) {
-    if let (Some(n), Some(d)) = (numerator.to_u128(), denominator.to_u128()) {
-        // Below 2^126, twice the remainder (< 2·d) still fits.
-        if d != 0 && d >> 126 == 0 {
-            return ((n / d) as u64, Big::from_u128((n % d) << 1));
-        }
-    }
     // Shift and subtract, one quotient bit at a time, in place.
     let mut remainder = numerator;
     let mut shifted = denominator.shifted_left(54);
@@ -210,15 +203,6 @@ impl Big {
         big
     }
 
-    fn from_u128(mut x: u128) -> Big {
-        let mut limbs = Vec::with_capacity(4);
-        while x != 0 {
-            limbs.push(x as u32);
-            x >>= 32;
-        }
-        Big(limbs)
-    }
-
     fn from_digits(digits: &[u8]) -> Big {
         let mut big = Big(Vec::new());
         for chunk in digits.chunks(9) {
@@ -239,18 +223,6 @@ impl Big {
             Some(top) => 32 * (self.0.len() as u32 - 1) + (32 - top.leading_zeros()),
             None => 0,
         }
-    }
-
-    fn to_u128(&self) -> Option<u128> {
-        if self.0.len() > 4 {
-            return None;
-        }
-        Some(
-            self.0
-                .iter()
-                .rev()
-                .fold(0u128, |acc, &limb| (acc << 32) | u128::from(limb)),
-        )
     }
 
     /// self ← self·m + a.

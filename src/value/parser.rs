@@ -82,6 +82,9 @@ impl Parser<'_> {
         }
     }
 
+    // Out of line: inlined at each of its call sites it would grow the wasm binary by kilobytes.
+    #[cold]
+    #[inline(never)]
     fn error(&self, what: &str) -> Error {
         let before = self.bytes.get(..self.at).unwrap_or(self.bytes);
         let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
@@ -140,6 +143,7 @@ impl Parser<'_> {
     }
 
     /// `-? (0 | [1-9][0-9]*) (. [0-9]+)? ([eE] [+-]? [0-9]+)?`, read exactly.
+    #[inline(never)]
     fn number(&mut self) -> Result<Value> {
         let negative = self.peek() == Some(b'-');
         if negative {
