@@ -28,15 +28,71 @@ function rethrow(error) {
   throw error;
 }
 
+// The header that solveText / solveIntoText return (src/wasm/packed.rs): a
+// Float64Array view of wasm memory, valid until the next call into wasm, so it
+// is read at once. Indices as the H_* constants there.
+const H_SAMPLES = 0;
+const H_KIND = 1;
+const H_METHOD = 2;
+const H_ENERGY = 3;
+const H_ITERATIONS = 4;
+const H_RESIDUAL = 5;
+const H_MESH = 6;
+const H_BRANCH = 7;
+const H_MIN_SINGULAR_VALUE = 8;
+const H_HAS_MIN_SINGULAR_VALUE = 9;
+const H_ARRAYS = 10;
+
+let names; // [kinds, methods, branches], the core's names of the header's indices
+
+/** The scalar fields, in the order and with the presence rules of the raw bindings. */
+function scalars(h) {
+  if (names === undefined) names = wasm.resultNames().split(';').map((group) => group.split(','));
+  const out = {
+    kind: names[0][h[H_KIND]],
+    method: names[1][h[H_METHOD]],
+    samples: h[H_SAMPLES],
+    energy: h[H_ENERGY],
+    iterations: h[H_ITERATIONS],
+    residual: h[H_RESIDUAL],
+  };
+  if (h[H_MESH] >= 0) out.mesh = h[H_MESH];
+  if (h[H_BRANCH] >= 0) out.branch = names[2][h[H_BRANCH]];
+  if (h[H_HAS_MIN_SINGULAR_VALUE] !== 0) out.minSingularValue = h[H_MIN_SINGULAR_VALUE];
+  return out;
+}
+
+/** A copy (own ArrayBuffer, nothing shared with wasm) of `length` numbers at byte `offset` of wasm memory. */
+function copyOut(memory, offset, length) {
+  return new Float64Array(memory, offset, length).slice();
+}
+
+/** The whole motion from a solveText header: scalars, then the seven arrays, each copied once. */
+function motion(h) {
+  const out = scalars(h);
+  const n = h[H_SAMPLES];
+  const memory = h.buffer;
+  out.times = copyOut(memory, h[H_ARRAYS], n);
+  out.poses = copyOut(memory, h[H_ARRAYS + 1], 16 * n);
+  out.positions = copyOut(memory, h[H_ARRAYS + 2], 3 * n);
+  out.quaternions = copyOut(memory, h[H_ARRAYS + 3], 4 * n);
+  out.rotationVectors = copyOut(memory, h[H_ARRAYS + 4], 3 * n);
+  out.angularVelocities = copyOut(memory, h[H_ARRAYS + 5], 3 * n);
+  out.velocities = copyOut(memory, h[H_ARRAYS + 6], 3 * n);
+  return out;
+}
+
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
 export function solve(problem) {
   if (!ready) throw notReady();
   const text = encode(problem); // one string: a single crossing into wasm
+  let header;
   try {
-    return wasm.solveText(text);
+    header = wasm.solveText(text);
   } catch (error) {
     return rethrow(error);
   }
+  return motion(header);
 }
 
 /**
@@ -46,9 +102,11 @@ export function solve(problem) {
 export function solveInto(problem, poses) {
   if (!ready) throw notReady();
   const text = encode(problem);
+  let header;
   try {
-    return wasm.solveIntoText(text, poses);
+    header = wasm.solveIntoText(text, poses);
   } catch (error) {
     return rethrow(error);
   }
+  return scalars(header);
 }

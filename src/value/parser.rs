@@ -86,18 +86,14 @@ impl Parser<'_> {
     #[cold]
     #[inline(never)]
     fn error(&self, what: &str) -> Error {
-        let before = self.bytes.get(..self.at).unwrap_or(self.bytes);
-        let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
-        let line_start = before
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |i| i + 1);
-        let column = 1 + before
-            .get(line_start..)
-            .unwrap_or_default()
-            .iter()
-            .filter(|&&b| b & 0xC0 != 0x80) // count characters, not UTF-8 bytes
-            .count();
+        let (mut line, mut column) = (1, 1);
+        for &b in self.bytes.get(..self.at).unwrap_or(self.bytes) {
+            if b == b'\n' {
+                (line, column) = (line + 1, 1);
+            } else if b & 0xC0 != 0x80 {
+                column += 1; // count characters, not UTF-8 continuation bytes
+            }
+        }
         Error::invalid(
             "problem",
             format!("invalid JSON: {what} at line {line} column {column}"),
@@ -201,13 +197,10 @@ impl Parser<'_> {
     fn hex4(&mut self) -> Result<u32> {
         let mut unit = 0;
         for _ in 0..4 {
-            let digit = match self.peek() {
-                Some(b @ b'0'..=b'9') => b - b'0',
-                Some(b @ b'a'..=b'f') => b - b'a' + 10,
-                Some(b @ b'A'..=b'F') => b - b'A' + 10,
-                _ => return Err(self.error("invalid \\u escape")),
-            };
-            unit = unit * 16 + u32::from(digit);
+            match self.peek().and_then(|b| char::from(b).to_digit(16)) {
+                Some(digit) => unit = unit * 16 + digit,
+                None => return Err(self.error("invalid \\u escape")),
+            }
             self.at += 1;
         }
         Ok(unit)

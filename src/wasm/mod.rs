@@ -19,7 +19,9 @@ pub mod buffer;
 pub mod error;
 pub mod input;
 pub mod output;
+pub mod packed;
 
+use js_sys::Float64Array;
 use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen]
@@ -55,33 +57,49 @@ pub fn solve(problem: JsValue) -> Result<JsValue, JsValue> {
 }
 
 /// `solveText(text)`: [`solve`] for a problem already encoded by
-/// npm/snapshot.js (JSON with bare `NaN`, `Infinity`, `-Infinity`). Internal to
-/// the npm package; any string is safe (a malformed one is an error on field
-/// `problem`).
+/// npm/encode.js (JSON with bare `NaN`, `Infinity`, `-Infinity`), returning
+/// the result as a [`packed`] header that npm/api.js turns into the same
+/// object as [`solve`]'s. Internal to the npm package; any string is safe (a
+/// malformed one is an error on field `problem`).
 #[doc(hidden)]
 #[wasm_bindgen(js_name = solveText)]
-pub fn solve_text(text: &str) -> Result<JsValue, JsValue> {
+pub fn solve_text(text: &str) -> Result<Float64Array, JsValue> {
+    packed::release();
     let problem = input::problem_from_text(text).map_err(thrown)?;
     let motion = crate::solve(&problem).map_err(thrown)?;
-    Ok(output::motion_to_js(&motion))
+    Ok(packed::motion(motion))
 }
 
 /// `solveIntoText(text, poses)`: [`solve_into`] for an encoded problem (see
-/// [`solve_text`]). Internal to the npm package.
+/// [`solve_text`]), returning the scalars as a [`packed`] header. Internal to
+/// the npm package.
 #[doc(hidden)]
 #[wasm_bindgen(js_name = solveIntoText)]
-pub fn solve_into_text(text: &str, poses: JsValue) -> Result<JsValue, JsValue> {
+pub fn solve_into_text(text: &str, poses: JsValue) -> Result<Float64Array, JsValue> {
+    packed::release();
     let problem = input::problem_from_text(text).map_err(thrown)?;
-    into(&problem, &poses)
+    let (summary, samples) = into(&problem, &poses)?;
+    Ok(packed::summary(&summary, samples))
 }
 
-fn into(problem: &crate::Problem, poses: &JsValue) -> Result<JsValue, JsValue> {
+/// `resultNames()`: the names of the [`packed`] header's kind, method and
+/// branch indices (see [`packed::NAMES`]). Internal to the npm package.
+#[doc(hidden)]
+#[wasm_bindgen(js_name = resultNames)]
+pub fn result_names() -> JsValue {
+    JsValue::from_str(packed::NAMES)
+}
+
+fn into(
+    problem: &crate::Problem,
+    poses: &JsValue,
+) -> Result<(crate::MotionSummary, usize), JsValue> {
     let length = 16 * problem.samples();
     let target = buffer::PoseBuffer::check(poses, length).map_err(thrown)?;
     let summary = target
         .write_with(length, |out| crate::solve_poses_into(problem, out))
         .map_err(thrown)?;
-    Ok(output::summary_to_js(&summary, problem.samples()).into())
+    Ok((summary, problem.samples()))
 }
 
 /// `solveInto(problem, poses)`: writes the poses (16 per sample, column-major)
@@ -91,5 +109,6 @@ fn into(problem: &crate::Problem, poses: &JsValue) -> Result<JsValue, JsValue> {
 #[wasm_bindgen(js_name = solveInto)]
 pub fn solve_into(problem: JsValue, poses: JsValue) -> Result<JsValue, JsValue> {
     let problem = input::problem(&problem).map_err(thrown)?;
-    into(&problem, &poses)
+    let (summary, samples) = into(&problem, &poses)?;
+    Ok(output::summary_to_js(&summary, samples).into())
 }

@@ -7,43 +7,11 @@ use crate::motion::{Motion, MotionSummary};
 use js_sys::{Float64Array, Object, Reflect};
 use wasm_bindgen::JsValue;
 
-/// The result's property names, as JS strings made once: converting a Rust
-/// `&str` costs a UTF-8 decode per call, and a result has sixteen properties.
-const KEYS: [&str; 16] = [
-    "kind",
-    "method",
-    "samples",
-    "energy",
-    "iterations",
-    "residual",
-    "mesh",
-    "branch",
-    "minSingularValue",
-    "times",
-    "poses",
-    "positions",
-    "quaternions",
-    "rotationVectors",
-    "angularVelocities",
-    "velocities",
-];
-
-thread_local! {
-    static KEY_STRINGS: Vec<JsValue> = KEYS.iter().map(|k| JsValue::from_str(k)).collect();
-}
-
 /// Sets a data property on an object this module created; that cannot fail.
+/// (The npm entry points build their result in JS from a [`super::packed`]
+/// header instead; this path serves the raw `solve` / `solveInto` exports.)
 pub(crate) fn set(object: &Object, key: &str, value: &JsValue) {
-    KEY_STRINGS.with(|keys| {
-        let cached = KEYS
-            .iter()
-            .position(|k| *k == key)
-            .and_then(|i| keys.get(i));
-        let _ = match cached {
-            Some(key) => Reflect::set(object, key, value),
-            None => Reflect::set(object, &JsValue::from_str(key), value),
-        };
-    });
+    let _ = Reflect::set(object, &JsValue::from_str(key), value);
 }
 
 fn array(values: &[f64]) -> JsValue {
@@ -55,20 +23,24 @@ fn array(values: &[f64]) -> JsValue {
 /// reports them, as in the CLI's JSON.
 pub fn summary_to_js(summary: &MotionSummary, samples: usize) -> Object {
     let object = Object::new();
-    set(&object, "kind", &summary.kind.as_str().into());
-    set(&object, "method", &summary.method.as_str().into());
-    set(&object, "samples", &(samples as f64).into());
-    set(&object, "energy", &summary.energy.into());
-    set(&object, "iterations", &(summary.iterations as f64).into());
-    set(&object, "residual", &summary.residual.into());
-    if let Some(mesh) = summary.mesh {
-        set(&object, "mesh", &(mesh as f64).into());
-    }
-    if let Some(branch) = summary.branch {
-        set(&object, "branch", &branch.as_str().into());
-    }
-    if let Some(sigma) = summary.min_singular_value {
-        set(&object, "minSingularValue", &sigma.into());
+    let fields: [(&str, Option<JsValue>); 9] = [
+        ("kind", Some(summary.kind.as_str().into())),
+        ("method", Some(summary.method.as_str().into())),
+        ("samples", Some((samples as f64).into())),
+        ("energy", Some(summary.energy.into())),
+        ("iterations", Some((summary.iterations as f64).into())),
+        ("residual", Some(summary.residual.into())),
+        ("mesh", summary.mesh.map(|m| (m as f64).into())),
+        ("branch", summary.branch.map(|b| b.as_str().into())),
+        (
+            "minSingularValue",
+            summary.min_singular_value.map(JsValue::from),
+        ),
+    ];
+    for (key, value) in fields {
+        if let Some(value) = value {
+            set(&object, key, &value);
+        }
     }
     object
 }
@@ -86,16 +58,17 @@ pub fn motion_to_js(motion: &Motion) -> JsValue {
         min_singular_value: motion.min_singular_value,
     };
     let object = summary_to_js(&summary, motion.times.len());
-    set(&object, "times", &array(&motion.times));
-    set(&object, "poses", &array(&motion.poses));
-    set(&object, "positions", &array(&motion.positions));
-    set(&object, "quaternions", &array(&motion.quaternions));
-    set(&object, "rotationVectors", &array(&motion.rotation_vectors));
-    set(
-        &object,
-        "angularVelocities",
-        &array(&motion.angular_velocities),
-    );
-    set(&object, "velocities", &array(&motion.velocities));
+    let arrays: [(&str, &[f64]); 7] = [
+        ("times", &motion.times),
+        ("poses", &motion.poses),
+        ("positions", &motion.positions),
+        ("quaternions", &motion.quaternions),
+        ("rotationVectors", &motion.rotation_vectors),
+        ("angularVelocities", &motion.angular_velocities),
+        ("velocities", &motion.velocities),
+    ];
+    for (key, values) in arrays {
+        set(&object, key, &array(values));
+    }
     object.into()
 }

@@ -1,0 +1,164 @@
+//! The result of `solveText` / `solveIntoText`, for the npm entry points: one
+//! small `Float64Array` view of wasm memory (the [`Header`]) instead of a JS
+//! object built by about thirty wasm→JS calls.
+//!
+//! The header holds the scalar fields and the byte offsets of the motion's
+//! seven arrays, which stay alive in wasm memory until the next call. npm/api.js
+//! reads the header at once, copies each array out with one `slice` (so every
+//! field is an independent `Float64Array` with its own buffer, never a view of
+//! wasm memory), and builds the object itself: 11 µs → about 4 µs for a
+//! 101-sample motion in Node 20, nearly all of it the allocation and copy of
+//! the seven buffers.
+//!
+//! The view is valid until wasm memory grows, i.e. until the next call into the
+//! module; api.js uses it before returning. Field indices are the `H_*`
+//! constants, mirrored in npm/api.js.
+
+use crate::motion::{Branch, Kind, Method, Motion, MotionSummary};
+use js_sys::Float64Array;
+use std::cell::RefCell;
+use wasm_bindgen::JsValue;
+
+/// Header fields (indices into the `Float64Array`), as npm/api.js reads them.
+pub const H_SAMPLES: usize = 0;
+/// Index into [`KINDS`].
+pub const H_KIND: usize = 1;
+/// Index into [`METHODS`].
+pub const H_METHOD: usize = 2;
+/// The energy (11).
+pub const H_ENERGY: usize = 3;
+/// Solver iterations.
+pub const H_ITERATIONS: usize = 4;
+/// Final residual.
+pub const H_RESIDUAL: usize = 5;
+/// The relaxation's mesh size, −1 when the method has none.
+pub const H_MESH: usize = 6;
+/// Index into [`BRANCHES`], −1 when the method reports none.
+pub const H_BRANCH: usize = 7;
+/// The projection's smallest singular value (valid when [`H_HAS_MIN_SINGULAR_VALUE`] is 1).
+pub const H_MIN_SINGULAR_VALUE: usize = 8;
+/// 1 when [`H_MIN_SINGULAR_VALUE`] holds a value, else 0.
+pub const H_HAS_MIN_SINGULAR_VALUE: usize = 9;
+/// Byte offsets in wasm memory of times, poses, positions, quaternions,
+/// rotationVectors, angularVelocities and velocities (7 entries); 0 for
+/// `solveIntoText`, which returns no arrays.
+pub const H_ARRAYS: usize = 10;
+/// Header length.
+pub const HEADER_LEN: usize = H_ARRAYS + 7;
+
+/// The variants in header-index order (their names are [`NAMES`]).
+pub const KINDS: [Kind; 2] = [Kind::Geodesic, Kind::MinimumAcceleration];
+/// See [`KINDS`].
+pub const METHODS: [Method; 3] = [Method::ClosedForm, Method::Projection, Method::Relaxation];
+/// See [`KINDS`].
+pub const BRANCHES: [Branch; 2] = [Branch::Short, Branch::Long];
+
+fn kind_index(kind: Kind) -> f64 {
+    match kind {
+        Kind::Geodesic => 0.0,
+        Kind::MinimumAcceleration => 1.0,
+    }
+}
+
+fn method_index(method: Method) -> f64 {
+    match method {
+        Method::ClosedForm => 0.0,
+        Method::Projection => 1.0,
+        Method::Relaxation => 2.0,
+    }
+}
+
+fn branch_index(branch: Branch) -> f64 {
+    match branch {
+        Branch::Short => 0.0,
+        Branch::Long => 1.0,
+    }
+}
+
+/// The names of the header's kind, method and branch indices, in index order:
+/// kinds, methods and branches separated by `;`, names by `,` (npm/api.js
+/// splits it once). tests/wasm_text.rs checks it against the core's `as_str`.
+pub const NAMES: &str =
+    "geodesic,minimum-acceleration;closed-form,projection,relaxation;short,long";
+
+thread_local! {
+    /// Static storage: its address never changes, so a view of it stays valid
+    /// until memory grows.
+    static HEADER: RefCell<[f64; HEADER_LEN]> = const { RefCell::new([0.0; HEADER_LEN]) };
+    /// The last motion, whose arrays the header points at.
+    static LAST: RefCell<Option<Motion>> = const { RefCell::new(None) };
+}
+
+/// Drops the previous call's motion, before solving the next one (so that two
+/// motions are never held at once).
+pub fn release() {
+    LAST.with(|last| {
+        if let Ok(mut last) = last.try_borrow_mut() {
+            *last = None;
+        }
+    });
+}
+
+fn write(summary: &MotionSummary, samples: usize, arrays: [usize; 7]) -> Float64Array {
+    HEADER.with(|header| {
+        let mut header = match header.try_borrow_mut() {
+            Ok(header) => header,
+            // Unreachable (nothing borrows it across a call); a fresh view is still correct.
+            Err(_) => return Float64Array::new_with_length(HEADER_LEN as u32),
+        };
+        let h = &mut *header;
+        h[H_SAMPLES] = samples as f64;
+        h[H_KIND] = kind_index(summary.kind);
+        h[H_METHOD] = method_index(summary.method);
+        h[H_ENERGY] = summary.energy;
+        h[H_ITERATIONS] = summary.iterations as f64;
+        h[H_RESIDUAL] = summary.residual;
+        h[H_MESH] = summary.mesh.map_or(-1.0, |m| m as f64);
+        h[H_BRANCH] = summary.branch.map_or(-1.0, branch_index);
+        h[H_MIN_SINGULAR_VALUE] = summary.min_singular_value.unwrap_or(0.0);
+        h[H_HAS_MIN_SINGULAR_VALUE] = f64::from(u8::from(summary.min_singular_value.is_some()));
+        for (slot, offset) in h[H_ARRAYS..].iter_mut().zip(arrays) {
+            *slot = offset as f64;
+        }
+        // SAFETY: static storage, and npm/api.js reads the view before it
+        // calls into wasm again (nothing can grow memory in between).
+        unsafe { Float64Array::view(&h[..]) }
+    })
+}
+
+/// The header of a whole motion; the motion is kept until [`release`].
+pub fn motion(motion: Motion) -> Float64Array {
+    let summary = MotionSummary {
+        kind: motion.kind,
+        method: motion.method,
+        energy: motion.energy,
+        iterations: motion.iterations,
+        residual: motion.residual,
+        mesh: motion.mesh,
+        branch: motion.branch,
+        min_singular_value: motion.min_singular_value,
+    };
+    let offset = |v: &Vec<f64>| v.as_ptr() as usize;
+    let arrays = [
+        offset(&motion.times),
+        offset(&motion.poses),
+        offset(&motion.positions),
+        offset(&motion.quaternions),
+        offset(&motion.rotation_vectors),
+        offset(&motion.angular_velocities),
+        offset(&motion.velocities),
+    ];
+    let samples = motion.times.len();
+    // Moving the Motion does not move its arrays' heap buffers.
+    LAST.with(|last| {
+        if let Ok(mut last) = last.try_borrow_mut() {
+            *last = Some(motion);
+        }
+    });
+    write(&summary, samples, arrays)
+}
+
+/// The header of `solveIntoText`: the scalars only.
+pub fn summary(summary: &MotionSummary, samples: usize) -> Float64Array {
+    write(summary, samples, [0; 7])
+}
