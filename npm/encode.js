@@ -20,6 +20,20 @@ import { Se3MotionError } from './error.js';
 const MAX_DEPTH = 8;
 const MAX_NODES = 1 << 16;
 
+// JSON.stringify of the keys and short strings seen so far: a problem repeats
+// the same few dozen names call after call. Bounded, so hostile input cannot grow it.
+const quoted = new Map();
+const MAX_QUOTED = 256;
+
+function quote(text) {
+  let out = quoted.get(text);
+  if (out === undefined) {
+    out = JSON.stringify(text);
+    if (quoted.size < MAX_QUOTED && text.length <= 32) quoted.set(text, out);
+  }
+  return out;
+}
+
 class Failure {
   constructor(field, reason) {
     this.field = field;
@@ -74,7 +88,7 @@ class Encoder {
         this.out += value === 0 && 1 / value < 0 ? '-0' : String(value);
         return;
       case 'string':
-        this.out += JSON.stringify(value);
+        this.out += quote(value);
         return;
       case 'boolean':
         this.out += value ? 'true' : 'false';
@@ -156,7 +170,7 @@ class Encoder {
         throw this.unreadable(exception);
       }
       if (element !== undefined) {
-        this.out += first ? JSON.stringify(key) : `,${JSON.stringify(key)}`;
+        this.out += first ? quote(key) : `,${quote(key)}`;
         this.out += ':';
         first = false;
         this.value(element, depth + 1);
