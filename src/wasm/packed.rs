@@ -17,7 +17,6 @@
 use crate::motion::{Branch, Kind, Method, Motion, MotionSummary};
 use js_sys::Float64Array;
 use std::cell::RefCell;
-use wasm_bindgen::JsValue;
 
 /// Header fields (indices into the `Float64Array`), as npm/api.js reads them.
 pub const H_SAMPLES: usize = 0;

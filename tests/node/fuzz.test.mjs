@@ -6,6 +6,10 @@ import { test } from 'node:test';
 import { Se3MotionError, solve, solveInto } from 'se3-motion';
 import { arrayFields, cubeProblem, random, slabProblem } from './helpers.mjs';
 
+// The raw wasm-bindgen exports of the installed package (same module instance),
+// which read a JS value through catching imports instead of npm/encode.js's string.
+const raw = await import(new URL('./dist/se3_motion.js', import.meta.resolve('se3-motion')).href);
+
 const CASES = Number(process.env.SE3_MOTION_FUZZ_CASES ?? 4000);
 
 function hostile() {
@@ -137,4 +141,25 @@ test(`fuzz: ${CASES} malformed problems through solve and solveInto`, () => {
   assert.ok(rejected > CASES / 2, `rejected ${rejected}`);
   assert.ok(solved > 10, `solved ${solved}`);
   assert.deepEqual(solve(reference), before);
+});
+
+function outcome(f) {
+  try {
+    return { result: f() };
+  } catch (error) {
+    return { error: { message: error?.message, field: error?.field, code: error?.code } };
+  }
+}
+
+test(`fuzz: ${CASES} malformed problems give the same answer through the package and the raw reader`, () => {
+  const next = random(20261215);
+  let rejected = 0;
+  for (let n = 0; n < CASES; n++) {
+    const problem = mutate(next);
+    const packaged = outcome(() => solve(problem));
+    const reader = outcome(() => raw.solve(problem));
+    assert.deepEqual(packaged, reader, `case ${n}`);
+    if (packaged.error) rejected += 1;
+  }
+  assert.ok(rejected > CASES / 2, `rejected ${rejected}`);
 });
