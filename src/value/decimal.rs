@@ -98,48 +98,54 @@ fn short(d: u64, e: i64) -> Option<f64> {
 #[cold]
 #[inline(never)]
 fn long(integer: &[u8], fraction: &[u8], mut e: i64) -> f64 {
-    // D (significant digits, leading zeros dropped).
-    let mut digits: Vec<u8> = Vec::new();
-    let mut sticky = false;
+    // D: the significant digits (at most MAX_DIGITS, then a sticky 1), nine at a time.
+    let mut d = Big::from_u32(0);
+    let (mut n, mut chunk, mut chunk_digits, mut sticky) = (0i64, 0u32, 0u32, false);
     for &c in integer.iter().chain(fraction) {
-        let d = c.wrapping_sub(b'0');
-        if digits.is_empty() && d == 0 {
+        let digit = u32::from(c.wrapping_sub(b'0'));
+        if n == 0 && digit == 0 {
             continue;
         }
-        if digits.len() < MAX_DIGITS {
-            digits.push(d);
-        } else {
+        if n >= MAX_DIGITS as i64 {
             e = e.saturating_add(1);
-            sticky |= d != 0;
+            sticky |= digit != 0;
+            continue;
+        }
+        n += 1;
+        chunk = chunk * 10 + digit;
+        chunk_digits += 1;
+        if chunk_digits == 9 {
+            d.multiply_add(1_000_000_000, chunk);
+            (chunk, chunk_digits) = (0, 0);
         }
     }
-    while digits.last() == Some(&0) {
-        digits.pop();
-        e = e.saturating_add(1);
-    }
-    if digits.is_empty() {
+    d.multiply_add(10u32.pow(chunk_digits), chunk);
+    if n == 0 {
         return 0.0;
     }
     if sticky {
-        digits.push(1);
-        e = e.saturating_sub(1);
+        d.multiply_add(10, 1);
+        (n, e) = (n + 1, e.saturating_sub(1));
     }
     // 10^(n+e-1) ≤ value < 10^(n+e): far outside the range of f64, or not.
-    let n = digits.len() as i64;
     if n.saturating_add(e) > 310 {
         return f64::INFINITY;
     }
     if n.saturating_add(e) < -325 {
         return 0.0;
     }
-    let d = Big::from_digits(&digits);
+    // Now D < 10^802 and 10^|e| < 10^1128: every operand below is under 3,800 bits.
     let (p, q) = if e >= 0 {
-        (d.times_pow10(e as u32), Big::from_u32(1))
+        let mut p = d;
+        p.times_pow10(e as u32);
+        (p, Big::from_u32(1))
     } else {
-        (d, Big::from_u32(1).times_pow10(e.unsigned_abs() as u32))
+        let mut q = Big::from_u32(1);
+        q.times_pow10(e.unsigned_abs() as u32);
+        (d, q)
     };
     // P/Q ∈ (2^(lp−lq−1), 2^(lp−lq+1)), so P/(Q·2^b) ∈ (2^52, 2^54) for this b.
-    let mut b = p.bits() as i64 - q.bits() as i64 - 53;
+    let mut b = p.bits() - q.bits() - 53;
     loop {
         // Subnormals have fewer bits: the scale stops at 2^-1074.
         let scale = b.max(-1074);
@@ -147,9 +153,9 @@ fn long(integer: &[u8], fraction: &[u8], mut e: i64) -> f64 {
             return f64::INFINITY; // ≥ 2^52 · 2^972 = 2^1024
         }
         let (numerator, denominator) = if scale >= 0 {
-            (p.clone(), q.shifted_left(scale as u32))
+            (p, q.shifted_left(scale as u32))
         } else {
-            (p.shifted_left(scale.unsigned_abs() as u32), q.clone())
+            (p.shifted_left(scale.unsigned_abs() as u32), q)
         };
         let (mut quotient, twice_remainder) = divide(numerator, &denominator);
         if quotient >= 1 << 53 && scale == b {
@@ -176,9 +182,9 @@ fn power_of_two(k: i64) -> f64 {
     }
 }
 
-/// ⌊N/D⌋ (which is below 2^54 here) and 2·(N mod D), for the rounding.
+/// ⌊N/D⌋ (which is below 2^55 here) and 2·(N mod D), for the rounding:
+/// shift and subtract, one quotient bit at a time.
 fn divide(numerator: Big, denominator: &Big) -> (u64, Big) {
-    // Shift and subtract, one quotient bit at a time, in place.
     let mut remainder = numerator;
     let mut shifted = denominator.shifted_left(54);
     let mut quotient = 0u64;
@@ -192,40 +198,32 @@ fn divide(numerator: Big, denominator: &Big) -> (u64, Big) {
     (quotient, remainder.shifted_left(1))
 }
 
-/// A non-negative big integer: little-endian 32-bit limbs, no high zero limbs.
-#[derive(Clone, Debug)]
-struct Big(Vec<u32>);
+/// Limbs of [`Big`]: 4,096 bits, above the 3,800 the operands of [`long`] can reach.
+const LIMBS: usize = 128;
+
+/// A non-negative integer below 2^4096, little-endian 32-bit limbs. Fixed
+/// size, so no allocation; the methods are kept out of line (this is the rare
+/// path, and inlined copies of its loops cost kilobytes of wasm).
+#[derive(Clone, Copy)]
+struct Big([u32; LIMBS]);
 
 impl Big {
     fn from_u32(x: u32) -> Big {
-        let mut big = Big(vec![x]);
-        big.trim();
-        big
+        let mut limbs = [0; LIMBS];
+        limbs[0] = x;
+        Big(limbs)
     }
 
-    fn from_digits(digits: &[u8]) -> Big {
-        let mut big = Big(Vec::new());
-        for chunk in digits.chunks(9) {
-            let value = chunk.iter().fold(0u32, |acc, &d| acc * 10 + u32::from(d));
-            big.multiply_add(10u32.pow(chunk.len() as u32), value);
-        }
-        big
-    }
-
-    fn trim(&mut self) {
-        while self.0.last() == Some(&0) {
-            self.0.pop();
-        }
-    }
-
-    fn bits(&self) -> u32 {
-        match self.0.last() {
-            Some(top) => 32 * (self.0.len() as u32 - 1) + (32 - top.leading_zeros()),
-            None => 0,
-        }
+    /// The number of significant bits (0 for zero).
+    fn bits(&self) -> i64 {
+        let top = self.0.iter().enumerate().rev().find(|(_, &limb)| limb != 0);
+        top.map_or(0, |(i, limb)| {
+            32 * i as i64 + 32 - i64::from(limb.leading_zeros())
+        })
     }
 
     /// self ← self·m + a.
+    #[inline(never)]
     fn multiply_add(&mut self, m: u32, a: u32) {
         let mut carry = u64::from(a);
         for limb in &mut self.0 {
@@ -233,40 +231,33 @@ impl Big {
             *limb = product as u32;
             carry = product >> 32;
         }
-        if carry != 0 {
-            self.0.push(carry as u32);
-        }
-        self.trim();
     }
 
-    fn times_pow10(mut self, mut k: u32) -> Big {
+    #[inline(never)]
+    fn times_pow10(&mut self, mut k: u32) {
         while k >= 9 {
             self.multiply_add(1_000_000_000, 0);
             k -= 9;
         }
         self.multiply_add(10u32.pow(k), 0);
-        self
     }
 
-    fn shifted_left(&self, bits: u32) -> Big {
-        let (limbs, bits) = ((bits / 32) as usize, bits % 32);
-        let mut out = vec![0u32; limbs];
-        out.reserve(self.0.len() + 1);
-        let mut carry = 0u32;
-        for &limb in &self.0 {
-            if bits == 0 {
-                out.push(limb);
-            } else {
-                out.push((limb << bits) | carry);
-                carry = limb >> (32 - bits);
-            }
+    #[inline(never)]
+    fn shifted_left(&self, n: u32) -> Big {
+        let (words, bits) = ((n / 32) as usize, n % 32);
+        let mut out = [0u32; LIMBS];
+        for (i, slot) in out.iter_mut().enumerate().skip(words) {
+            let high = self.0.get(i - words).copied().unwrap_or(0) << bits;
+            let low = match (bits, i.checked_sub(words + 1)) {
+                (1..=31, Some(j)) => self.0.get(j).copied().unwrap_or(0) >> (32 - bits),
+                _ => 0,
+            };
+            *slot = high | low;
         }
-        out.push(carry);
-        let mut big = Big(out);
-        big.trim();
-        big
+        Big(out)
     }
 
+    #[inline(never)]
     fn halve(&mut self) {
         let mut carry = 0u32;
         for limb in self.0.iter_mut().rev() {
@@ -274,27 +265,23 @@ impl Big {
             *limb = (*limb >> 1) | (carry << 31);
             carry = low;
         }
-        self.trim();
     }
 
+    #[inline(never)]
     fn compare(&self, other: &Big) -> std::cmp::Ordering {
-        self.0
-            .len()
-            .cmp(&other.0.len())
-            .then_with(|| self.0.iter().rev().cmp(other.0.iter().rev()))
+        self.0.iter().rev().cmp(other.0.iter().rev())
     }
 
     /// self ← self − other, for self ≥ other.
+    #[inline(never)]
     fn subtract(&mut self, other: &Big) {
-        let mut borrow = 0i64;
-        let mut others = other.0.iter();
-        for limb in &mut self.0 {
-            let difference =
-                i64::from(*limb) - i64::from(others.next().copied().unwrap_or(0)) - borrow;
-            *limb = difference.rem_euclid(1 << 32) as u32;
-            borrow = i64::from(difference < 0);
+        let mut borrow = 0u64;
+        for (limb, &o) in self.0.iter_mut().zip(&other.0) {
+            let (difference, under) = limb.overflowing_sub(o);
+            let (difference, under_borrow) = difference.overflowing_sub(borrow as u32);
+            *limb = difference;
+            borrow = u64::from(under || under_borrow);
         }
-        self.trim();
     }
 }
 
@@ -419,7 +406,8 @@ mod tests {
     }
 
     /// The exact decimal digits and exponent of the midpoint between `x`
-    /// (0 ≤ x < 2^52) and the next double, times 10^`extra`, minus 1 if `below`.
+    /// (0 ≤ x < 2^52) and the next double, times 10^`extra`, minus 1 if
+    /// `below`. (Its own little big-integer arithmetic, not the module's.)
     fn halfway_above(x: f64, extra: u32, below: bool) -> (String, i64) {
         // x = m·2^k with integer m; the midpoint is (2m+1)·2^(k−1) = (2m+1)·5^(1−k) · 10^(k−1).
         let bits = x.to_bits();
@@ -430,30 +418,42 @@ mod tests {
             (fraction | 1 << 52, exponent - 1075)
         };
         assert!(k < 1, "{x}");
-        let odd = 2 * m + 1;
-        let mut digits = super::Big(vec![odd as u32, (odd >> 32) as u32]);
-        digits.trim();
-        for _ in 0..(1 - k) {
-            digits.multiply_add(5, 0);
-        }
-        let mut digits = digits.times_pow10(extra);
-        if below {
-            digits.subtract(&super::Big::from_u32(1));
-        }
-        // Decimal digits of the big integer, by repeated division by 10.
-        let mut decimal = Vec::new();
-        while !digits.0.is_empty() {
-            let mut remainder = 0u64;
-            for limb in digits.0.iter_mut().rev() {
-                let value = (remainder << 32) | u64::from(*limb);
-                *limb = (value / 10) as u32;
-                remainder = value % 10;
+        // Little-endian base-10^9 digits.
+        let mut n: Vec<u64> = vec![(2 * m + 1) % 1_000_000_000, (2 * m + 1) / 1_000_000_000];
+        let multiply = |n: &mut Vec<u64>, by: u64| {
+            let mut carry = 0;
+            for d in n.iter_mut() {
+                let v = *d * by + carry;
+                *d = v % 1_000_000_000;
+                carry = v / 1_000_000_000;
             }
-            digits.trim();
-            decimal.push(b'0' + remainder as u8);
+            while carry > 0 {
+                n.push(carry % 1_000_000_000);
+                carry /= 1_000_000_000;
+            }
+        };
+        for _ in 0..(1 - k) {
+            multiply(&mut n, 5);
         }
-        decimal.reverse();
-        let text = String::from_utf8(decimal).unwrap_or_default();
+        for _ in 0..extra {
+            multiply(&mut n, 10);
+        }
+        if below {
+            for d in n.iter_mut() {
+                if *d > 0 {
+                    *d -= 1;
+                    break;
+                }
+                *d = 999_999_999;
+            }
+        }
+        while n.len() > 1 && n.last() == Some(&0) {
+            n.pop();
+        }
+        let mut text = n.last().map(|d| d.to_string()).unwrap_or_default();
+        for d in n.iter().rev().skip(1) {
+            text.push_str(&format!("{d:09}"));
+        }
         (text, k - 1 - i64::from(extra))
     }
 }
