@@ -27,6 +27,7 @@ const wasmFeatures = [
   '--enable-sign-ext',
   '--enable-reference-types',
   '--enable-multivalue',
+  '--enable-simd', // the +simd128 build below
 ];
 
 function log(message) {
@@ -61,8 +62,13 @@ export async function buildPackage({ force = false } = {}) {
     log('npm/dist is up to date');
     return;
   }
-  log('cargo build --release --lib --target wasm32-unknown-unknown');
-  run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown']);
+  // Wasm SIMD (128-bit vectors: Chrome 91, Firefox 89, Safari 16.4, Node 16.4):
+  // for this one invocation only, so that native builds and the wasm tests keep
+  // their flags (CARGO_ENCODED_RUSTFLAGS replaces RUSTFLAGS, which stays unset here).
+  log('cargo build --release --lib --target wasm32-unknown-unknown (+simd128)');
+  run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown'], {
+    env: { ...process.env, CARGO_ENCODED_RUSTFLAGS: '-Ctarget-feature=+simd128' },
+  });
   const raw = join(targetDir, 'wasm32-unknown-unknown', 'release', 'se3_motion.wasm');
   rmSync(distDir, { recursive: true, force: true });
   mkdirSync(distDir, { recursive: true });
