@@ -3,9 +3,11 @@
 //! motion (and the slab minimum-acceleration motion, the anisotropic case only
 //! the projection covers), at 101, 1001 and 10001 samples.
 //!
-//! Each iteration starts from a fresh projection (so the first pose pays the
-//! SVD) and evaluates `Trajectory::state` at t_k = k/(samples − 1). Criterion's
-//! throughput is per pose. Target: ≤ 100 ns per pose natively.
+//! Each iteration starts from a fresh projection and evaluates it at
+//! t_k = k/(samples − 1) with `Trajectory::sample_uniform`, what `solve` uses
+//! (two interleaved sweeps), and, for comparison, with one forward sweep of
+//! `Trajectory::state`. Criterion's throughput is per pose. Target: ≤ 100 ns
+//! per pose natively.
 
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use se3_motion::paper::boundary as paper_boundary;
@@ -13,6 +15,16 @@ use se3_motion::projection::Projection;
 use se3_motion::{Body, Trajectory};
 
 fn sample(projection: &Projection, samples: usize) -> f64 {
+    let mut p = projection.clone();
+    let mut acc = 0.0;
+    p.sample_uniform(samples, |_, _, s| {
+        acc += s.rotation[(0, 0)] + s.angular_velocity.x + s.position.x;
+    });
+    acc + p.min_singular_value()
+}
+
+/// The single forward sweep of `Trajectory::state`, for comparison.
+fn sample_forward(projection: &Projection, samples: usize) -> f64 {
     let mut p = projection.clone();
     let step = 1.0 / (samples - 1) as f64;
     let mut acc = 0.0;
@@ -47,6 +59,17 @@ fn bench(c: &mut Criterion) {
             group.throughput(Throughput::Elements(samples as u64));
             group.bench_with_input(BenchmarkId::new(*name, samples), &samples, |b, &n| {
                 b.iter(|| sample(black_box(projection), n))
+            });
+        }
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("projection-per-pose-one-sweep");
+    for (name, projection) in &cases {
+        for samples in [101usize, 1001] {
+            group.throughput(Throughput::Elements(samples as u64));
+            group.bench_with_input(BenchmarkId::new(*name, samples), &samples, |b, &n| {
+                b.iter(|| sample_forward(black_box(projection), n))
             });
         }
     }

@@ -107,6 +107,40 @@ pub trait Trajectory {
     /// The sampler calls this with non-decreasing `t`, so an implementation may
     /// keep a warm start from the previous call (the projection does).
     fn state(&mut self, t: f64) -> State;
+
+    /// Calls `visit(k, t_k, state)` once for each t_k = k/(samples − 1),
+    /// k = 0..samples, in an order of the implementation's choosing; nothing
+    /// if `samples` < 2. The default visits in increasing k through
+    /// [`Trajectory::state`]; the projection runs two sweeps, from each end.
+    fn sample_uniform(&mut self, samples: usize, mut visit: impl FnMut(usize, f64, &State))
+    where
+        Self: Sized,
+    {
+        if samples < 2 {
+            return;
+        }
+        let last = samples - 1;
+        for k in 0..samples {
+            let t = uniform_time(k, last);
+            visit(k, t, &self.state(t));
+        }
+    }
+
+    /// As [`Trajectory::sample_uniform`], for callers that use only each
+    /// state's rotation and position: ω and ḋ may then be approximations.
+    fn sample_poses_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State))
+    where
+        Self: Sized,
+    {
+        self.sample_uniform(samples, visit);
+    }
+}
+
+/// t_k = k/last: exactly 0 at k = 0 and exactly 1 at k = last (x/x rounds to
+/// 1 in IEEE arithmetic), and increasing in k.
+#[inline]
+pub(crate) fn uniform_time(k: usize, last: usize) -> f64 {
+    k as f64 / last as f64
 }
 
 /// A solved motion, sampled at `times`.

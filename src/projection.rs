@@ -27,9 +27,12 @@ use crate::body::Body;
 use crate::boundary::BoundaryConditions;
 use crate::error::Result;
 use crate::functionals;
-use crate::motion::{Kind, State, Trajectory};
+use crate::motion::{uniform_time, Kind, State, Trajectory};
 use crate::so3;
 use nalgebra::{Matrix3, Vector3, SVD};
+
+mod lanes;
+mod paired;
 
 /// Newton steps allowed per pose before falling back to the SVD.
 const MAX_NEWTON_STEPS: usize = 8;
@@ -37,6 +40,11 @@ const MAX_NEWTON_STEPS: usize = 8;
 /// A Newton step of this norm (rad) or less ends the iteration: by quadratic
 /// convergence the remaining error is of order its square, below 1e-15.
 const NEWTON_STEP_TOLERANCE: f64 = 1e-8;
+
+/// A corrected step of this norm (rad) or less ends the iteration: the
+/// remaining error is about ‖φ‖³·tr(P)/λ_min(H) (third-order terms, and the
+/// quadratic terms taken at φ₁ rather than φ), ~1e-14 rad for the slab.
+const CUBIC_STEP_TOLERANCE: f64 = 1e-5;
 
 /// A final Newton step this small (rad) changes R by 1e-13 rad and P = RᵀA by a
 /// relative 1e-13 or less, so R, P and its Hessian factor are kept as they are.
@@ -60,10 +68,11 @@ pub struct Projection {
     kind: Kind,
     body: Body,
     curve: Curve,
-    warm: WarmStart,
-    min_singular_value: f64,
-    /// The eigenvector of λ_min(P) at the last pose where it was computed.
-    min_eigenvector: Option<Vector3<f64>>,
+    /// The sweep of [`Trajectory::state`]; it also holds the smallest singular
+    /// value over every pose evaluated, by either entry point.
+    chain: Chain,
+    /// R(0) and R(1), the polar factors of A(0) = R(0)W and A(1) = R(1)W.
+    end_rotations: [Matrix3<f64>; 2],
 }
 
 /// A(t) = M(t)W = Σ A_k t^k and d(t) = Σ d_k t^k, of degree 1 or 3.
@@ -84,6 +93,8 @@ struct WarmStart {
     /// t and ω of the two poses before it (most recent first), for the predictor.
     history: [Option<(f64, Vector3<f64>)>; 2],
     since_reorthonormalized: u32,
+    /// Where Newton starts for the first pose instead of an SVD.
+    seed: Option<Matrix3<f64>>,
 }
 
 /// The projection of A at one time, with what the derivatives need.
@@ -96,6 +107,15 @@ struct Polar {
 }
 
 impl Polar {
+    #[inline]
+    fn exact(rotation: Matrix3<f64>, p: Matrix3<f64>, h: SpdInverse) -> Polar {
+        Polar {
+            rotation,
+            p,
+            h: Some(h),
+        }
+    }
+
     /// (tr(P)I − P)⁻¹ b; the least-norm solution where the factor is missing.
     #[inline]
     fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
@@ -307,37 +327,61 @@ pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
     Some(u * v_t)
 }
 
-/// Newton's method for max tr(RᵀA) on SO(3) from `r`: with S = RᵀA,
-/// φ = (tr(S)I − sym S)⁻¹ vee(S − Sᵀ), R ← R exp(φ̂) (here its Cayley form).
+/// Newton's method for max tr(RᵀA) on SO(3) from `r`, with a second-order
+/// correction that makes each step cubically convergent at the cost of a few
+/// products (no second factorization).
 ///
-/// Once a step is below `NEWTON_STEP_TOLERANCE` it is applied to first order,
-/// R ← R(I + φ̂) and P = sym((I − φ̂)S), both exact to O(‖φ‖²) < 1e-16, which
-/// saves recomputing RᵀA. A step of at most `NEGLIGIBLE_STEP` is not applied at
-/// all: R is then within 1e-13 rad of the maximizer. Returns P and the factored tr(P)I − P at the final R,
-/// or `None` if the Hessian is not safely positive definite or the iteration
-/// does not settle.
+/// With S = RᵀA = P₀ + K (P₀ symmetric, k = vee K) and R ← R exp(φ̂), the
+/// optimality condition skew(exp(−φ̂)S) = 0 expands to
+/// Hφ = 2k − φ × k + ½(P₀φ) × φ + O(‖φ‖³), H = tr(P₀)I − P₀.
+/// The Newton step φ₁ = 2H⁻¹k is the linear part; evaluating the quadratic terms
+/// at φ₁ gives φ with a residual of O(‖φ‖³). Steps of up to `CUBIC_STEP_TOLERANCE`
+/// therefore end the iteration, and a step of at most `NEWTON_STEP_TOLERANCE` is
+/// applied to first order (R ← R(I + φ̂), P = sym((I − φ̂)S)), exact to O(‖φ‖²).
+///
+/// Returns R with P = sym(RᵀA) and the factored H at it. `None` if H is not
+/// safely positive definite or the iteration does not settle.
 #[inline]
-fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<(Matrix3<f64>, SpdInverse)> {
+fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<Polar> {
     for _ in 0..MAX_NEWTON_STEPS {
         let s = r.tr_mul(a);
         let h = SpdInverse::new(&hessian(&s))?;
-        let phi = h.solve(&(so3::vee(&s) * 2.0));
-        let step2 = phi.norm_squared();
+        let k = so3::vee(&s);
+        let phi1 = h.solve(&(k * 2.0));
+        let step2 = phi1.norm_squared();
         if step2 <= NEGLIGIBLE_STEP * NEGLIGIBLE_STEP {
-            // R, P and H move by O(‖φ‖) ≤ 1e-13 (relative): keep them (relative error
-            // in ω of the same order), so that nothing downstream waits for the step.
-            let p = (s + s.transpose()) * 0.5;
-            return Some((p, h));
+            // R, P and H would move by O(‖φ‖) ≤ 1e-13 (relative): keep them.
+            return Some(Polar::exact(*r, (s + s.transpose()) * 0.5, h));
         }
         if step2 <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
-            *r += skew_product(r, &phi);
-            let p = symmetric_part_after_step(&s, &phi);
+            *r += skew_product(r, &phi1);
+            let p = symmetric_part_after_step(&s, &phi1);
             let h = SpdInverse::new(&hessian(&p))?;
-            return Some((p, h));
+            return Some(Polar::exact(*r, p, h));
         }
+        let phi = corrected_step(&s, &k, &phi1, &h);
         *r *= cayley(&phi);
+        if phi.norm_squared() <= CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE {
+            let s = r.tr_mul(a);
+            let p = (s + s.transpose()) * 0.5;
+            let h = SpdInverse::new(&hessian(&p))?;
+            return Some(Polar::exact(*r, p, h));
+        }
     }
     None
+}
+
+/// The Newton step φ₁ = 2H⁻¹k at S = P₀ + K corrected by the quadratic terms:
+/// φ = H⁻¹(2k − φ₁ × k + ½(P₀φ₁) × φ₁) (see [`newton_polar`]).
+#[inline]
+fn corrected_step(
+    s: &Matrix3<f64>,
+    k: &Vector3<f64>,
+    phi1: &Vector3<f64>,
+    h: &SpdInverse,
+) -> Vector3<f64> {
+    let p0 = (s + s.transpose()) * 0.5;
+    h.solve(&(k * 2.0 - phi1.cross(k) + (p0 * phi1).cross(phi1) * 0.5))
 }
 
 /// vee(RᵀM − MᵀR) = 2 vee(RᵀM): only the six off-diagonal products r_i·m_j.
@@ -389,43 +433,38 @@ fn reorthonormalize(r: &mut Matrix3<f64>) {
 }
 
 /// Rayleigh-quotient iterations from `v` (the previous pose's eigenvector of
-/// λ_min), then a proof that the result is λ_min: P − (λ − δ)I positive
-/// definite, δ = 1e-13·Σ|P_ii|. `None` if the proof fails (eigenvalues crossed).
+/// λ_min), each followed by a proof that the quotient ρ is λ_min to within
+/// δ = 1e-13·Σ|P_ii|: ρ ≥ λ_min always, and P − (ρ − δ)I positive definite
+/// gives λ_min > ρ − δ. From a neighbouring pose one iteration usually passes
+/// (cubic convergence), so no convergence test is needed. `None` if no proof
+/// passes (eigenvalues crossed, or a poor start).
 #[inline]
 fn track_smallest_eigenpair(p: &Matrix3<f64>, v: &Vector3<f64>) -> Option<(f64, Vector3<f64>)> {
     let scale = p[(0, 0)].abs() + p[(1, 1)].abs() + p[(2, 2)].abs();
+    let delta = 1e-13 * scale;
     let mut v = *v;
     let mut lambda = v.dot(&(p * v));
     for _ in 0..4 {
         // (P − λI)⁻¹v ∝ adj(P − λI)v; the adjugate stays finite at convergence.
         let (a, b, c) = (p[(0, 0)] - lambda, p[(1, 1)] - lambda, p[(2, 2)] - lambda);
         let (d, e, f) = (p[(0, 1)], p[(0, 2)], p[(1, 2)]);
-        let adj = Matrix3::new(
-            b * c - f * f,
-            e * f - d * c,
-            d * f - e * b,
-            e * f - d * c,
-            a * c - e * e,
-            d * e - a * f,
-            d * f - e * b,
-            d * e - a * f,
-            a * b - d * d,
+        let (c01, c02, c12) = (e * f - d * c, d * f - e * b, d * e - a * f);
+        let y = Vector3::new(
+            (b * c - f * f) * v.x + c01 * v.y + c02 * v.z,
+            c01 * v.x + (a * c - e * e) * v.y + c12 * v.z,
+            c02 * v.x + c12 * v.y + (a * b - d * d) * v.z,
         );
-        let y = adj * v;
         let n2 = y.norm_squared();
         if !n2.is_finite() || n2 <= f64::MIN_POSITIVE {
             break;
         }
         v = y * (1.0 / n2.sqrt());
-        let previous = lambda;
         lambda = v.dot(&(p * v));
-        // Cubic convergence: a change this small leaves an error far below it.
-        if (previous - lambda).abs() <= 1e-9 * scale {
-            break;
+        if above(p, lambda - delta) {
+            return Some((lambda, v));
         }
     }
-    let delta = 1e-13 * scale;
-    above(p, lambda - delta).then_some((lambda, v))
+    None
 }
 
 /// λ_min and a unit eigenvector of a symmetric 3×3 matrix, to an absolute error
@@ -560,6 +599,16 @@ fn least_norm_solve(h: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
 }
 
 impl WarmStart {
+    /// A warm start whose first pose starts Newton from `rotation` rather than
+    /// from an SVD: at t = 0 and t = 1, A = R W with W positive definite, so
+    /// the boundary rotation is the maximizer itself.
+    fn seeded(rotation: Matrix3<f64>) -> Self {
+        WarmStart {
+            seed: Some(rotation),
+            ..WarmStart::default()
+        }
+    }
+
     /// Records the pose just computed; forgets the history where ω is undefined.
     #[inline]
     fn remember(&mut self, t: f64, rotation: Matrix3<f64>, w: Vector3<f64>, defined: bool) {
@@ -576,7 +625,9 @@ impl WarmStart {
     /// Ṙ = Rω̂ with ω(t_prev + τ) ≈ ω + ω̇τ + ½ω̈τ²:
     /// Ω = ωΔ + ½ω̇Δ² + Δ³(ω̈/6 + ω × ω̇/12) + O(Δ⁴). ω̇ and ω̈ come from the
     /// quadratic through the last three exact ω (lower order with less history),
-    /// so that one Newton step usually reaches full precision.
+    /// so that one corrected Newton step usually reaches full precision. Time may
+    /// run either way (the backward chain of [`Projection::sample_uniform`]), as
+    /// long as it keeps its direction and its steps stay comparable.
     #[inline]
     fn predicted_step(&self, t_prev: f64, w_prev: Vector3<f64>, dt: f64) -> Vector3<f64> {
         let mut step = w_prev * dt;
@@ -584,12 +635,12 @@ impl WarmStart {
             return step;
         };
         let h1 = t_prev - t1;
-        if !(h1 > 0.0 && dt.abs() <= 4.0 * h1) {
+        if !(h1 * dt > 0.0 && dt.abs() <= 4.0 * h1.abs()) {
             return step;
         }
         let d01 = (w_prev - w1) * (1.0 / h1);
         let (w_dot, w_ddot) = match self.history[1] {
-            Some((t2, w2)) if t1 - t2 > 0.0 && t_prev - t2 <= 3.0 * h1 => {
+            Some((t2, w2)) if (t1 - t2) * h1 > 0.0 && (t_prev - t2).abs() <= 3.0 * h1.abs() => {
                 let d12 = (w1 - w2) * (1.0 / (t1 - t2));
                 let d012 = (d01 - d12) * (1.0 / (t_prev - t2));
                 (d01 + d012 * h1, d012 * 2.0)
@@ -602,6 +653,7 @@ impl WarmStart {
     }
 
     /// The projection of A(t), warm-started when possible.
+    #[inline]
     fn project(&mut self, t: f64, a: &Matrix3<f64>) -> Polar {
         if let Some((t_prev, r_prev, w_prev)) = self.previous {
             let step = self.predicted_step(t_prev, w_prev, t - t_prev);
@@ -615,14 +667,20 @@ impl WarmStart {
                 reorthonormalize(&mut r);
                 self.since_reorthonormalized = 0;
             }
-            if let Some((p, h)) = newton_polar(&mut r, a) {
-                return Polar {
-                    rotation: r,
-                    p,
-                    h: Some(h),
-                };
+            if let Some(polar) = newton_polar(&mut r, a) {
+                return polar;
+            }
+        } else if let Some(mut r) = self.seed.take() {
+            if let Some(polar) = newton_polar(&mut r, a) {
+                return polar;
             }
         }
+        self.project_cold(a)
+    }
+
+    /// The projection of A by SVD, polished by Newton.
+    #[cold]
+    fn project_cold(&mut self, a: &Matrix3<f64>) -> Polar {
         self.since_reorthonormalized = 0;
         let Some(svd_rotation) = procrustes_svd(a) else {
             return Polar {
@@ -635,12 +693,8 @@ impl WarmStart {
         // values cluster (at t = 0, M(0)W = R(0)W); Newton from it removes that.
         // Where Newton cannot run (no unique maximizer), the SVD stands.
         let mut rotation = svd_rotation;
-        if let Some((p, h)) = newton_polar(&mut rotation, a) {
-            return Polar {
-                rotation,
-                p,
-                h: Some(h),
-            };
+        if let Some(polar) = newton_polar(&mut rotation, a) {
+            return polar;
         }
         let s = svd_rotation.tr_mul(a);
         let p = (s + s.transpose()) * 0.5;
@@ -650,6 +704,209 @@ impl WarmStart {
             p,
             h,
         }
+    }
+}
+
+/// How much of a state a sweep must deliver exactly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Exactness {
+    /// R, ω, d and ḋ, all exact.
+    Full,
+    /// R, d and ḋ exact; ω good enough to predict the next pose.
+    Rotation,
+}
+
+/// One warm-started sweep through the motion: the previous poses, and the
+/// smallest singular value of M(t)W met so far with its eigenvector.
+#[derive(Debug, Clone)]
+struct Chain {
+    warm: WarmStart,
+    min_singular_value: f64,
+    /// The eigenvector of λ_min(P) at the last pose where it was computed.
+    min_eigenvector: Option<Vector3<f64>>,
+    /// When deferring: P (entries 00, 11, 22, 01, 02, 12) of every pose that
+    /// may lower the running minimum, resolved by [`Chain::resolve_deferred`].
+    deferred: Option<Vec<[f64; 6]>>,
+}
+
+impl Chain {
+    fn new(warm: WarmStart, min_singular_value: f64) -> Self {
+        Chain {
+            warm,
+            min_singular_value,
+            min_eigenvector: None,
+            deferred: None,
+        }
+    }
+
+    /// A chain that defers λ_min to the end of its sweep: along a run of poses
+    /// each below the last, the last is the lowest, so resolving the candidates
+    /// latest first computes one λ_min and proves the rest above it.
+    fn deferring(warm: WarmStart, min_singular_value: f64, capacity: usize) -> Self {
+        Chain {
+            deferred: Some(Vec::with_capacity(capacity)),
+            ..Chain::new(warm, min_singular_value)
+        }
+    }
+
+    /// Accounts for P at a new pose in the running minimum of σ_min(M(t)W).
+    ///
+    /// σ_min(A) = |λ_min(P)| ≥ the running minimum m when P − mI is positive
+    /// definite (Sylvester, a few flops); only otherwise is λ_min computed (or
+    /// deferred). The Procrustes sign fix leaves at most the smallest-magnitude
+    /// eigenvalue of P negative, so σ_min(A) = |λ_min(P)|.
+    #[inline]
+    fn account(&mut self, p: &Matrix3<f64>, defined: bool) {
+        if defined && above(p, self.min_singular_value) {
+            return;
+        }
+        if !defined {
+            self.record_singular_value(f64::NAN, false);
+            return;
+        }
+        if let Some(list) = &mut self.deferred {
+            list.push([
+                p[(0, 0)],
+                p[(1, 1)],
+                p[(2, 2)],
+                p[(0, 1)],
+                p[(0, 2)],
+                p[(1, 2)],
+            ]);
+            return;
+        }
+        let sigma = self.lower_singular_value(p);
+        self.record_singular_value(sigma, true);
+    }
+
+    /// Resolves the deferred candidates, latest first (see [`Chain::deferring`]).
+    fn resolve_deferred(&mut self) {
+        let Some(list) = self.deferred.take() else {
+            return;
+        };
+        for &[a, b, c, d, e, f] in list.iter().rev() {
+            let p = Matrix3::new(a, d, e, d, b, f, e, f, c);
+            if !above(&p, self.min_singular_value) {
+                let sigma = self.lower_singular_value(&p);
+                self.record_singular_value(sigma, true);
+            }
+        }
+    }
+
+    /// The state at `t`: R(t) by the warm-started projection, ω(t) exactly.
+    #[inline]
+    fn state(&mut self, curve: &Curve, t: f64) -> State {
+        self.evaluate(curve, t, Exactness::Full)
+    }
+
+    /// The state at `t`. With [`Exactness::Rotation`], ω is only what the next
+    /// pose's predictor needs (a relative error of order the last Newton step
+    /// times the condition of H, ≤ 1e-7), which spares a factorization.
+    #[inline]
+    fn evaluate(&mut self, curve: &Curve, t: f64, exactness: Exactness) -> State {
+        if !t.is_finite() {
+            // No pose at a non-finite time; the warm start and σ_min are untouched.
+            let nan = Vector3::repeat(f64::NAN);
+            return State {
+                rotation: Matrix3::repeat(f64::NAN),
+                angular_velocity: nan,
+                position: nan,
+                velocity: nan,
+            };
+        }
+        let a = curve.a(t);
+        let a_dot = curve.a_dot(t);
+        let (rotation, p, angular_velocity, defined) =
+            match self.fast_pose(t, &a, &a_dot, exactness) {
+                Some((r, p, w)) => (r, p, w, true),
+                None => {
+                    let polar = self.warm.project(t, &a);
+                    // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
+                    // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
+                    // undefined: it is the least-norm solution and the next pose restarts by SVD.
+                    let w = polar.solve(&skew_of_tr_mul(&polar.rotation, &a_dot));
+                    (polar.rotation, polar.p, w, polar.h.is_some())
+                }
+            };
+        self.account(&p, defined);
+        self.warm.remember(t, rotation, angular_velocity, defined);
+        State {
+            rotation,
+            angular_velocity,
+            position: curve.d(t),
+            velocity: curve.d_dot(t),
+        }
+    }
+
+    /// The common case, inline: the predicted rotation and one Newton step,
+    /// applied to first order when it is below `NEWTON_STEP_TOLERANCE`, else
+    /// corrected to second order when below `CUBIC_STEP_TOLERANCE`. Returns R,
+    /// P = sym(RᵀA) and ω, or `None` (nothing changed) for [`WarmStart::project`].
+    #[inline]
+    fn fast_pose(
+        &mut self,
+        t: f64,
+        a: &Matrix3<f64>,
+        a_dot: &Matrix3<f64>,
+        exactness: Exactness,
+    ) -> Option<(Matrix3<f64>, Matrix3<f64>, Vector3<f64>)> {
+        let warm = &mut self.warm;
+        let (t_prev, r_prev, w_prev) = warm.previous?;
+        if warm.since_reorthonormalized + 1 >= REORTHONORMALIZE_EVERY {
+            return None;
+        }
+        let step = warm.predicted_step(t_prev, w_prev, t - t_prev);
+        if step.norm_squared() >= 0.16 {
+            return None;
+        }
+        let mut r = r_prev * rotation_of(&step);
+        let s = r.tr_mul(a);
+        let h = SpdInverse::new(&hessian(&s))?;
+        let k = so3::vee(&s);
+        let phi1 = h.solve(&(k * 2.0));
+        let step2 = phi1.norm_squared();
+        let (p, h) = if step2 <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
+            r += skew_product(&r, &phi1);
+            let p = symmetric_part_after_step(&s, &phi1);
+            match exactness {
+                Exactness::Full => (p, SpdInverse::new(&hessian(&p))?),
+                Exactness::Rotation => (p, h),
+            }
+        } else if step2 <= CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE {
+            r *= cayley(&corrected_step(&s, &k, &phi1, &h));
+            let s = r.tr_mul(a);
+            let p = (s + s.transpose()) * 0.5;
+            (p, SpdInverse::new(&hessian(&p))?)
+        } else {
+            return None;
+        };
+        warm.since_reorthonormalized += 1;
+        let w = h.solve(&skew_of_tr_mul(&r, a_dot));
+        Some((r, p, w))
+    }
+
+    /// Lowers the running minimum to `sigma`; to 0 where the projection is
+    /// undefined (no unique maximizer, or a NaN).
+    #[inline]
+    fn record_singular_value(&mut self, sigma: f64, defined: bool) {
+        if sigma.is_nan() || !defined {
+            self.min_singular_value = 0.0;
+        } else if sigma < self.min_singular_value {
+            self.min_singular_value = sigma;
+        }
+    }
+
+    /// |λ_min(P)|, where it may lie below the running minimum: tracked by
+    /// Rayleigh quotients from the last eigenvector, with the trigonometric
+    /// solution as the fallback.
+    #[cold]
+    fn lower_singular_value(&mut self, p: &Matrix3<f64>) -> f64 {
+        let tracked = self
+            .min_eigenvector
+            .and_then(|v| track_smallest_eigenpair(p, &v));
+        let (lambda, v) = tracked.unwrap_or_else(|| smallest_eigenpair(p));
+        self.min_eigenvector = Some(v);
+        lambda.abs()
     }
 }
 
@@ -673,6 +930,7 @@ impl Projection {
         Ok(Self::with_curve(
             Kind::Geodesic,
             body,
+            boundary,
             Curve::new(
                 [r0 * w, (r1 - r0) * w, z, z],
                 [d0, d1, Vector3::zeros(), Vector3::zeros()],
@@ -702,6 +960,7 @@ impl Projection {
         Ok(Self::with_curve(
             Kind::MinimumAcceleration,
             body,
+            boundary,
             Curve::new(
                 [r0 * w, v0 * w, m2 * w, m3 * w],
                 [
@@ -715,7 +974,7 @@ impl Projection {
         ))
     }
 
-    fn with_curve(kind: Kind, body: &Body, curve: Curve) -> Self {
+    fn with_curve(kind: Kind, body: &Body, boundary: &BoundaryConditions, curve: Curve) -> Self {
         // At both ends M W = R W, whose singular values are W's diagonal.
         let w = body.projection_weight();
         let end_value = w[(0, 0)].min(w[(1, 1)]).min(w[(2, 2)]).abs();
@@ -723,9 +982,8 @@ impl Projection {
             kind,
             body: *body,
             curve,
-            warm: WarmStart::default(),
-            min_singular_value: end_value,
-            min_eigenvector: None,
+            chain: Chain::new(WarmStart::default(), end_value),
+            end_rotations: [boundary.start.rotation, boundary.end.rotation],
         }
     }
 
@@ -792,62 +1050,74 @@ impl Projection {
         self.curve.d_ddot(t)
     }
 
+    /// Two independent warm-started sweeps, one forward from t = 0 seeded with
+    /// R(0) and one backward from t = 1 seeded with R(1), interleaved pose by
+    /// pose: each pose depends on the one before it in its sweep, so two sweeps
+    /// keep the processor busier, and neither needs an SVD to start.
+    fn sweep(
+        &mut self,
+        samples: usize,
+        exactness: Exactness,
+        mut visit: impl FnMut(usize, f64, &State),
+    ) {
+        if samples < 2 {
+            return;
+        }
+        let [r0, r1] = self.end_rotations;
+        let floor = self.chain.min_singular_value;
+        let half = samples / 2 + 1;
+        let mut forward = Chain::deferring(WarmStart::seeded(r0), floor, half);
+        let mut backward = Chain::deferring(WarmStart::seeded(r1), floor, half);
+        let last = samples - 1;
+        let (mut i, mut j) = (0, last);
+        while i < j {
+            let (ti, tj) = (uniform_time(i, last), uniform_time(j, last));
+            let (a, b) =
+                paired::paired_states(&mut forward, &mut backward, &self.curve, ti, tj, exactness)
+                    .unwrap_or_else(|| {
+                        (
+                            forward.evaluate(&self.curve, ti, exactness),
+                            backward.evaluate(&self.curve, tj, exactness),
+                        )
+                    });
+            visit(i, ti, &a);
+            visit(j, tj, &b);
+            i += 1;
+            j -= 1;
+        }
+        if i == j {
+            let t = uniform_time(i, last);
+            visit(i, t, &forward.evaluate(&self.curve, t, exactness));
+        }
+        forward.resolve_deferred();
+        backward.resolve_deferred();
+        self.chain.min_singular_value = floor
+            .min(forward.min_singular_value)
+            .min(backward.min_singular_value);
+    }
+
     /// The smallest singular value of M(t)W over the times evaluated so far
     /// by [`Trajectory::state`] (and the two ends, where it is W's smallest entry).
     /// Near 0 the projection degenerates. Where the Procrustes maximizer is not
     /// unique (M(t)W of rank ≤ 1, or σ₂ = σ₃ with det M(t)W < 0) the projection is
     /// undefined, and this is 0.
     pub fn min_singular_value(&self) -> f64 {
-        self.min_singular_value
+        self.chain.min_singular_value
     }
 }
 
 impl Trajectory for Projection {
     fn state(&mut self, t: f64) -> State {
-        if !t.is_finite() {
-            // No pose at a non-finite time; the warm start and σ_min are untouched.
-            let nan = Vector3::repeat(f64::NAN);
-            return State {
-                rotation: Matrix3::repeat(f64::NAN),
-                angular_velocity: nan,
-                position: nan,
-                velocity: nan,
-            };
-        }
-        let a = self.curve.a(t);
-        let polar = self.warm.project(t, &a);
-        // σ_min(A) = |λ_min(P)| ≥ the running minimum m when P − mI is positive
-        // definite (Sylvester, a few flops); only otherwise is λ_min computed.
-        // The Procrustes sign fix leaves at most the smallest-magnitude eigenvalue
-        // of P negative, so σ_min(A) = |λ_min(P)|. It is tracked by Rayleigh
-        // quotients from the last eigenvector, with the trigonometric solution as
-        // the fallback.
-        let sigma = if polar.h.is_some() && above(&polar.p, self.min_singular_value) {
-            self.min_singular_value
-        } else {
-            let tracked = self
-                .min_eigenvector
-                .and_then(|v| track_smallest_eigenpair(&polar.p, &v));
-            let (lambda, v) = tracked.unwrap_or_else(|| smallest_eigenpair(&polar.p));
-            self.min_eigenvector = Some(v);
-            lambda.abs()
-        };
-        // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
-        // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
-        // undefined: it is the least-norm solution and the next pose restarts by SVD.
-        let angular_velocity = polar.solve(&skew_of_tr_mul(&polar.rotation, &self.curve.a_dot(t)));
-        self.warm
-            .remember(t, polar.rotation, angular_velocity, polar.h.is_some());
-        if sigma.is_nan() || polar.h.is_none() {
-            self.min_singular_value = 0.0;
-        } else if sigma < self.min_singular_value {
-            self.min_singular_value = sigma;
-        }
-        State {
-            rotation: polar.rotation,
-            angular_velocity,
-            position: self.curve.d(t),
-            velocity: self.curve.d_dot(t),
-        }
+        self.chain.state(&self.curve, t)
+    }
+
+    /// See [`Projection::sweep`].
+    fn sample_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+        self.sweep(samples, Exactness::Full, visit);
+    }
+
+    /// See [`Projection::sweep`]; ω is then only approximate.
+    fn sample_poses_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+        self.sweep(samples, Exactness::Rotation, visit);
     }
 }

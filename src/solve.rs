@@ -86,6 +86,22 @@ impl Trajectory for Solved {
             Solved::Relaxation(r) => r.state(t),
         }
     }
+
+    fn sample_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+        match self {
+            Solved::ClosedForm(g) => g.sample_uniform(samples, visit),
+            Solved::Projection(p) => p.sample_uniform(samples, visit),
+            Solved::Relaxation(r) => r.sample_uniform(samples, visit),
+        }
+    }
+
+    fn sample_poses_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+        match self {
+            Solved::ClosedForm(g) => g.sample_poses_uniform(samples, visit),
+            Solved::Projection(p) => p.sample_poses_uniform(samples, visit),
+            Solved::Relaxation(r) => r.sample_poses_uniform(samples, visit),
+        }
+    }
 }
 
 /// Solves `problem` and samples the motion at its `samples` times.

@@ -357,6 +357,69 @@ fn near_half_turn_geodesic_reports_its_near_singularity() {
     assert!((p.min_singular_value() - expected).abs() < 1e-12);
 }
 
+/// Every state of `sample_uniform` (or of `sample_poses_uniform`), by index,
+/// checking that each index comes exactly once with its time.
+fn uniform_states(p: &mut Projection, samples: usize, poses_only: bool) -> Vec<se3_motion::State> {
+    let mut out: Vec<Option<se3_motion::State>> = vec![None; samples];
+    let mut visit = |k: usize, t: f64, s: &se3_motion::State| {
+        assert_eq!(t, k as f64 / (samples - 1) as f64);
+        assert!(out[k].replace(*s).is_none(), "sample {k} visited twice");
+    };
+    if poses_only {
+        p.sample_poses_uniform(samples, &mut visit);
+    } else {
+        p.sample_uniform(samples, &mut visit);
+    }
+    out.into_iter()
+        .enumerate()
+        .map(|(k, s)| s.unwrap_or_else(|| panic!("sample {k} not visited")))
+        .collect()
+}
+
+/// The two interleaved sweeps (forward from R(0), backward from R(1), two
+/// poses per step in the paired lanes) give the SVD's Procrustes rotation, the
+/// single sweep's exact ω, and the exact smallest singular value over the samples.
+#[test]
+fn two_sweep_sampling_equals_the_svd_polar_and_the_single_sweep() {
+    let bc = paper_boundary();
+    for body in [cube(), slab()] {
+        let w = body.projection_weight();
+        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+            for samples in [2, 3, 4, 5, 6, 7, 8, 9, 31, 101, 1001, 10001] {
+                for poses_only in [false, true] {
+                    let mut p = build(kind, &body, &bc).unwrap();
+                    let mut single = build(kind, &body, &bc).unwrap();
+                    let states = uniform_states(&mut p, samples, poses_only);
+                    let mut min_sv = w.diagonal().min();
+                    for (k, (s, t)) in states.iter().zip(times(samples)).enumerate() {
+                        let (r, sv) = svd_polar(&(paper_m(kind, &bc, t) * w));
+                        min_sv = min_sv.min(sv.min());
+                        let e = (s.rotation - r).abs().max();
+                        assert!(e < 1e-12, "{kind:?} {samples} k {k}: {e:e}");
+                        assert!(
+                            (s.rotation.transpose() * s.rotation - Matrix3::identity()).norm()
+                                < 1e-13
+                        );
+                        let reference = single.state(t);
+                        assert!((s.position - reference.position).norm() < 1e-13);
+                        if !poses_only {
+                            let scale = 1.0 + reference.angular_velocity.norm();
+                            let dw = (s.angular_velocity - reference.angular_velocity).norm();
+                            assert!(dw < 1e-11 * scale, "{kind:?} {samples} k {k}: ω {dw:e}");
+                            assert!((s.velocity - reference.velocity).norm() < 1e-13);
+                        }
+                    }
+                    let reported = p.min_singular_value();
+                    assert!(
+                        (reported - min_sv).abs() < 1e-12 * min_sv.max(1.0),
+                        "{kind:?} {samples}: {reported} vs {min_sv}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn rank_one_interior_pose_is_survived_and_reported() {
     // Planar case: R(1) = rot(z, π/2), ω(0) = ω(1) = (0, 0, −4 cot(π/4)). The xy
@@ -386,6 +449,15 @@ fn rank_one_interior_pose_is_survived_and_reported() {
         }
         assert!(p.min_singular_value() < 1e-12, "{}", p.min_singular_value());
         assert!(p.energy().is_finite());
+        for samples in [11, 101] {
+            let mut q = Projection::minimum_acceleration(&body, &bc).unwrap();
+            for s in uniform_states(&mut q, samples, false) {
+                assert!(s.rotation.iter().all(|x| x.is_finite()));
+                assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
+                assert!((s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-12);
+            }
+            assert!(q.min_singular_value() < 1e-12, "{}", q.min_singular_value());
+        }
     }
 }
 
@@ -466,6 +538,13 @@ proptest! {
         let min_sv = reference.iter().map(|x| x.1.min()).fold(w.diagonal().min(), f64::min);
         prop_assert!((p.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
             "{} vs {}", p.min_singular_value(), min_sv);
+        let mut q = build(kind, &body, &bc).unwrap();
+        for (k, (s, (r, _, _))) in uniform_states(&mut q, 201, false).iter().zip(&reference).enumerate() {
+            prop_assert!((s.rotation - r).abs().max() < 1e-12,
+                "two sweeps, k {}: {:e}", k, (s.rotation - r).abs().max());
+        }
+        prop_assert!((q.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
+            "two sweeps: {} vs {}", q.min_singular_value(), min_sv);
     }
 
     /// Premultiplying both ends by A₀ = (R₀, d₀) premultiplies the motion; ω is unchanged.

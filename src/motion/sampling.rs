@@ -28,13 +28,6 @@ pub(crate) fn check_samples(samples: usize) -> Result<()> {
     Ok(())
 }
 
-/// t_k = k/(samples − 1): exactly 0 at k = 0 and exactly 1 at k = samples − 1
-/// (x/x rounds to 1 in IEEE arithmetic), and non-decreasing in k.
-#[inline]
-fn time(k: usize, last: f64) -> f64 {
-    k as f64 / last
-}
-
 /// The homogeneous 4×4 matrix [R d; 0 1] in column-major order, the layout of
 /// three.js `Matrix4.fromArray` and of WebGL uniforms.
 #[inline]
@@ -98,6 +91,56 @@ fn continuous_rotation_vector(q: &[f64; 4], previous: &Vector3<f64>) -> Vector3<
     }
 }
 
+/// Which samples a [`Trajectory::sample_uniform`] sweep delivered: each index
+/// once, in any order, and the earliest time with a non-finite state.
+struct Visits {
+    samples: usize,
+    delivered: usize,
+    /// (k, t) of the earliest non-finite state.
+    first_bad: Option<(usize, f64)>,
+}
+
+impl Visits {
+    fn new(samples: usize) -> Self {
+        Visits {
+            samples,
+            delivered: 0,
+            first_bad: None,
+        }
+    }
+
+    /// Whether the state of sample `k` should be stored.
+    #[inline]
+    fn accept(&mut self, k: usize, t: f64, finite: bool) -> bool {
+        if k >= self.samples {
+            return false;
+        }
+        self.delivered += 1;
+        if !finite && self.first_bad.is_none_or(|(j, _)| k < j) {
+            self.first_bad = Some((k, t));
+        }
+        finite
+    }
+
+    /// Errors with `non_finite(t)` at the earliest non-finite state, or on
+    /// `method` if some sample was not delivered.
+    fn check(&self, non_finite: impl FnOnce(f64) -> Error) -> Result<()> {
+        if let Some((_, t)) = self.first_bad {
+            return Err(non_finite(t));
+        }
+        if self.delivered != self.samples {
+            return Err(Error::unsupported(
+                "method",
+                format!(
+                    "the trajectory delivered {} of {} samples",
+                    self.delivered, self.samples
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Motion {
     /// Evaluates `trajectory` at t_k = k/(samples − 1), k = 0..samples, in
     /// increasing order, and records, per sample:
@@ -123,13 +166,13 @@ impl Motion {
         let mut motion = Motion {
             kind: summary.kind,
             method: summary.method,
-            times: Vec::with_capacity(n),
+            times: vec![0.0; n],
             poses: vec![0.0; POSE_STRIDE * n],
-            positions: Vec::with_capacity(3 * n),
+            positions: vec![0.0; 3 * n],
             quaternions: Vec::with_capacity(4 * n),
             rotation_vectors: Vec::with_capacity(3 * n),
-            angular_velocities: Vec::with_capacity(3 * n),
-            velocities: Vec::with_capacity(3 * n),
+            angular_velocities: vec![0.0; 3 * n],
+            velocities: vec![0.0; 3 * n],
             energy: summary.energy,
             iterations: summary.iterations,
             residual: summary.residual,
@@ -137,20 +180,33 @@ impl Motion {
             branch: summary.branch,
             min_singular_value: summary.min_singular_value,
         };
-        let last = (n - 1) as f64;
+        // The states may come in any order: store them by index first…
+        let mut visits = Visits::new(n);
+        trajectory.sample_uniform(n, |k, t, s| {
+            if !visits.accept(k, t, is_finite(s)) {
+                return;
+            }
+            motion.times[k] = t;
+            write_pose(
+                &mut motion.poses[POSE_STRIDE * k..][..POSE_STRIDE],
+                &s.rotation,
+                &s.position,
+            );
+            motion.positions[3 * k..][..3].copy_from_slice(s.position.as_slice());
+            motion.angular_velocities[3 * k..][..3].copy_from_slice(s.angular_velocity.as_slice());
+            motion.velocities[3 * k..][..3].copy_from_slice(s.velocity.as_slice());
+        });
+        visits.check(|t| not_finite(&summary, t))?;
+        // …then make the quaternions and exponential coordinates continuous, in order.
         let mut previous_q = [0.0, 0.0, 0.0, 1.0];
         let mut previous_sigma = Vector3::zeros();
-        for (k, pose) in motion.poses.chunks_exact_mut(POSE_STRIDE).enumerate() {
-            let t = time(k, last);
-            let s = trajectory.state(t);
-            if !is_finite(&s) {
-                return Err(not_finite(&summary, t));
-            }
-            write_pose(pose, &s.rotation, &s.position);
-
-            let mut q = so3::to_quaternion(&s.rotation);
+        for (k, pose) in motion.poses.chunks_exact(POSE_STRIDE).enumerate() {
+            let rotation = Matrix3::from_column_slice(&[
+                pose[0], pose[1], pose[2], pose[4], pose[5], pose[6], pose[8], pose[9], pose[10],
+            ]);
+            let mut q = so3::to_quaternion(&rotation);
             let sigma = if k == 0 {
-                so3::log(&s.rotation)
+                so3::log(&rotation)
             } else {
                 let dot: f64 = q.iter().zip(&previous_q).map(|(a, b)| a * b).sum();
                 if dot < 0.0 {
@@ -160,15 +216,8 @@ impl Motion {
             };
             previous_q = q;
             previous_sigma = sigma;
-
-            motion.times.push(t);
-            motion.positions.extend_from_slice(s.position.as_slice());
             motion.quaternions.extend_from_slice(&q);
             motion.rotation_vectors.extend_from_slice(sigma.as_slice());
-            motion
-                .angular_velocities
-                .extend_from_slice(s.angular_velocity.as_slice());
-            motion.velocities.extend_from_slice(s.velocity.as_slice());
         }
         Ok(motion)
     }
@@ -215,20 +264,24 @@ pub fn sample_poses_into(
             ),
         ));
     }
-    let last = (samples - 1) as f64;
-    for (k, pose) in out.chunks_exact_mut(POSE_STRIDE).enumerate() {
-        let t = time(k, last);
-        let s = trajectory.state(t);
-        if !(s.rotation.sum() + s.position.sum()).is_finite() {
-            return Err(Error::unsupported(
-                "method",
-                format!(
-                    "the motion produced a non-finite pose at t = {}; try another method",
-                    Plain(t)
-                ),
-            ));
+    let mut visits = Visits::new(samples);
+    trajectory.sample_poses_uniform(samples, |k, t, s| {
+        if visits.accept(k, t, (s.rotation.sum() + s.position.sum()).is_finite()) {
+            write_pose(
+                &mut out[POSE_STRIDE * k..][..POSE_STRIDE],
+                &s.rotation,
+                &s.position,
+            );
         }
-        write_pose(pose, &s.rotation, &s.position);
-    }
+    });
+    visits.check(|t| {
+        Error::unsupported(
+            "method",
+            format!(
+                "the motion produced a non-finite pose at t = {}; try another method",
+                Plain(t)
+            ),
+        )
+    })?;
     Ok(())
 }
