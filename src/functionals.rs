@@ -10,6 +10,9 @@
 //! ω is the body angular velocity, ḋ the velocity in the fixed frame (‖ḋ‖ = ‖Rᵀḋ‖,
 //! so the translational term needs no rotation).
 
+mod clenshaw_curtis;
+pub use clenshaw_curtis::integrate_smooth;
+
 use crate::body::Body;
 use crate::error::{Error, Result};
 use crate::value::Plain;

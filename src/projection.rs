@@ -432,19 +432,16 @@ fn reorthonormalize(r: &mut Matrix3<f64>) {
     *r *= Matrix3::identity() * 1.5 - rtr * 0.5;
 }
 
-/// Rayleigh-quotient iterations from `v` (the previous pose's eigenvector of
-/// λ_min), each followed by a proof that the quotient ρ is λ_min to within
-/// δ = 1e-13·Σ|P_ii|: ρ ≥ λ_min always, and P − (ρ − δ)I positive definite
-/// gives λ_min > ρ − δ. From a neighbouring pose one iteration usually passes
-/// (cubic convergence), so no convergence test is needed. `None` if no proof
-/// passes (eigenvalues crossed, or a poor start).
+/// Rayleigh-quotient iterations from `v` (the last computed eigenvector of
+/// λ_min) to convergence, then a proof that the result is λ_min:
+/// P − (λ − δ)I positive definite, δ = 1e-13·Σ|P_ii|. `None` if the proof
+/// fails (eigenvalues crossed, or a poor start).
 #[inline]
 fn track_smallest_eigenpair(p: &Matrix3<f64>, v: &Vector3<f64>) -> Option<(f64, Vector3<f64>)> {
     let scale = p[(0, 0)].abs() + p[(1, 1)].abs() + p[(2, 2)].abs();
-    let delta = 1e-13 * scale;
     let mut v = *v;
     let mut lambda = v.dot(&(p * v));
-    for _ in 0..4 {
+    for _ in 0..6 {
         // (P − λI)⁻¹v ∝ adj(P − λI)v; the adjugate stays finite at convergence.
         let (a, b, c) = (p[(0, 0)] - lambda, p[(1, 1)] - lambda, p[(2, 2)] - lambda);
         let (d, e, f) = (p[(0, 1)], p[(0, 2)], p[(1, 2)]);
@@ -459,12 +456,15 @@ fn track_smallest_eigenpair(p: &Matrix3<f64>, v: &Vector3<f64>) -> Option<(f64, 
             break;
         }
         v = y * (1.0 / n2.sqrt());
+        let previous = lambda;
         lambda = v.dot(&(p * v));
-        if above(p, lambda - delta) {
-            return Some((lambda, v));
+        // Cubic convergence: a change this small leaves an error far below it.
+        if (previous - lambda).abs() <= 1e-9 * scale {
+            break;
         }
     }
-    None
+    let delta = 1e-13 * scale;
+    above(p, lambda - delta).then_some((lambda, v))
 }
 
 /// λ_min and a unit eigenvector of a symmetric 3×3 matrix, to an absolute error
@@ -794,16 +794,9 @@ impl Chain {
     }
 
     /// The state at `t`: R(t) by the warm-started projection, ω(t) exactly.
-    #[inline]
+    // Not inlined: one copy serves every sampler (and keeps the .wasm small).
+    #[inline(never)]
     fn state(&mut self, curve: &Curve, t: f64) -> State {
-        self.evaluate(curve, t, Exactness::Full)
-    }
-
-    /// The state at `t`. With [`Exactness::Rotation`], ω is only what the next
-    /// pose's predictor needs (a relative error of order the last Newton step
-    /// times the condition of H, ≤ 1e-7), which spares a factorization.
-    #[inline]
-    fn evaluate(&mut self, curve: &Curve, t: f64, exactness: Exactness) -> State {
         if !t.is_finite() {
             // No pose at a non-finite time; the warm start and σ_min are untouched.
             let nan = Vector3::repeat(f64::NAN);
@@ -816,18 +809,12 @@ impl Chain {
         }
         let a = curve.a(t);
         let a_dot = curve.a_dot(t);
-        let (rotation, p, angular_velocity, defined) =
-            match self.fast_pose(t, &a, &a_dot, exactness) {
-                Some((r, p, w)) => (r, p, w, true),
-                None => {
-                    let polar = self.warm.project(t, &a);
-                    // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
-                    // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
-                    // undefined: it is the least-norm solution and the next pose restarts by SVD.
-                    let w = polar.solve(&skew_of_tr_mul(&polar.rotation, &a_dot));
-                    (polar.rotation, polar.p, w, polar.h.is_some())
-                }
-            };
+        let polar = self.warm.project(t, &a);
+        // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
+        // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
+        // undefined: it is the least-norm solution and the next pose restarts by SVD.
+        let angular_velocity = polar.solve(&skew_of_tr_mul(&polar.rotation, &a_dot));
+        let (rotation, p, defined) = (polar.rotation, polar.p, polar.h.is_some());
         self.account(&p, defined);
         self.warm.remember(t, rotation, angular_velocity, defined);
         State {
@@ -836,53 +823,6 @@ impl Chain {
             position: curve.d(t),
             velocity: curve.d_dot(t),
         }
-    }
-
-    /// The common case, inline: the predicted rotation and one Newton step,
-    /// applied to first order when it is below `NEWTON_STEP_TOLERANCE`, else
-    /// corrected to second order when below `CUBIC_STEP_TOLERANCE`. Returns R,
-    /// P = sym(RᵀA) and ω, or `None` (nothing changed) for [`WarmStart::project`].
-    #[inline]
-    fn fast_pose(
-        &mut self,
-        t: f64,
-        a: &Matrix3<f64>,
-        a_dot: &Matrix3<f64>,
-        exactness: Exactness,
-    ) -> Option<(Matrix3<f64>, Matrix3<f64>, Vector3<f64>)> {
-        let warm = &mut self.warm;
-        let (t_prev, r_prev, w_prev) = warm.previous?;
-        if warm.since_reorthonormalized + 1 >= REORTHONORMALIZE_EVERY {
-            return None;
-        }
-        let step = warm.predicted_step(t_prev, w_prev, t - t_prev);
-        if step.norm_squared() >= 0.16 {
-            return None;
-        }
-        let mut r = r_prev * rotation_of(&step);
-        let s = r.tr_mul(a);
-        let h = SpdInverse::new(&hessian(&s))?;
-        let k = so3::vee(&s);
-        let phi1 = h.solve(&(k * 2.0));
-        let step2 = phi1.norm_squared();
-        let (p, h) = if step2 <= NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE {
-            r += skew_product(&r, &phi1);
-            let p = symmetric_part_after_step(&s, &phi1);
-            match exactness {
-                Exactness::Full => (p, SpdInverse::new(&hessian(&p))?),
-                Exactness::Rotation => (p, h),
-            }
-        } else if step2 <= CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE {
-            r *= cayley(&corrected_step(&s, &k, &phi1, &h));
-            let s = r.tr_mul(a);
-            let p = (s + s.transpose()) * 0.5;
-            (p, SpdInverse::new(&hessian(&p))?)
-        } else {
-            return None;
-        };
-        warm.since_reorthonormalized += 1;
-        let w = h.solve(&skew_of_tr_mul(&r, a_dot));
-        Some((r, p, w))
     }
 
     /// Lowers the running minimum to `sigma`; to 0 where the projection is
@@ -994,29 +934,33 @@ impl Projection {
 
     /// The functional of the kind, (11) or (19), by quadrature independent of the samples.
     ///
-    /// Evaluated by [`functionals::integrate_adaptive`] (relative tolerance 1e-10,
-    /// so that a peak near a nearly singular M(t)W is resolved) over the exact ω(t), and for (19)
+    /// Evaluated by [`functionals::integrate_smooth`] (Clenshaw–Curtis, at most
+    /// 65 nodes), or where that does not resolve the integrand, by
+    /// [`functionals::integrate_adaptive`] (relative tolerance 1e-10, so that a
+    /// peak near a nearly singular M(t)W is resolved), over the exact ω(t), and for (19)
     /// the exact ω̇(t): differentiating (tr(P)I − P)ω = vee(RᵀȦ − ȦᵀR) once more.
     /// Does not change the warm start or [`Projection::min_singular_value`].
     pub fn energy(&self) -> f64 {
-        let mut warm = WarmStart::default();
+        // Each sweep of the quadrature starts from R(0), the maximizer at t = 0.
+        let start = || WarmStart::seeded(self.end_rotations[0]);
+        let mut warm = start();
+        let mut last = f64::NEG_INFINITY;
         let body = &self.body;
-        match self.kind {
-            Kind::Geodesic => functionals::integrate_adaptive(
-                |t| {
-                    let (w, _) = self.angular_motion(&mut warm, t);
-                    functionals::energy_density(body, &w, &self.curve.d_dot(t))
-                },
-                ENERGY_TOLERANCE,
-            ),
-            Kind::MinimumAcceleration => functionals::integrate_adaptive(
-                |t| {
-                    let (w, w_dot) = self.angular_motion(&mut warm, t);
+        let mut density = |t: f64| {
+            if t < last {
+                warm = start();
+            }
+            last = t;
+            let (w, w_dot) = self.angular_motion(&mut warm, t);
+            match self.kind {
+                Kind::Geodesic => functionals::energy_density(body, &w, &self.curve.d_dot(t)),
+                Kind::MinimumAcceleration => {
                     functionals::acceleration_density(body, &w, &w_dot, &self.curve.d_ddot(t))
-                },
-                ENERGY_TOLERANCE,
-            ),
-        }
+                }
+            }
+        };
+        functionals::integrate_smooth(&mut density, ENERGY_TOLERANCE)
+            .unwrap_or_else(|| functionals::integrate_adaptive(&mut density, ENERGY_TOLERANCE))
     }
 
     /// ω(t) and ω̇(t) in the body frame, exactly.
@@ -1070,24 +1014,35 @@ impl Projection {
         let mut backward = Chain::deferring(WarmStart::seeded(r1), floor, half);
         let last = samples - 1;
         let (mut i, mut j) = (0, last);
+        let mut paired: Option<paired::PairedSweep> = None;
         while i < j {
             let (ti, tj) = (uniform_time(i, last), uniform_time(j, last));
-            let (a, b) =
-                paired::paired_states(&mut forward, &mut backward, &self.curve, ti, tj, exactness)
-                    .unwrap_or_else(|| {
-                        (
-                            forward.evaluate(&self.curve, ti, exactness),
-                            backward.evaluate(&self.curve, tj, exactness),
-                        )
-                    });
+            if paired.is_none() {
+                paired = paired::PairedSweep::from_chains(&forward, &backward);
+            }
+            let states = paired.as_mut().and_then(|sweep| {
+                sweep.advance(&mut forward, &mut backward, &self.curve, ti, tj, exactness)
+            });
+            let (a, b) = states.unwrap_or_else(|| {
+                if let Some(sweep) = paired.take() {
+                    sweep.write_back(&mut forward, &mut backward);
+                }
+                (
+                    forward.state(&self.curve, ti),
+                    backward.state(&self.curve, tj),
+                )
+            });
             visit(i, ti, &a);
             visit(j, tj, &b);
             i += 1;
             j -= 1;
         }
+        if let Some(sweep) = paired.take() {
+            sweep.write_back(&mut forward, &mut backward);
+        }
         if i == j {
             let t = uniform_time(i, last);
-            visit(i, t, &forward.evaluate(&self.curve, t, exactness));
+            visit(i, t, &forward.state(&self.curve, t));
         }
         forward.resolve_deferred();
         backward.resolve_deferred();

@@ -1,12 +1,13 @@
 //! The forward and the backward sweep of the projection's sampling advanced
 //! together, one pose each, in the two lanes of [`super::lanes`].
 //!
-//! This is the scalar fast path of `Chain::fast_pose` (predictor, one Newton
-//! step applied to first order or corrected to second order, ω, the σ_min
-//! bound) done on both poses at once. Whenever either lane would leave that
-//! path (short history, a large step, an indefinite Hessian, the periodic
-//! re-orthonormalization) nothing is changed and the caller evaluates both
-//! poses by the scalar code, so the two paths give the same poses to rounding.
+//! The common case of `newton_polar` (a predicted rotation and one Newton
+//! step, applied to first order or corrected to second order), ω and the
+//! σ_min bound, done on both poses at once, with the sweeps' last poses kept
+//! in lanes between steps. Whenever either lane would leave that path (a
+//! large step, an indefinite Hessian) nothing is changed: the poses go back
+//! to the chains and both are evaluated by the scalar code, which converges
+//! to the same maximizer.
 
 use super::lanes::{SpdInverse2, Sym3, M3, V3, X2};
 use super::{
@@ -14,17 +15,6 @@ use super::{
     REORTHONORMALIZE_EVERY,
 };
 use crate::motion::State;
-
-/// Whether the last three times allow the full third-order predictor, as in
-/// `WarmStart::predicted_step`.
-#[inline(always)]
-fn full_history(t_prev: f64, t1: f64, t2: f64, dt: f64) -> bool {
-    let h1 = t_prev - t1;
-    h1 * dt > 0.0
-        && dt.abs() <= 4.0 * h1.abs()
-        && (t1 - t2) * h1 > 0.0
-        && (t_prev - t2).abs() <= 3.0 * h1.abs()
-}
 
 /// The rotation matrix of the quaternion (x, y, z, w) scaled by s = 2/|q|².
 #[inline(always)]
@@ -113,115 +103,174 @@ fn skew_of_tr_mul(r: &M3, m: &M3) -> V3 {
     ])
 }
 
-/// The states at `ti` (forward sweep) and `tj` (backward sweep), or `None`
-/// with both chains untouched when either pose needs the scalar path.
-#[inline]
-pub(super) fn paired_states(
-    forward: &mut Chain,
-    backward: &mut Chain,
-    curve: &Curve,
-    ti: f64,
-    tj: f64,
-    exactness: Exactness,
-) -> Option<(State, State)> {
-    let (wf, wb) = (&forward.warm, &backward.warm);
-    if wf.since_reorthonormalized + 1 >= REORTHONORMALIZE_EVERY
-        || wb.since_reorthonormalized + 1 >= REORTHONORMALIZE_EVERY
-    {
-        return None;
-    }
-    let (tf, rf, omega_f) = wf.previous?;
-    let (tb, rb, omega_b) = wb.previous?;
-    let ((tf1, wf1), (tf2, wf2)) = (wf.history[0]?, wf.history[1]?);
-    let ((tb1, wb1), (tb2, wb2)) = (wb.history[0]?, wb.history[1]?);
-    if !(full_history(tf, tf1, tf2, ti - tf) && full_history(tb, tb1, tb2, tj - tb)) {
-        return None;
-    }
+/// The two sweeps' last poses, held in lanes between steps: lane 0 is the
+/// forward sweep, lane 1 the backward one.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PairedSweep {
+    t: X2,
+    r: M3,
+    w: V3,
+    /// t and ω one and two poses back.
+    t1: X2,
+    w1: V3,
+    t2: X2,
+    w2: V3,
+    since_reorthonormalized: u32,
+}
 
-    // The predictor (Magnus, third order), as `WarmStart::predicted_step`.
-    let t = X2::new(ti, tj);
-    let t_prev = X2::new(tf, tb);
-    let t1 = X2::new(tf1, tb1);
-    let t2 = X2::new(tf2, tb2);
-    let dt = t - t_prev;
-    let h1 = t_prev - t1;
-    let w_prev = V3::from_lanes(&omega_f, &omega_b);
-    let w1 = V3::from_lanes(&wf1, &wb1);
-    let w2 = V3::from_lanes(&wf2, &wb2);
-    let d01 = w_prev.sub(&w1).scale(h1.recip());
-    let d12 = w1.sub(&w2).scale((t1 - t2).recip());
-    let d012 = d01.sub(&d12).scale((t_prev - t2).recip());
-    let w_dot = d01.add(&d012.scale(h1));
-    let w_ddot = d012.scale(X2::splat(2.0));
-    let dt2 = dt * dt;
-    let third = w_ddot
-        .scale(X2::splat(1.0 / 6.0))
-        .add(&w_prev.cross(&w_dot).scale(X2::splat(1.0 / 12.0)));
-    let step = w_prev
-        .scale(dt)
-        .add(&w_dot.scale(dt2 * 0.5))
-        .add(&third.scale(dt2 * dt));
-    if !step.norm_squared().all_lt(X2::splat(0.16)) {
-        return None;
+/// Steps of one sweep must agree to this (relative) for the uniform-step
+/// predictor; t_k = k/(samples − 1) differ by rounding only.
+const UNIFORM_STEPS: f64 = 1e-9;
+
+fn uniform(t: f64, t1: f64, t2: f64) -> bool {
+    let (h1, h2) = (t - t1, t1 - t2);
+    h1 * h2 > 0.0 && (h1 - h2).abs() <= UNIFORM_STEPS * h1.abs()
+}
+
+impl PairedSweep {
+    /// Both chains' last three poses, if both have them, uniformly spaced.
+    pub fn from_chains(forward: &Chain, backward: &Chain) -> Option<Self> {
+        let (wf, wb) = (&forward.warm, &backward.warm);
+        let (tf, rf, omega_f) = wf.previous?;
+        let (tb, rb, omega_b) = wb.previous?;
+        let ((tf1, wf1), (tf2, wf2)) = (wf.history[0]?, wf.history[1]?);
+        let ((tb1, wb1), (tb2, wb2)) = (wb.history[0]?, wb.history[1]?);
+        if !(uniform(tf, tf1, tf2) && uniform(tb, tb1, tb2)) {
+            return None;
+        }
+        Some(PairedSweep {
+            t: X2::new(tf, tb),
+            r: M3::from_lanes(&rf, &rb),
+            w: V3::from_lanes(&omega_f, &omega_b),
+            t1: X2::new(tf1, tb1),
+            w1: V3::from_lanes(&wf1, &wb1),
+            t2: X2::new(tf2, tb2),
+            w2: V3::from_lanes(&wf2, &wb2),
+            since_reorthonormalized: wf.since_reorthonormalized.max(wb.since_reorthonormalized),
+        })
     }
 
-    // One Newton step for max tr(RᵀA), as `Chain::fast_pose`.
-    let degree = if curve.cubic { 4 } else { 2 };
-    let a = M3::polynomial(&curve.a[..degree], t);
-    let a_dot = if curve.cubic {
-        M3::polynomial(&curve.a_dot, t)
-    } else {
-        M3::splat(&curve.a[1])
-    };
-    let mut r = M3::from_lanes(&rf, &rb).mul(&rotation_of(&step));
-    let s = r.tr_mul(&a);
-    let s_sym = s.symmetric_part();
-    let h = SpdInverse2::new(&s_sym.hessian(), DEFINITENESS_TOLERANCE)?;
-    let k = s.vee();
-    let phi1 = h.solve(&k.scale(X2::splat(2.0)));
-    let step2 = phi1.norm_squared();
-    let (p, h) = if step2.all_le(X2::splat(NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE)) {
-        r = r.add(&r.skew_product(&phi1));
-        let p = symmetric_part_after_step(&s, &phi1);
-        match exactness {
-            Exactness::Full => (p, SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?),
-            Exactness::Rotation => (p, h),
+    /// Hands the last poses back to the chains, for their scalar steps.
+    pub fn write_back(&self, forward: &mut Chain, backward: &mut Chain) {
+        for (lane, chain) in [(0, forward), (1, backward)] {
+            let warm = &mut chain.warm;
+            warm.previous = Some((self.t.0[lane], self.r.lane(lane), self.w.lane(lane)));
+            warm.history = [
+                Some((self.t1.0[lane], self.w1.lane(lane))),
+                Some((self.t2.0[lane], self.w2.lane(lane))),
+            ];
+            warm.since_reorthonormalized = self.since_reorthonormalized;
         }
-    } else if step2.all_le(X2::splat(CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE)) {
-        let quadratic = phi1
-            .cross(&k)
-            .scale(X2::splat(-1.0))
-            .add(&s_sym.mul_vec(&phi1).cross(&phi1).scale(X2::splat(0.5)));
-        let phi = h.solve(&k.scale(X2::splat(2.0)).add(&quadratic));
-        r = r.mul(&cayley(&phi));
-        let p = r.tr_mul(&a).symmetric_part();
-        (p, SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?)
-    } else {
-        return None;
-    };
-    let w = h.solve(&skew_of_tr_mul(&r, &a_dot));
-    let bound = p.above(X2::new(
-        forward.min_singular_value,
-        backward.min_singular_value,
-    ));
+    }
 
-    // Nothing fails from here on: commit both lanes.
-    let commit = |chain: &mut Chain, lane: usize, time: f64| -> State {
-        let rotation = r.lane(lane);
-        let angular_velocity = w.lane(lane);
-        if !bound[lane] {
-            chain.account(&p.lane(lane), true);
+    /// The states at `ti` (forward) and `tj` (backward), one uniform step on,
+    /// or `None` with nothing changed when either needs the scalar path.
+    #[inline(never)]
+    pub fn advance(
+        &mut self,
+        forward: &mut Chain,
+        backward: &mut Chain,
+        curve: &Curve,
+        ti: f64,
+        tj: f64,
+        exactness: Exactness,
+    ) -> Option<(State, State)> {
+        let t = X2::new(ti, tj);
+        let h = t - self.t;
+        // Uniform steps: R(t + h) ≈ R(t) exp(Ω̂) with, from the Magnus expansion
+        // of `WarmStart::predicted_step` and ω̇, ω̈ by backward differences,
+        // Ω = h(23ω − 16ω₁ + 5ω₂)/12 + (h²/24) ω × (ω₂ − 4ω₁): third order.
+        let step = self
+            .w
+            .scale(X2::splat(23.0 / 12.0))
+            .add(&self.w1.scale(X2::splat(-4.0 / 3.0)))
+            .add(&self.w2.scale(X2::splat(5.0 / 12.0)))
+            .scale(h)
+            .add(
+                &self
+                    .w
+                    .cross(&self.w2.sub(&self.w1.scale(X2::splat(4.0))))
+                    .scale(h * h * (1.0 / 24.0)),
+            );
+        if !step.norm_squared().all_lt(X2::splat(0.16)) {
+            return None;
         }
-        chain.warm.remember(time, rotation, angular_velocity, true);
-        chain.warm.since_reorthonormalized += 1;
-        State {
-            rotation,
-            angular_velocity,
-            position: curve.d(time),
-            velocity: curve.d_dot(time),
+        let mut r_prev = self.r;
+        let mut since = self.since_reorthonormalized + 1;
+        if since >= REORTHONORMALIZE_EVERY {
+            // R ← R(3I − RᵀR)/2: one Newton–Schulz step back onto O(3).
+            let rtr = r_prev.tr_mul(&r_prev);
+            let mut c = rtr.c;
+            for (j, column) in c.iter_mut().enumerate() {
+                for (i, x) in column.iter_mut().enumerate() {
+                    *x = *x * -0.5 + if i == j { 1.5 } else { 0.0 };
+                }
+            }
+            r_prev = r_prev.mul(&M3 { c });
+            since = 0;
         }
-    };
-    let first = commit(forward, 0, ti);
-    let second = commit(backward, 1, tj);
-    Some((first, second))
+
+        // One Newton step for max tr(RᵀA), as `newton_polar`.
+        let degree = if curve.cubic { 4 } else { 2 };
+        let a = M3::polynomial(&curve.a[..degree], t);
+        let a_dot = if curve.cubic {
+            M3::polynomial(&curve.a_dot, t)
+        } else {
+            M3::splat(&curve.a[1])
+        };
+        let mut r = r_prev.mul(&rotation_of(&step));
+        let s = r.tr_mul(&a);
+        let s_sym = s.symmetric_part();
+        let h_inv = SpdInverse2::new(&s_sym.hessian(), DEFINITENESS_TOLERANCE)?;
+        let k = s.vee();
+        let phi1 = h_inv.solve(&k.scale(X2::splat(2.0)));
+        let step2 = phi1.norm_squared();
+        let (p, h_inv) = if step2.all_le(X2::splat(NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE)) {
+            r = r.add(&r.skew_product(&phi1));
+            let p = symmetric_part_after_step(&s, &phi1);
+            match exactness {
+                Exactness::Full => (p, SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?),
+                Exactness::Rotation => (p, h_inv),
+            }
+        } else if step2.all_le(X2::splat(CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE)) {
+            let quadratic = phi1
+                .cross(&k)
+                .scale(X2::splat(-1.0))
+                .add(&s_sym.mul_vec(&phi1).cross(&phi1).scale(X2::splat(0.5)));
+            let phi = h_inv.solve(&k.scale(X2::splat(2.0)).add(&quadratic));
+            r = r.mul(&cayley(&phi));
+            let p = r.tr_mul(&a).symmetric_part();
+            (p, SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?)
+        } else {
+            return None;
+        };
+        let w = h_inv.solve(&skew_of_tr_mul(&r, &a_dot));
+        let bound = p.above(X2::new(
+            forward.min_singular_value,
+            backward.min_singular_value,
+        ));
+
+        // Nothing fails from here on: commit both lanes.
+        // Field by field: a whole-struct assignment compiles to a memcpy call.
+        self.t2 = self.t1;
+        self.w2 = self.w1;
+        self.t1 = self.t;
+        self.w1 = self.w;
+        self.t = t;
+        self.w = w;
+        self.r = r;
+        self.since_reorthonormalized = since;
+        let state = |chain: &mut Chain, lane: usize, time: f64| -> State {
+            if !bound[lane] {
+                chain.account(&p.lane(lane), true);
+            }
+            State {
+                rotation: r.lane(lane),
+                angular_velocity: w.lane(lane),
+                position: curve.d(time),
+                velocity: curve.d_dot(time),
+            }
+        };
+        Some((state(forward, 0, ti), state(backward, 1, tj)))
+    }
 }
