@@ -1,7 +1,7 @@
 //! A JSON text → [`Value`] parser, with one explicit extension: the bare
 //! tokens `NaN`, `Infinity` and `-Infinity` ([`NonFinite::Accept`]).
 //!
-//! The npm entry points encode a JS problem as one string (npm/snapshot.js),
+//! The npm entry points encode a JS problem as one string (npm/encode.js),
 //! so that it crosses into wasm in one call instead of hundreds. JSON cannot
 //! spell a non-finite number (`JSON.stringify` writes `null`, which would
 //! change the error messages), so the encoder writes the bare tokens and the

@@ -7,7 +7,7 @@
 //! destructors and leaving the shadow stack pointer moved.
 //!
 //! The npm entry points do not come here: they encode the problem in JS
-//! (npm/snapshot.js, the same walk with the same limits and messages) into one
+//! (npm/encode.js, the same walk with the same limits and messages) into one
 //! string for [`problem_from_text`]. This reader is what keeps the raw
 //! `solve` / `solveInto` exports safe for any value all the same.
 
@@ -40,7 +40,7 @@ pub fn problem(input: &JsValue) -> Result<Problem> {
     Problem::from_value(&read(input)?)
 }
 
-/// Parses a problem encoded by npm/snapshot.js (JSON with bare `NaN`,
+/// Parses a problem encoded by npm/encode.js (JSON with bare `NaN`,
 /// `Infinity` and `-Infinity`), then validates it as [`problem`] does.
 pub fn problem_from_text(text: &str) -> Result<Problem> {
     Problem::from_value(&crate::value::parse(text, NonFinite::Accept)?)

@@ -9,7 +9,7 @@
 //! The value reaches wasm one of two ways, with the same `Value` and so the
 //! same messages:
 //! - `solveText` / `solveIntoText`, what the npm entry points call: the problem
-//!   encoded in JS as one JSON string (npm/snapshot.js; non-finite numbers as
+//!   encoded in JS as one JSON string (npm/encode.js; non-finite numbers as
 //!   bare `NaN` / `Infinity` tokens), parsed by [`crate::value::parse`]. One
 //!   boundary crossing per call instead of one per value read.
 //! - `solve` / `solveInto`: any JS value, read through catching imports

@@ -1,14 +1,16 @@
 //! The result of `solveText` / `solveIntoText`, for the npm entry points: one
-//! small `Float64Array` view of wasm memory (the [`Header`]) instead of a JS
+//! small `Float64Array` view of wasm memory (the header) instead of a JS
 //! object built by about thirty wasm→JS calls.
 //!
 //! The header holds the scalar fields and the byte offsets of the motion's
 //! seven arrays, which stay alive in wasm memory until the next call. npm/api.js
-//! reads the header at once, copies each array out with one `slice` (so every
-//! field is an independent `Float64Array` with its own buffer, never a view of
-//! wasm memory), and builds the object itself: 11 µs → about 4 µs for a
-//! 101-sample motion in Node 20, nearly all of it the allocation and copy of
-//! the seven buffers.
+//! reads the header at once, copies each array out (the `Float64Array` copy
+//! constructor: every field is an independent array with its own buffer, never
+//! a view of wasm memory), and builds the object itself. For a 101-sample
+//! motion in Node 20 this takes the result from about 11 µs (one JS call per
+//! property and per array, from Rust) to about 6 µs, nearly all of it the
+//! allocation of the seven buffers; one buffer shared by seven subarrays was
+//! no faster in place (it must be zero-filled before the copies).
 //!
 //! The view is valid until wasm memory grows, i.e. until the next call into the
 //! module; api.js uses it before returning. Field indices are the `H_*`
