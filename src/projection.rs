@@ -29,10 +29,11 @@ use crate::error::Result;
 use crate::functionals;
 use crate::motion::{uniform_time, Kind, State, Trajectory};
 use crate::so3;
-use nalgebra::{Matrix3, Vector3, SVD};
+use nalgebra::{Matrix3, Vector3};
 
 mod lanes;
 mod paired;
+mod svd3;
 
 /// Newton steps allowed per pose before falling back to the SVD.
 const MAX_NEWTON_STEPS: usize = 8;
@@ -307,14 +308,8 @@ fn rotation_of(phi: &Vector3<f64>) -> Matrix3<f64> {
 /// negating the column of U of the smallest singular value when det(UVᵀ) < 0.
 /// `None` if the SVD fails (non-finite input).
 pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
-    if a.iter().any(|x| !x.is_finite()) {
-        return None;
-    }
-    let svd = SVD::try_new(*a, true, true, f64::EPSILON, 200)?;
-    let mut u = svd.u?;
-    let v_t = svd.v_t?;
-    if (u * v_t).determinant() < 0.0 {
-        let sv = svd.singular_values;
+    let (mut u, sv, v) = svd3::svd3(a)?;
+    if (u * v.transpose()).determinant() < 0.0 {
         let smallest = if sv[0] <= sv[1] && sv[0] <= sv[2] {
             0
         } else if sv[1] <= sv[2] {
@@ -324,7 +319,7 @@ pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
         };
         u.column_mut(smallest).neg_mut();
     }
-    Some(u * v_t)
+    Some(u * v.transpose())
 }
 
 /// Newton's method for max tr(RᵀA) on SO(3) from `r`, with a second-order
@@ -592,8 +587,19 @@ fn least_norm_solve(h: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f64> {
         return Vector3::zeros();
     }
     let scale = h.abs().max().max(f64::MIN_POSITIVE);
-    SVD::try_new(*h, true, true, f64::EPSILON, 200)
-        .and_then(|svd| svd.solve(b, 1e-10 * scale).ok())
+    svd3::svd3(h)
+        .map(|(u, sv, v)| {
+            // x = V Σ⁺ Uᵀ b, dropping singular values below 1e-10 of the scale.
+            let c = u.tr_mul(b);
+            let inverted = Vector3::from_fn(|i, _| {
+                if sv[i] > 1e-10 * scale {
+                    c[i] / sv[i]
+                } else {
+                    0.0
+                }
+            });
+            v * inverted
+        })
         .filter(|x| x.iter().all(|v| v.is_finite()))
         .unwrap_or_else(Vector3::zeros)
 }

@@ -118,6 +118,8 @@ impl Trajectory for Solved {
 /// Errors: those of the method (`NotConverged` when Newton does not reach the
 /// tolerance, e.g. for extreme boundary velocities), and a non-finite state
 /// (`method`), which is reported rather than returned as numbers.
+// Not inlined: every entry point (CLI, wasm exports) shares one copy.
+#[inline(never)]
 pub fn solve(problem: &Problem) -> Result<Motion> {
     let mut solved = Solved::new(problem)?;
     let kind = problem.kind();
@@ -131,6 +133,7 @@ pub fn solve(problem: &Problem) -> Result<Motion> {
 /// into `out`, which must hold exactly `16 · problem.samples()` numbers.
 /// Returns the scalar figures. Allocates nothing per sample: the fast path of
 /// the JS `solveInto`.
+#[inline(never)]
 pub fn solve_poses_into(problem: &Problem, out: &mut [f64]) -> Result<MotionSummary> {
     let expected = 16 * problem.samples();
     if out.len() != expected {

@@ -1,0 +1,131 @@
+//! The singular value decomposition of a 3×3 matrix by one-sided Jacobi
+//! (Hestenes): plane rotations make the columns of A V orthogonal, so
+//! A V = U Σ. Accurate to a few ulps relative to ‖A‖, and much smaller in
+//! the .wasm than a general SVD; the projection needs it only for cold starts
+//! and degenerate poses.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// Sweeps over the three column pairs before giving up (each sweep roughly
+/// squares the off-orthogonality; 3×3 matrices settle in 4–6).
+const MAX_SWEEPS: usize = 30;
+
+/// A = U diag(σ) Vᵀ with U, V orthogonal and σ ≥ 0 (unordered). `None` for
+/// non-finite input or if the rotations do not settle.
+pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matrix3<f64>)> {
+    if a.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let mut b = *a;
+    let mut v = Matrix3::identity();
+    // Columns this small are zero to working precision: nothing to orthogonalize.
+    let negligible = (f64::EPSILON * a.norm()).powi(2);
+    let mut settled = false;
+    for _ in 0..MAX_SWEEPS {
+        let mut rotated = false;
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            let alpha = b.column(p).norm_squared();
+            let beta = b.column(q).norm_squared();
+            let gamma = b.column(p).dot(&b.column(q));
+            if alpha.min(beta) <= negligible || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
+            {
+                continue;
+            }
+            rotated = true;
+            // tan of the angle that makes columns p and q orthogonal, the smaller root.
+            let zeta = (beta - alpha) / (2.0 * gamma);
+            let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+            let c = 1.0 / (1.0 + t * t).sqrt();
+            let s = c * t;
+            for m in [&mut b, &mut v] {
+                let (mp, mq) = (m.column(p).into_owned(), m.column(q).into_owned());
+                m.set_column(p, &(mp * c - mq * s));
+                m.set_column(q, &(mp * s + mq * c));
+            }
+        }
+        if !rotated {
+            settled = true;
+            break;
+        }
+    }
+    if !settled {
+        return None;
+    }
+    let sigma = Vector3::new(b.column(0).norm(), b.column(1).norm(), b.column(2).norm());
+    let floor = f64::EPSILON * sigma.max();
+    // U's columns: the normalized columns of AV; those of (near) zero σ are
+    // completed to an orthonormal basis from the others.
+    let mut u = Matrix3::zeros();
+    let mut known = Vec::with_capacity(3);
+    for i in 0..3 {
+        if sigma[i] > floor {
+            u.set_column(i, &(b.column(i) / sigma[i]));
+            known.push(i);
+        }
+    }
+    match known.len() {
+        3 => {}
+        2 => {
+            let missing = 3 - known[0] - known[1];
+            let w = u.column(known[0]).cross(&u.column(known[1]));
+            u.set_column(missing, &w);
+        }
+        _ => {
+            let first = known.first().map(|&i| u.column(i).into_owned());
+            let e = first.unwrap_or_else(Vector3::x);
+            // The axis least aligned with e, made orthogonal to it.
+            let axis = if e.x.abs() <= e.y.abs() && e.x.abs() <= e.z.abs() {
+                Vector3::x()
+            } else if e.y.abs() <= e.z.abs() {
+                Vector3::y()
+            } else {
+                Vector3::z()
+            };
+            let f = e.cross(&axis).normalize();
+            let g = e.cross(&f);
+            let mut rest = [e, f, g].into_iter().skip(usize::from(first.is_some()));
+            for i in 0..3 {
+                if !known.contains(&i) {
+                    u.set_column(i, &rest.next().unwrap_or(g));
+                }
+            }
+        }
+    }
+    Some((u, sigma, v))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(a: &Matrix3<f64>) {
+        let (u, s, v) = svd3(a).expect("settles");
+        let scale = a.norm().max(1e-300);
+        assert!((u * Matrix3::from_diagonal(&s) * v.transpose() - a).norm() <= 1e-14 * scale);
+        assert!((u.transpose() * u - Matrix3::identity()).norm() < 1e-14);
+        assert!((v.transpose() * v - Matrix3::identity()).norm() < 1e-14);
+        let reference = nalgebra::SVD::new(*a, false, false).singular_values;
+        let (mut ours, mut theirs) = (
+            [s[0], s[1], s[2]],
+            [reference[0], reference[1], reference[2]],
+        );
+        ours.sort_by(f64::total_cmp);
+        theirs.sort_by(f64::total_cmp);
+        for (x, y) in ours.iter().zip(&theirs) {
+            assert!((x - y).abs() <= 1e-14 * scale, "{ours:?} vs {theirs:?}");
+        }
+    }
+
+    #[test]
+    fn decomposes_general_rank_deficient_and_clustered_matrices() {
+        check(&Matrix3::new(1.0, 2.0, 3.0, -4.0, 5.0, 6.0, 7.0, -8.0, 9.5));
+        check(&Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, -1.0, 0.5, 2.0)); // rank 2
+        check(&Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 3.0, 6.0, 9.0)); // rank 1
+        check(&Matrix3::zeros());
+        check(&Matrix3::from_diagonal(&Vector3::new(2.0, 50.0, 2.0)));
+        check(&(Matrix3::from_diagonal(&Vector3::new(2.0, 2.0 + 1e-12, 50.0)) * 3.0));
+        let r = crate::so3::exp(&Vector3::new(0.3, -1.2, 2.0));
+        check(&(r * Matrix3::from_diagonal(&Vector3::new(1e-9, 1.0, 1e9))));
+        assert!(svd3(&Matrix3::repeat(f64::NAN)).is_none());
+    }
+}
