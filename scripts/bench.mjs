@@ -150,6 +150,18 @@ export async function bench() {
       check(ratio <= 1.5, `projection (${kind}) ≤ 1.5× three.js per pose at samples ${samples}: ${ratio.toFixed(2)}×`);
     }
   }
+  // The cost of one more pose, without the per-call parts (reading the problem, the energy quadrature).
+  const marginal = (t101, t1001) => (t1001 - t101) / 900;
+  const baseMarginal = marginal(baseline[101], baseline[1001]);
+  for (const kind of ['slab geodesic', 'cube min. acceleration']) {
+    const [a, b] = [101, 1001].map((n) => wasm[`projection, ${kind}, samples ${n}`]?.solveInto);
+    if (a === undefined || b === undefined) continue;
+    const m = marginal(a, b);
+    console.log(
+      `- (for reference) projection (${kind}) per additional pose: ${(m * 1e9).toFixed(0)} ns, ` +
+        `${(m / baseMarginal).toFixed(2)}× the baseline's ${(baseMarginal * 1e9).toFixed(0)} ns`,
+    );
+  }
   const slab101 = wasm['relaxation, slab geodesic, samples 101']?.solve;
   if (slab101 !== undefined) check(slab101 <= 0.3e-3, `relaxation slab geodesic, samples 101 ≤ 0.3 ms: ${format(slab101)}`);
   // wasm's solve parses a JS object; the native figure that does the same work parses JSON text.
