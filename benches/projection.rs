@@ -17,7 +17,7 @@ use se3_motion::{Body, Trajectory};
 fn sample(projection: &Projection, samples: usize) -> f64 {
     let mut p = projection.clone();
     let mut acc = 0.0;
-    p.sample_uniform(samples, |_, _, s| {
+    p.sample_uniform(samples, &mut |_, _, s| {
         acc += s.rotation[(0, 0)] + s.angular_velocity.x + s.position.x;
     });
     acc + p.min_singular_value()

@@ -112,10 +112,11 @@ pub trait Trajectory {
     /// k = 0..samples, in an order of the implementation's choosing; nothing
     /// if `samples` < 2. The default visits in increasing k through
     /// [`Trajectory::state`]; the projection runs two sweeps, from each end.
-    fn sample_uniform(&mut self, samples: usize, mut visit: impl FnMut(usize, f64, &State))
-    where
-        Self: Sized,
-    {
+    ///
+    /// The visitor is a trait object so that each implementation is compiled
+    /// once, not once per caller (it keeps the .wasm small; the call is cheap
+    /// next to a pose).
+    fn sample_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         if samples < 2 {
             return;
         }
@@ -128,10 +129,7 @@ pub trait Trajectory {
 
     /// As [`Trajectory::sample_uniform`], for callers that use only each
     /// state's rotation and position: ω and ḋ may then be approximations.
-    fn sample_poses_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State))
-    where
-        Self: Sized,
-    {
+    fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         self.sample_uniform(samples, visit);
     }
 }

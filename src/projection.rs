@@ -1008,7 +1008,7 @@ impl Projection {
         &mut self,
         samples: usize,
         exactness: Exactness,
-        mut visit: impl FnMut(usize, f64, &State),
+        visit: &mut dyn FnMut(usize, f64, &State),
     ) {
         if samples < 2 {
             return;
@@ -1073,12 +1073,12 @@ impl Trajectory for Projection {
     }
 
     /// See [`Projection::sweep`].
-    fn sample_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+    fn sample_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         self.sweep(samples, Exactness::Full, visit);
     }
 
     /// See [`Projection::sweep`]; ω is then only approximate.
-    fn sample_poses_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+    fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         self.sweep(samples, Exactness::Rotation, visit);
     }
 }

@@ -87,7 +87,7 @@ impl Trajectory for Solved {
         }
     }
 
-    fn sample_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+    fn sample_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         match self {
             Solved::ClosedForm(g) => g.sample_uniform(samples, visit),
             Solved::Projection(p) => p.sample_uniform(samples, visit),
@@ -95,7 +95,7 @@ impl Trajectory for Solved {
         }
     }
 
-    fn sample_poses_uniform(&mut self, samples: usize, visit: impl FnMut(usize, f64, &State)) {
+    fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         match self {
             Solved::ClosedForm(g) => g.sample_poses_uniform(samples, visit),
             Solved::Projection(p) => p.sample_poses_uniform(samples, visit),

@@ -182,7 +182,7 @@ impl Motion {
         };
         // The states may come in any order: store them by index first…
         let mut visits = Visits::new(n);
-        trajectory.sample_uniform(n, |k, t, s| {
+        trajectory.sample_uniform(n, &mut |k, t, s| {
             if !visits.accept(k, t, is_finite(s)) {
                 return;
             }
@@ -265,7 +265,7 @@ pub fn sample_poses_into(
         ));
     }
     let mut visits = Visits::new(samples);
-    trajectory.sample_poses_uniform(samples, |k, t, s| {
+    trajectory.sample_poses_uniform(samples, &mut |k, t, s| {
         if visits.accept(k, t, (s.rotation.sum() + s.position.sum()).is_finite()) {
             write_pose(
                 &mut out[POSE_STRIDE * k..][..POSE_STRIDE],
