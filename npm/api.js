@@ -90,10 +90,10 @@ function motion(h) {
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
 export function solve(problem) {
   if (!ready) throw notReady();
-  const text = encode(problem); // one string: a single crossing into wasm
+  const { text, numbers } = encode(problem); // a single crossing into wasm
   let header;
   try {
-    header = wasm.solveText(text);
+    header = wasm.solveText(text, numbers);
   } catch (error) {
     return rethrow(error);
   }
@@ -106,10 +106,10 @@ export function solve(problem) {
  */
 export function solveInto(problem, poses) {
   if (!ready) throw notReady();
-  const text = encode(problem);
+  const { text, numbers } = encode(problem);
   let header;
   try {
-    header = wasm.solveIntoText(text, poses);
+    header = wasm.solveIntoText(text, numbers, poses);
   } catch (error) {
     return rethrow(error);
   }

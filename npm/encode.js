@@ -1,11 +1,12 @@
-// Encodes a user's problem as one string for the wasm module (its `solveText`):
-// JSON, except that a non-finite number is written as the bare token NaN,
-// Infinity or -Infinity (JSON.stringify would write null and change the error
-// messages). Numbers are written with String(x), JS's shortest round-trip
-// digits, so the Rust side (src/value/parser.rs) reads back the exact double;
-// -0 is written as -0. Strings and keys go through JSON.stringify, which
-// escapes a lone surrogate (the parser turns it into U+FFFD, as the
-// TextEncoder that carries other JS strings into wasm does).
+// Encodes a user's problem for the wasm module (its `solveText`) as one string
+// and one Float64Array: the string is JSON, except that every number is the
+// placeholder `#`, and the numbers go, in order, into the array
+// (src/value/parser.rs reads them back). No decimal conversion on either
+// side, and NaN, ±Infinity and -0 cross as themselves (JSON.stringify would
+// write null for the first three and 0 for -0, changing the error messages).
+// Strings and keys go through JSON.stringify, which escapes a lone surrogate
+// (the parser turns it into U+FFFD, as the TextEncoder that carries other JS
+// strings into wasm does).
 //
 // This is the JS twin of src/wasm/input.rs, with the same limits, the same
 // field paths and the same messages: `undefined` properties are left out,
@@ -54,9 +55,17 @@ function describe(exception) {
   return 'a non-Error value';
 }
 
+// The numbers array, reused between calls (grown as needed). A getter in a
+// problem may call solve() itself; that inner encode then finds it taken
+// (null) and uses a fresh array, so the outer problem's numbers stay intact.
+let spare = new Float64Array(64);
+
 class Encoder {
   constructor() {
     this.out = '';
+    this.numbers = spare ?? new Float64Array(64);
+    spare = null;
+    this.count = 0; // numbers written
     this.nodes = 0;
     // The path to the value being encoded, as keys (strings) and indices
     // (numbers); spelled out only for an error, e.g. `end.rotation[1]`.
@@ -84,8 +93,13 @@ class Encoder {
     if (++this.nodes > MAX_NODES) throw new Failure('problem', `too large: more than ${MAX_NODES} values`);
     switch (typeof value) {
       case 'number':
-        // String(-0) is "0"; the messages tell -0 apart, as the Rust reader does.
-        this.out += value === 0 && 1 / value < 0 ? '-0' : String(value);
+        if (this.count === this.numbers.length) {
+          const grown = new Float64Array(2 * this.count);
+          grown.set(this.numbers);
+          this.numbers = grown;
+        }
+        this.numbers[this.count++] = value;
+        this.out += '#';
         return;
       case 'string':
         this.out += quote(value);
@@ -182,8 +196,10 @@ class Encoder {
 }
 
 /**
- * `value` as the text `solveText` parses (see the top of this file). Throws
- * the bindings' error (field path, reason) for anything that is not plain data.
+ * `value` as the `{ text, numbers }` that `solveText` parses (see the top of
+ * this file); `numbers` is a view of a reused array, valid until the next
+ * call. Throws the bindings' error (field path, reason) for anything that is
+ * not plain data.
  */
 export function encode(value) {
   const encoder = new Encoder();
@@ -194,6 +210,8 @@ export function encode(value) {
       throw new Se3MotionError(`${failure.field}: ${failure.reason}`, { field: failure.field, code: 'invalid-input' });
     }
     throw failure;
+  } finally {
+    spare = encoder.numbers;
   }
-  return encoder.out;
+  return { text: encoder.out, numbers: encoder.numbers.subarray(0, encoder.count) };
 }

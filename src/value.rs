@@ -20,10 +20,9 @@
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 
-mod decimal;
 mod parser;
 
-pub use parser::{parse, NonFinite};
+pub use parser::{encode, parse, PLACEHOLDER};
 
 /// A JSON value, with numbers as `f64` (NaN and ±∞ allowed) and objects as
 /// ordered key–value lists (duplicates kept).

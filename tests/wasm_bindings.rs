@@ -1,13 +1,19 @@
 //! The JS bindings, headless under Node (`cargo test --target wasm32-unknown-unknown`):
-//! parsing through the JS boundary, every error message, hostile values, the
-//! buffer layouts, `solveInto`, and that the module survives any number of bad calls.
+//! the `solveText` / `solveIntoText` exports that npm/api.js calls, fed the
+//! encoding of npm/encode.js (built here by `value::encode`): every core error
+//! message, non-finite numbers, the buffer layouts, `solveIntoText`'s checks of
+//! a hostile pose buffer, and that the module survives any number of bad
+//! calls. (What only a JS value can be, getters, Proxies, BigInts, cycles, is
+//! npm/encode.js's to reject; tests/node/encode.test.mjs checks it.)
 #![cfg(target_arch = "wasm32")]
 
-use js_sys::{Float64Array, Function, Reflect, JSON};
-use se3_motion::wasm;
-use se3_motion::{Error, Problem};
-use wasm_bindgen::{JsCast, JsValue};
+mod wasm_support;
+
+use js_sys::Float64Array;
+use se3_motion::{Error, Problem, Value};
+use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
+use wasm_support::{js, solve_into_value, solve_json, solve_value, thrown, unpack, value, with};
 
 const SLAB: &str = r#"{ "kind": "geodesic", "method": "projection",
   "body": { "inertia": [52, 4, 52], "mass": 12 },
@@ -22,56 +28,43 @@ const CUBE: &str = r#"{ "kind": "minimum-acceleration", "method": "projection",
            "angularVelocity": [2, 1, 1], "velocity": [1, 5, 3] },
   "samples": 21 }"#;
 
-fn parse(json: &str) -> JsValue {
-    JSON::parse(json).expect("test JSON")
-}
-
-/// A JS value built by JS code (for NaN, BigInt, getters, proxies, …).
-fn js(body: &str) -> JsValue {
-    Function::new_no_args(&format!("return ({body});"))
-        .call0(&JsValue::NULL)
-        .expect("test JS")
-}
-
-fn get(object: &JsValue, key: &str) -> JsValue {
-    Reflect::get(object, &key.into()).expect("property")
-}
-
-fn array(object: &JsValue, key: &str) -> Vec<f64> {
-    get(object, key)
-        .dyn_into::<Float64Array>()
-        .unwrap_or_else(|_| panic!("{key} is not a Float64Array"))
-        .to_vec()
-}
-
-/// The thrown value of a failed call: a JS Error named Se3MotionError.
-fn thrown(result: Result<JsValue, JsValue>) -> (String, String, String) {
-    let Err(error) = result else {
-        panic!("expected an error, got a result");
-    };
-    let js_error = error.dyn_ref::<js_sys::Error>().expect("an Error instance");
-    assert_eq!(String::from(js_error.name()), "Se3MotionError");
-    let message = String::from(js_error.message());
-    let field = get(&error, "field").as_string().expect("field");
-    let code = get(&error, "code").as_string().expect("code");
-    assert!(message.starts_with(&format!("{field}: ")), "{message}");
-    (message, field, code)
-}
-
-/// Parsing the same problem through JS gives exactly the error the core gives from JSON.
-fn assert_same_error(json: &str) {
-    let expected: Error = Problem::from_json(json)
+/// The core's error for a value tree (parse, then solve).
+fn core_error(value: &Value) -> Error {
+    Problem::from_value(value)
         .and_then(|p| se3_motion::solve(&p).map(|_| p))
-        .expect_err(json);
-    let (message, field, code) = thrown(wasm::solve(parse(json)));
-    assert_eq!(message, expected.to_string());
-    assert_eq!(field, expected.field());
-    assert_eq!(code, expected.code());
+        .expect_err("an invalid problem")
 }
 
-fn with(json: &str, replace: &str, by: &str) -> String {
-    assert!(json.contains(replace), "{replace}");
-    json.replacen(replace, by, 1)
+/// Through the bindings, exactly the error the core gives for the same tree.
+fn assert_same_error(json: &str) {
+    assert_same_error_of(&value(json), json);
+}
+
+fn assert_same_error_of(value: &Value, label: &str) {
+    let expected = core_error(value);
+    let (message, field, code) = thrown(solve_value(value));
+    assert_eq!(message, expected.to_string(), "{label}");
+    assert_eq!(field, expected.field(), "{label}");
+    assert_eq!(code, expected.code(), "{label}");
+}
+
+/// `value` with the entry at `path` (object keys, then an optional array index) set to `x`.
+fn set(mut value: Value, path: &[&str], index: Option<usize>, x: f64) -> Value {
+    let mut node = &mut value;
+    for key in path {
+        let Value::Object(entries) = node else {
+            panic!("{key}: not an object");
+        };
+        node = &mut entries.iter_mut().find(|(k, _)| k == key).expect("key").1;
+    }
+    if let Some(i) = index {
+        let Value::Array(items) = node else {
+            panic!("not an array");
+        };
+        node = &mut items[i];
+    }
+    *node = Value::Number(x);
+    value
 }
 
 #[wasm_bindgen_test]
@@ -163,46 +156,36 @@ fn every_core_error_comes_through_unchanged() {
 }
 
 #[wasm_bindgen_test]
-fn javascript_only_values_are_clean_errors() {
-    let slab = format!("Object.assign({SLAB}, ");
-    let cases: [(String, &str, &str); 16] = [
-        (format!("{slab}{{ samples: NaN }})"), "samples", "NaN"),
-        (format!("{slab}{{ samples: Infinity }})"), "samples", "Infinity"),
-        (format!("{slab}{{ body: {{ inertia: [52, 4, NaN], mass: 12 }} }})"), "body.inertia[2]", "NaN"),
-        (format!("{slab}{{ samples: 21n }})"), "samples", "BigInt"),
-        (format!("{slab}{{ mesh: Symbol('m') }})"), "mesh", "symbol"),
-        (format!("{slab}{{ body: () => 1 }})"), "body", "function"),
-        ("() => 1".to_string(), "problem", "function"),
-        ("Symbol('p')".to_string(), "problem", "symbol"),
-        ("10n".to_string(), "problem", "BigInt"),
-        (format!("Object.defineProperty({SLAB}, 'end', {{ get() {{ throw new RangeError('nope'); }}, enumerable: true }})"), "end", "nope"),
-        (format!("Object.defineProperty({SLAB}, 'end', {{ get() {{ throw 17; }}, enumerable: true }})"), "end", "threw"),
-        ("new Proxy({}, { ownKeys() { throw new Error('trap'); } })".to_string(), "problem", "trap"),
-        ("(() => { const r = Proxy.revocable({}, {}); r.revoke(); return { start: r.proxy }; })()".to_string(), "start", "revoked"),
-        ("(() => { const o = {}; o.start = o; return o; })()".to_string(), "start.start.start", "nested"),
-        (format!("{slab}{{ start: [0, 0, 0] }})"), "start", "array"),
-        (format!("{slab}{{ start: {{ rotation: {{ x: 0 }}, position: [0, 0, 0] }} }})"), "start.rotation", "object"),
-    ];
-    for (code, field, gist) in &cases {
-        let (message, got_field, error_code) = thrown(wasm::solve(js(code)));
-        assert!(
-            got_field.starts_with(field),
-            "{code}: field {got_field}, wanted {field}"
-        );
-        assert!(message.contains(gist), "{code}: `{message}` lacks `{gist}`");
-        assert_eq!(error_code, "invalid-input", "{code}");
-    }
-}
-
-#[wasm_bindgen_test]
-fn undefined_is_absent_and_typed_arrays_are_arrays() {
-    let plain = wasm::solve(parse(SLAB)).expect("valid");
-    let variant = js(&format!(
-        "Object.assign({SLAB}, {{ mesh: undefined, body: {{ inertia: new Float64Array([52, 4, 52]), mass: 12 }} }})"
-    ));
-    let other = wasm::solve(variant).expect("valid");
-    for key in ["poses", "quaternions", "rotationVectors"] {
-        assert_eq!(array(&plain, key), array(&other, key), "{key}");
+fn non_finite_and_negative_zero_numbers_reach_the_core_as_themselves() {
+    let slab = value(SLAB);
+    for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0] {
+        for (path, index, field) in [
+            (&["samples"][..], None, "samples"),
+            (&["body", "inertia"][..], Some(2), "body.inertia[2]"),
+            (&["body", "mass"][..], None, "body.mass"),
+            (&["end", "position"][..], Some(1), "end.position[1]"),
+        ] {
+            let problem = set(slab.clone(), path, index, x);
+            let label = format!("{field} = {x}");
+            if x == 0.0 && field == "end.position[1]" {
+                // A valid −0 (the parser's tests check that it arrives with its sign).
+                let u = unpack(&solve_value(&problem).expect("solves"), true);
+                assert_eq!(u.array("positions")[3 * 20 + 1], 0.0);
+                continue;
+            }
+            assert_same_error_of(&problem, &label);
+            let (message, got, _) = thrown(solve_value(&problem));
+            assert_eq!(got, field, "{label}");
+            // JSON.stringify would have made NaN and ±Infinity null, and -0 plain 0.
+            let spelled = match x {
+                x if x.is_nan() => "NaN",
+                f64::INFINITY => "Infinity",
+                f64::NEG_INFINITY => "-Infinity",
+                _ => "-0",
+            };
+            assert!(message.contains(spelled), "{label}: {message}");
+            assert!(!message.contains("null"), "{label}: {message}");
+        }
     }
 }
 
@@ -210,54 +193,25 @@ fn undefined_is_absent_and_typed_arrays_are_arrays() {
 fn the_result_is_the_core_motion_bit_for_bit() {
     for json in [SLAB, CUBE] {
         let motion = se3_motion::solve(&Problem::from_json(json).expect("valid")).expect("solves");
-        let js = wasm::solve(parse(json)).expect("solves");
-        assert_eq!(array(&js, "times"), motion.times);
-        assert_eq!(array(&js, "poses"), motion.poses);
-        assert_eq!(array(&js, "positions"), motion.positions);
-        assert_eq!(array(&js, "quaternions"), motion.quaternions);
-        assert_eq!(array(&js, "rotationVectors"), motion.rotation_vectors);
-        assert_eq!(array(&js, "angularVelocities"), motion.angular_velocities);
-        assert_eq!(array(&js, "velocities"), motion.velocities);
-        assert_eq!(get(&js, "energy").as_f64(), Some(motion.energy));
-        assert_eq!(
-            get(&js, "iterations").as_f64(),
-            Some(motion.iterations as f64)
-        );
-        assert_eq!(get(&js, "residual").as_f64(), Some(motion.residual));
-        assert_eq!(get(&js, "samples").as_f64(), Some(21.0));
-        assert_eq!(
-            get(&js, "kind").as_string().as_deref(),
-            Some(motion.kind.as_str())
-        );
-        assert_eq!(
-            get(&js, "method").as_string().as_deref(),
-            Some(motion.method.as_str())
-        );
-        assert_eq!(
-            get(&js, "minSingularValue").as_f64(),
-            motion.min_singular_value
-        );
-        assert_eq!(get(&js, "mesh").as_f64(), motion.mesh.map(|m| m as f64));
-        assert_eq!(
-            get(&js, "branch").as_string().as_deref(),
-            motion.branch.map(|b| b.as_str())
-        );
+        let header = solve_json(json).expect("solves");
+        wasm_support::assert_is_motion(&unpack(&header, true), &motion, json);
+        assert_eq!(unpack(&header, true).samples, 21);
     }
 }
 
 #[wasm_bindgen_test]
 fn buffer_layouts() {
-    let js = wasm::solve(parse(CUBE)).expect("solves");
+    let u = unpack(&solve_json(CUBE).expect("solves"), true);
     let (poses, positions, quaternions) = (
-        array(&js, "poses"),
-        array(&js, "positions"),
-        array(&js, "quaternions"),
+        u.array("poses"),
+        u.array("positions"),
+        u.array("quaternions"),
     );
     let (sigma, omega, velocity, times) = (
-        array(&js, "rotationVectors"),
-        array(&js, "angularVelocities"),
-        array(&js, "velocities"),
-        array(&js, "times"),
+        u.array("rotationVectors"),
+        u.array("angularVelocities"),
+        u.array("velocities"),
+        u.array("times"),
     );
     let n = 21;
     assert_eq!(
@@ -299,23 +253,28 @@ fn buffer_layouts() {
 
 #[wasm_bindgen_test]
 fn solve_into_writes_the_poses_and_returns_the_scalars() {
-    let full = wasm::solve(parse(CUBE)).expect("solves");
+    let cube = value(CUBE);
+    let full = unpack(&solve_value(&cube).expect("solves"), true);
     let poses = Float64Array::new_with_length(16 * 21);
     poses.fill(f64::NAN, 0, 16 * 21);
-    let summary = wasm::solve_into(parse(CUBE), poses.clone().into()).expect("solves");
-    assert_eq!(poses.to_vec(), array(&full, "poses"));
-    for key in [
-        "kind",
-        "method",
-        "samples",
-        "energy",
-        "iterations",
-        "residual",
-        "minSingularValue",
-    ] {
-        assert!(get(&summary, key).loose_eq(&get(&full, key)), "{key}");
-    }
-    assert!(get(&summary, "poses").is_undefined());
+    let summary = unpack(
+        &solve_into_value(&cube, &poses.clone().into()).expect("solves"),
+        false,
+    );
+    assert_eq!(poses.to_vec(), full.array("poses"));
+    assert_eq!(
+        (
+            summary.kind.as_str(),
+            summary.method.as_str(),
+            summary.samples
+        ),
+        (full.kind.as_str(), full.method.as_str(), full.samples)
+    );
+    assert_eq!(summary.energy.to_bits(), full.energy.to_bits());
+    assert_eq!(summary.iterations, full.iterations);
+    assert_eq!(summary.residual.to_bits(), full.residual.to_bits());
+    assert_eq!(summary.min_singular_value, full.min_singular_value);
+    assert!(summary.arrays.is_empty());
 
     for (bad, gist) in [
         (JsValue::UNDEFINED, "undefined"),
@@ -337,30 +296,38 @@ fn solve_into_writes_the_poses_and_returns_the_scalars() {
             "could not be written",
         ),
     ] {
-        let (message, field, code) = thrown(wasm::solve_into(parse(CUBE), bad));
+        let (message, field, code) = thrown(solve_into_value(&cube, &bad));
         assert_eq!((field.as_str(), code.as_str()), ("poses", "invalid-input"));
         assert!(message.contains(gist), "`{message}` lacks `{gist}`");
         if gist != "could not be written" {
             assert!(message.contains("16 × samples = 336"), "{message}");
         }
     }
+    // A bad problem is reported before the buffer is looked at.
+    let bad_problem = value(&with(CUBE, r#""samples": 21"#, r#""samples": 3.5"#));
+    let (_, field, _) = thrown(solve_into_value(&bad_problem, &JsValue::UNDEFINED));
+    assert_eq!(field, "samples");
 }
 
 #[wasm_bindgen_test]
 fn the_module_keeps_working_after_many_bad_calls() {
-    let before = wasm::solve(parse(SLAB)).expect("solves");
+    let before = unpack(&solve_json(SLAB).expect("solves"), true);
     let bad = [
-        js("null"),
-        js("Object.defineProperty({}, 'kind', { get() { throw new Error('x'); }, enumerable: true })"),
-        js("(() => { const o = {}; o.a = o; return o; })()"),
-        parse(&with(SLAB, r#""samples": 21"#, r#""samples": 3.5"#)),
-        parse(&with(SLAB, r#""inertia": [52, 4, 52]"#, r#""inertia": [1, 1, 3]"#)),
+        value("null"),
+        value(&with(SLAB, r#""samples": 21"#, r#""samples": 3.5"#)),
+        value(&with(
+            SLAB,
+            r#""inertia": [52, 4, 52]"#,
+            r#""inertia": [1, 1, 3]"#,
+        )),
+        set(value(SLAB), &["samples"], None, f64::NAN),
     ];
     for round in 0..2000 {
-        let _ = thrown(wasm::solve(bad[round % bad.len()].clone()));
+        let _ = thrown(solve_value(&bad[round % bad.len()]));
+        let _ = thrown(se3_motion::wasm::solve_text("{\"samples\": #", &[21.0]));
     }
-    let after = wasm::solve(parse(SLAB)).expect("solves");
+    let after = unpack(&solve_json(SLAB).expect("solves"), true);
     for key in ["poses", "quaternions", "angularVelocities"] {
-        assert_eq!(array(&before, key), array(&after, key), "{key}");
+        assert_eq!(before.array(key), after.array(key), "{key}");
     }
 }

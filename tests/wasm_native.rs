@@ -6,7 +6,9 @@
 //! does it, and passes the binary's path in SE3_MOTION_CLI).
 #![cfg(target_arch = "wasm32")]
 
-use js_sys::{Float64Array, Function, Reflect, JSON};
+mod wasm_support;
+
+use js_sys::{Float64Array, Function, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
 
@@ -71,8 +73,9 @@ fn close(a: f64, b: f64) -> bool {
 fn wasm_agrees_with_native_to_1e_12_on_the_paper_cases() {
     for problem in problems() {
         let expected = native(&problem);
-        let wasm = se3_motion::wasm::solve(JSON::parse(&problem).expect("JSON"))
-            .unwrap_or_else(|e| panic!("{problem}: {e:?}"));
+        let header =
+            wasm_support::solve_json(&problem).unwrap_or_else(|e| panic!("{problem}: {e:?}"));
+        let wasm = wasm_support::to_object(&wasm_support::unpack(&header, true));
         for key in ["kind", "method", "branch", "mesh", "iterations"] {
             assert!(
                 get(&wasm, key).loose_eq(&get(&expected, key)),

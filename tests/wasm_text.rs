@@ -1,16 +1,19 @@
-//! The npm package's one-string path, headless under Node: `solveText` /
-//! `solveIntoText` (JSON with bare `NaN` / `Infinity` tokens, parsed by
-//! `value::parse`) against the raw `solve` / `solveInto` exports (the same
-//! value read from JS through catching imports), the packed result header
-//! against the core's motion, and malformed text.
+//! The npm package's encoding, headless under Node: `solveText` /
+//! `solveIntoText` fed JSON-like text whose numbers are `#` placeholders, the
+//! numbers beside it (npm/encode.js's format, built here by `value::encode`),
+//! against the core solving the same value tree natively; exact numbers;
+//! strings with escapes and lone surrogates; the packed result header; and
+//! malformed text.
 #![cfg(target_arch = "wasm32")]
 
-use js_sys::{Float64Array, Function, Reflect};
-use se3_motion::value::{parse, NonFinite};
+mod wasm_support;
+
+use js_sys::Float64Array;
+use se3_motion::value::encode;
 use se3_motion::wasm::{self, packed};
 use se3_motion::{Problem, Value};
-use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
+use wasm_support::{assert_is_motion, error_of, solve_value, thrown, unpack, value, with};
 
 const SLAB: &str = r#"{"kind": "geodesic", "method": "projection",
   "body": {"inertia": [52, 4, 52], "mass": 12},
@@ -25,147 +28,44 @@ const CUBE: &str = r#"{"kind": "minimum-acceleration", "method": "relaxation",
           "angularVelocity": [2, 1, 1], "velocity": [1, 5, 3]},
   "samples": 21}"#;
 
-/// A JS value built by JS code.
-fn js(body: &str) -> JsValue {
-    Function::new_no_args(&format!("return ({body});"))
-        .call0(&JsValue::NULL)
-        .expect("test JS")
-}
-
-fn get(object: &JsValue, key: &str) -> JsValue {
-    Reflect::get(object, &key.into()).expect("property")
-}
-
-/// `(message, field, code)` of a thrown error.
-fn error_of(error: &JsValue) -> (String, String, String) {
-    let js_error = error.dyn_ref::<js_sys::Error>().expect("an Error instance");
-    assert_eq!(String::from(js_error.name()), "Se3MotionError");
-    let field = get(error, "field").as_string().expect("field");
-    let code = get(error, "code").as_string().expect("code");
-    (String::from(js_error.message()), field, code)
-}
-
-fn with(json: &str, replace: &str, by: &str) -> String {
-    assert!(json.contains(replace), "{replace}");
-    json.replacen(replace, by, 1)
-}
-
-/// The header's scalars and arrays, as `solve` names them.
-struct Unpacked {
-    scalars: Vec<(&'static str, Option<JsValue>)>,
-    arrays: Vec<(&'static str, Vec<f64>)>,
-}
-
-fn unpack(header: &Float64Array, with_arrays: bool) -> Unpacked {
-    let h = header.to_vec();
-    assert_eq!(h.len(), packed::HEADER_LEN);
-    let names: Vec<Vec<&str>> = packed::NAMES
-        .split(';')
-        .map(|g| g.split(',').collect())
-        .collect();
-    let name =
-        |group: usize, index: f64| -> JsValue { JsValue::from_str(names[group][index as usize]) };
-    let n = h[packed::H_SAMPLES] as usize;
-    let scalars = vec![
-        ("kind", Some(name(0, h[packed::H_KIND]))),
-        ("method", Some(name(1, h[packed::H_METHOD]))),
-        ("samples", Some(JsValue::from(n as f64))),
-        ("energy", Some(JsValue::from(h[packed::H_ENERGY]))),
-        ("iterations", Some(JsValue::from(h[packed::H_ITERATIONS]))),
-        ("residual", Some(JsValue::from(h[packed::H_RESIDUAL]))),
-        (
-            "mesh",
-            (h[packed::H_MESH] >= 0.0).then(|| JsValue::from(h[packed::H_MESH])),
-        ),
-        (
-            "branch",
-            (h[packed::H_BRANCH] >= 0.0).then(|| name(2, h[packed::H_BRANCH])),
-        ),
-        (
-            "minSingularValue",
-            (h[packed::H_HAS_MIN_SINGULAR_VALUE] == 1.0)
-                .then(|| JsValue::from(h[packed::H_MIN_SINGULAR_VALUE])),
-        ),
-    ];
-    let mut arrays = Vec::new();
-    if with_arrays {
-        let memory = header.buffer();
-        let fields = [
-            ("times", 1),
-            ("poses", 16),
-            ("positions", 3),
-            ("quaternions", 4),
-            ("rotationVectors", 3),
-            ("angularVelocities", 3),
-            ("velocities", 3),
-        ];
-        for (i, (key, stride)) in fields.into_iter().enumerate() {
-            let offset = h[packed::H_ARRAYS + i] as u32;
-            assert!(offset > 0 && offset % 8 == 0, "{key} at {offset}");
-            let view =
-                Float64Array::new_with_byte_offset_and_length(&memory, offset, (stride * n) as u32);
-            arrays.push((key, view.to_vec()));
+/// Text and numbers solve exactly as the core solves the tree they encode,
+/// through `solveText` and `solveIntoText`; or fail with the core's error.
+fn assert_as_core(text: &str, numbers: &[f64], tree: &Value) {
+    let core = Problem::from_value(tree).and_then(|p| se3_motion::solve(&p).map(|m| (p, m)));
+    match (wasm::solve_text(text, numbers), &core) {
+        (Ok(header), Ok((_, motion))) => assert_is_motion(&unpack(&header, true), motion, text),
+        (Err(error), Err(expected)) => {
+            let (message, field, code) = error_of(&error);
+            assert_eq!(message, expected.to_string(), "{text}");
+            assert_eq!(
+                (field.as_str(), code.as_str()),
+                (expected.field(), expected.code())
+            );
         }
-    } else {
-        assert!(h[packed::H_ARRAYS..].iter().all(|&x| x == 0.0));
+        (a, b) => panic!("{text}: bindings ok {}, core ok {}", a.is_ok(), b.is_ok()),
     }
-    Unpacked { scalars, arrays }
-}
-
-/// The header of `solveText(text)` says exactly what `solve(value)` returns.
-fn assert_header_is_object(header: &Float64Array, object: &JsValue, with_arrays: bool) {
-    let unpacked = unpack(header, with_arrays);
-    for (key, value) in &unpacked.scalars {
-        let expected = get(object, key);
-        match value {
-            // NaN never occurs in a result; a bit-exact comparison of numbers.
-            Some(v) => assert!(
-                js_sys::Object::is(v, &expected),
-                "{key}: {v:?} vs {expected:?}"
-            ),
-            None => assert!(expected.is_undefined(), "{key} should be absent"),
-        }
-    }
-    for (key, values) in &unpacked.arrays {
-        let expected = get(object, key)
-            .dyn_into::<Float64Array>()
-            .expect("a Float64Array")
-            .to_vec();
-        assert_eq!(values.len(), expected.len(), "{key}");
-        for (a, b) in values.iter().zip(&expected) {
-            assert_eq!(a.to_bits(), b.to_bits(), "{key}");
-        }
-    }
-}
-
-/// Text and the JS value it encodes: the same result or the same error, for
-/// `solve` and for `solveInto`.
-fn assert_same(text: &str, value: &JsValue) {
-    match (wasm::solve_text(text), wasm::solve(value.clone())) {
-        (Ok(header), Ok(object)) => assert_header_is_object(&header, &object, true),
-        (Err(a), Err(b)) => assert_eq!(error_of(&a), error_of(&b), "{text}"),
-        (a, b) => panic!("{text}: text {:?}, reader {:?}", a.is_ok(), b.is_ok()),
-    }
-    let samples = Problem::from_value(&parse(text, NonFinite::Accept).unwrap_or_default())
-        .map(|p| p.samples())
-        .unwrap_or(21);
-    let (a, b) = (
-        Float64Array::new_with_length(16 * samples as u32),
-        Float64Array::new_with_length(16 * samples as u32),
-    );
+    let samples = core.as_ref().map_or(21, |(p, _)| p.samples());
+    let poses = Float64Array::new_with_length(16 * samples as u32);
     match (
-        wasm::solve_into_text(text, a.clone().into()),
-        wasm::solve_into(value.clone(), b.clone().into()),
+        wasm::solve_into_text(text, numbers, poses.clone().into()),
+        &core,
     ) {
-        (Ok(header), Ok(object)) => assert_header_is_object(&header, &object, false),
-        (Err(x), Err(y)) => assert_eq!(error_of(&x), error_of(&y), "{text} (into)"),
-        (x, y) => panic!(
-            "{text} (into): text {:?}, reader {:?}",
-            x.is_ok(),
-            y.is_ok()
+        (Ok(header), Ok((_, motion))) => {
+            assert_is_motion(&unpack(&header, false), motion, text);
+            assert_eq!(poses.to_vec(), motion.poses, "{text}: poses");
+        }
+        (Err(error), Err(expected)) => assert_eq!(error_of(&error).0, expected.to_string()),
+        (a, b) => panic!(
+            "{text} (into): bindings ok {}, core ok {}",
+            a.is_ok(),
+            b.is_ok()
         ),
     }
-    assert_eq!(a.to_vec(), b.to_vec(), "{text}: poses");
+}
+
+fn assert_tree_as_core(tree: &Value) {
+    let (text, numbers) = encode(tree);
+    assert_as_core(&text, &numbers, tree);
 }
 
 #[wasm_bindgen_test]
@@ -185,8 +85,8 @@ fn names_are_the_cores() {
 }
 
 #[wasm_bindgen_test]
-fn valid_problems_agree_with_the_reader_and_the_core() {
-    for text in [
+fn valid_problems_are_the_core_motion_bit_for_bit() {
+    for json in [
         SLAB,
         CUBE,
         &with(
@@ -195,114 +95,151 @@ fn valid_problems_agree_with_the_reader_and_the_core() {
             r#""method": "projection""#,
         ),
     ] {
-        assert_same(text, &js(text));
-        // And with the native-format parse: the motion is the core's, bit for bit.
-        let motion = se3_motion::solve(&Problem::from_json(text).expect("valid")).expect("solves");
-        let header = wasm::solve_text(text).expect("solves");
-        let unpacked = unpack(&header, true);
-        assert_eq!(unpacked.arrays[0].1, motion.times);
-        assert_eq!(unpacked.arrays[1].1, motion.poses);
-        assert_eq!(unpacked.arrays[6].1, motion.velocities);
-        let h = header.to_vec();
-        assert_eq!(h[packed::H_ENERGY].to_bits(), motion.energy.to_bits());
-        assert_eq!(h[packed::H_MESH], motion.mesh.map_or(-1.0, |m| m as f64));
+        assert_tree_as_core(&value(json));
+        // And the tree is the one the native JSON reader makes.
+        let motion = se3_motion::solve(&Problem::from_json(json).expect("valid")).expect("solves");
+        let header = solve_value(&value(json)).expect("solves");
+        assert_is_motion(&unpack(&header, true), &motion, json);
     }
 }
 
 #[wasm_bindgen_test]
-fn javascript_numbers_spelled_as_tokens() {
-    let cases = [
-        (r#""samples": NaN"#, "samples: NaN"),
-        (r#""samples": Infinity"#, "samples: Infinity"),
-        (r#""samples": -Infinity"#, "samples: -Infinity"),
-        (r#""samples": -0"#, "samples: -0"),
-        (r#""samples": 1e+21"#, "samples: 1e21"),
-        (r#""samples": 5e-324"#, "samples: 5e-324"),
-        (
-            r#""samples": 1.7976931348623157e+308"#,
-            "samples: 1.7976931348623157e308",
-        ),
-        (
-            r#""samples": 21, "tolerance": NaN"#,
-            "samples: 21, tolerance: NaN",
-        ),
-        (
-            r#""samples": 21, "mesh": -Infinity"#,
-            "samples: 21, mesh: -Infinity",
-        ),
-    ];
-    for (text_field, js_field) in cases {
-        let text = with(SLAB, r#""samples": 21"#, text_field);
-        let value = js(&format!("Object.assign({SLAB}, {{ {js_field} }})"));
-        assert_same(&text, &value);
-        // Strict JSON (the CLI, Problem::from_json) does not take the tokens.
-        if text_field.contains("NaN") || text_field.contains("Infinity") {
-            let strict = Problem::from_json(&text).expect_err("strict JSON");
-            assert_eq!(strict.field(), "problem", "{text_field}");
-            assert!(parse(&text, NonFinite::Reject).is_err());
+fn numbers_cross_bit_for_bit() {
+    // Where a number ends up in the result unchanged (the final position is
+    // d(1) exactly), it must come out with the bits it went in with.
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    for _ in 0..40 {
+        let scale = 10f64.powi((next() % 30) as i32 - 15);
+        let x = (next() as f64 / u64::MAX as f64 - 0.5) * scale;
+        let position = [x, -x / 3.0, 7.0 * x];
+        let mut tree = value(SLAB);
+        if let Some(Value::Object(end)) = tree.get("end").cloned() {
+            let end: Vec<(String, Value)> = end
+                .into_iter()
+                .map(|(k, v)| match k.as_str() {
+                    "position" => (k, Value::from(position.to_vec())),
+                    _ => (k, v),
+                })
+                .collect();
+            if let Value::Object(entries) = &mut tree {
+                for (k, v) in entries.iter_mut() {
+                    if k == "end" {
+                        *v = Value::Object(end.clone());
+                    }
+                }
+            }
         }
+        let json = format!("{position:?}");
+        assert_tree_as_core(&tree);
+        let u = unpack(&solve_value(&tree).expect("solves"), true);
+        let end: Vec<u64> = u.array("positions")[60..]
+            .iter()
+            .map(|v| v.to_bits())
+            .collect();
+        let given: Vec<u64> = position.iter().map(|v| v.to_bits()).collect();
+        assert_eq!(end, given, "{json}");
     }
-    // Non-finite numbers stay numbers in the tree.
-    let v = parse(r#"[NaN, -Infinity]"#, NonFinite::Accept).expect("parses");
-    assert!(
-        matches!(&v, Value::Array(items) if matches!(items[0], Value::Number(x) if x.is_nan()))
-    );
+    // Extremes as the core sees them: errors, with the numbers spelled as JS would.
+    for samples in [-0.0, 1e21, 5e-324, f64::MAX, 9007199254740994.0, 3.5] {
+        let (text, mut numbers) = encode(&value(SLAB));
+        let last = numbers.len() - 1; // "samples" is the last number of SLAB
+        numbers[last] = samples;
+        let tree = se3_motion::value::parse(&text, &numbers).expect("parses");
+        assert_as_core(&text, &numbers, &tree);
+        assert_eq!(thrown(wasm::solve_text(&text, &numbers)).1, "samples");
+    }
 }
 
 #[wasm_bindgen_test]
-fn strings_keys_and_surrogates() {
-    // JSON.stringify escapes a lone surrogate; the reader's strings pass through
-    // TextEncoder. Both give U+FFFD.
-    let cases = [
-        r#""kind": "geo\ud800desic""#,
-        r#""kind": "\udfff""#,
-        r#""kind": "\ud83d\ude00""#,
-        r#""kind": "\ud800\ud800x""#,
-        r#""kind": "é\n\"\\""#,
-        r#""kind": "geodesic", "\ud800": 1"#,
-        r#""kind": "geodesic", "\udc00\ud800": 1"#,
-        r#""kind": "geodesic", "__proto__": 1"#,
-        r#""kind": "geodesic", "__proto__": {"kind": 1}"#,
-        r#""kind": "geodesic", "": null"#,
+fn strings_keys_and_surrogates_read_as_javascript_strings_do() {
+    // The string literals JSON.stringify writes for JS strings, lone surrogates
+    // escaped. Expected: the JS string JSON.parse makes of the literal, carried
+    // into Rust by wasm-bindgen (TextEncoder: a lone surrogate becomes U+FFFD).
+    let literals = [
+        r#""geo\ud800desic""#,
+        r#""\udfff""#,
+        r#""\ud83d\ude00""#,
+        r#""\ud800\ud800x""#,
+        r#""é\n\"\\""#,
+        r#""__proto__""#,
+        r#""""#,
+        r##""#""##,
     ];
-    for field in cases {
-        let text = with(SLAB, r#""kind": "geodesic""#, field);
-        // JSON.parse makes the JS value a user could have: lone surrogates in
-        // its strings, an own "__proto__" property.
-        let value = js_sys::JSON::parse(&text).expect("JSON");
-        assert_same(&text, &value);
+    let slab = value(SLAB);
+    let (slab_text, slab_numbers) = encode(&slab);
+    for literal in literals {
+        let expected = js_sys::JSON::parse(literal)
+            .expect("JSON")
+            .as_string()
+            .expect("a string");
+        // As the value of `kind`.
+        let text = with(
+            &slab_text,
+            r#""kind":"geodesic""#,
+            &format!(r#""kind":{literal}"#),
+        );
+        let mut tree = slab.clone();
+        if let Value::Object(entries) = &mut tree {
+            entries[0].1 = Value::String(expected.clone());
+        }
+        assert_as_core(&text, &slab_numbers, &tree);
+        // As an extra key, with a number.
+        let text = format!("{},{literal}:#}}", slab_text.trim_end_matches('}'));
+        let mut numbers = slab_numbers.clone();
+        numbers.push(1.0);
+        let mut tree = slab.clone();
+        if let Value::Object(entries) = &mut tree {
+            entries.push((expected, Value::Number(1.0)));
+        }
+        assert_as_core(&text, &numbers, &tree);
     }
 }
 
 #[wasm_bindgen_test]
 fn malformed_text_is_a_clean_error_and_the_module_keeps_working() {
-    let before = wasm::solve_text(SLAB).expect("solves").to_vec();
+    let (slab_text, slab_numbers) = encode(&value(SLAB));
+    let before = wasm::solve_text(&slab_text, &slab_numbers)
+        .expect("solves")
+        .to_vec();
     let deep = "[".repeat(100_000);
-    let bad = [
-        "",
-        "{",
-        "[1,]",
-        "NaNa",
-        "{\"a\" 1}",
-        "\"\\x\"",
-        "\"\u{1}\"",
-        "1e400",
-        "nan",
-        "01",
-        "[1] x",
-        &deep,
+    let bad: [(&str, &[f64]); 14] = [
+        ("", &[]),
+        ("{", &[]),
+        ("[#,]", &[1.0]),
+        ("[#, #]", &[1.0]),
+        ("[#]", &[1.0, 2.0]),
+        ("1", &[]),
+        ("NaN", &[]),
+        ("-#", &[1.0]),
+        ("{\"a\" #}", &[1.0]),
+        ("\"\\x\"", &[]),
+        ("\"\u{1}\"", &[]),
+        ("nan", &[]),
+        ("[#] x", &[1.0]),
+        (&deep, &[]),
     ];
-    for text in bad {
-        let (message, field, code) = error_of(&wasm::solve_text(text).expect_err(text));
+    for (text, numbers) in bad {
+        let (message, field, code) = thrown(wasm::solve_text(text, numbers));
         assert_eq!(
             (field.as_str(), code.as_str()),
             ("problem", "invalid-input")
         );
-        assert!(message.starts_with("problem: invalid JSON: "), "{message}");
-        let into = wasm::solve_into_text(text, Float64Array::new_with_length(16).into());
+        assert!(
+            message.starts_with("problem: invalid encoding: "),
+            "{message}"
+        );
+        let into = wasm::solve_into_text(text, numbers, Float64Array::new_with_length(16).into());
         assert_eq!(error_of(&into.expect_err(text)).1, "problem");
     }
     // The header of a later call is the same motion again.
-    let after = wasm::solve_text(SLAB).expect("solves").to_vec();
+    let after = wasm::solve_text(&slab_text, &slab_numbers)
+        .expect("solves")
+        .to_vec();
     assert_eq!(before[..packed::H_ARRAYS], after[..packed::H_ARRAYS]);
 }

@@ -1,56 +1,53 @@
-//! A JSON text → [`Value`] parser, with one explicit extension: the bare
-//! tokens `NaN`, `Infinity` and `-Infinity` ([`NonFinite::Accept`]).
+//! The npm encoder's text → [`Value`] parser: JSON's grammar, except that
+//! every number is the placeholder `#` and its value comes, in order, from a
+//! separate `f64` array.
 //!
-//! The npm entry points encode a JS problem as one string (npm/encode.js),
-//! so that it crosses into wasm in one call instead of hundreds. JSON cannot
-//! spell a non-finite number (`JSON.stringify` writes `null`, which would
-//! change the error messages), so the encoder writes the bare tokens and the
-//! wasm bindings parse with [`NonFinite::Accept`]. Everything else stays
-//! strict ([`NonFinite::Reject`]): `Problem::from_json` and the CLI do not
-//! accept the tokens.
+//! npm/encode.js walks a JS problem once and hands it to wasm as one string
+//! plus one `Float64Array` (one crossing instead of hundreds). Keeping the
+//! numbers out of the text means no decimal conversion on either side (JS's
+//! `String(x)` and a correctly rounded decimal reader, about 5 KiB of wasm),
+//! and NaN, ±Infinity and −0 travel as themselves: JSON cannot spell them.
 //!
-//! Beyond RFC 8259's grammar, which this follows exactly:
-//! - numbers are read exactly (correctly rounded, see [`super::decimal`]), `-0`
-//!   is negative zero (as in JS), and a number too large for `f64` is an error;
+//! Beyond RFC 8259's grammar, which this follows exactly otherwise:
+//! - a number is `#` (no digits, no sign); a `#` beyond the array, or a number
+//!   left over at the end, is an error;
 //! - an escaped lone surrogate (`"\ud800"`, which `JSON.stringify` writes for a
 //!   lone surrogate in a JS string) becomes U+FFFD, as the `TextEncoder` that
 //!   carries every other JS string into wasm makes it;
 //! - object keys keep their order and duplicates, as [`Value`] does.
+//!
+//! [`encode`] is the Rust twin of npm/encode.js's output format, for tests and
+//! for native callers that want to feed the wasm entry points.
 
-use super::{decimal, Value};
+use super::Value;
 use crate::error::{Error, Result};
 
-/// Whether [`parse`] accepts the bare tokens `NaN`, `Infinity` and `-Infinity`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum NonFinite {
-    /// Strict JSON: the tokens are a syntax error.
-    Reject,
-    /// The npm encoder's dialect: the tokens are the numbers JS spells so.
-    Accept,
-}
+/// The number placeholder.
+pub const PLACEHOLDER: u8 = b'#';
 
 /// Deepest nesting of arrays and objects (serde_json's limit): the parser
 /// recurses, and a hostile text must not exhaust the stack.
 const MAX_DEPTH: usize = 128;
 
-/// Parses one JSON value (surrounded by optional whitespace) from `text`.
+/// Parses one value (surrounded by optional whitespace) from `text`, taking
+/// the numbers from `numbers` in order.
 ///
 /// A syntax error is an [`Error::InvalidInput`] on field `problem`:
-/// `invalid JSON: <what> at line L column C` (C counts characters).
+/// `invalid encoding: <what> at line L column C` (C counts characters).
 ///
 /// ```
-/// use se3_motion::value::{parse, NonFinite};
+/// use se3_motion::value::parse;
 /// use se3_motion::Value;
-/// let v = parse(r#"{"samples": NaN}"#, NonFinite::Accept).unwrap();
+/// let v = parse(r#"{"samples": #, "end": [#, #]}"#, &[f64::NAN, -0.0, 1e300]).unwrap();
 /// assert!(matches!(v.get("samples"), Some(Value::Number(x)) if x.is_nan()));
-/// assert!(parse(r#"{"samples": NaN}"#, NonFinite::Reject).is_err());
+/// assert!(parse(r#"{"samples": 3}"#, &[]).is_err());
 /// ```
-pub fn parse(text: &str, non_finite: NonFinite) -> Result<Value> {
+pub fn parse(text: &str, numbers: &[f64]) -> Result<Value> {
     let mut parser = Parser {
         text,
         bytes: text.as_bytes(),
         at: 0,
-        non_finite,
+        numbers: numbers.iter(),
         depth: 0,
     };
     parser.whitespace();
@@ -59,7 +56,52 @@ pub fn parse(text: &str, non_finite: NonFinite) -> Result<Value> {
     if parser.at < parser.bytes.len() {
         return Err(parser.error("trailing characters"));
     }
+    if parser.numbers.len() > 0 {
+        return Err(parser.error("more numbers than placeholders"));
+    }
     Ok(value)
+}
+
+/// `value` as the text and numbers [`parse`] reads back (the format of
+/// npm/encode.js): `parse(&text, &numbers) == Ok(value.clone())`, NaN aside
+/// (NaN ≠ NaN), and −0 kept.
+pub fn encode(value: &Value) -> (String, Vec<f64>) {
+    fn walk(value: &Value, text: &mut String, numbers: &mut Vec<f64>) {
+        match value {
+            Value::Null => text.push_str("null"),
+            Value::Bool(b) => text.push_str(if *b { "true" } else { "false" }),
+            Value::Number(x) => {
+                text.push(char::from(PLACEHOLDER));
+                numbers.push(*x);
+            }
+            Value::String(s) => text.push_str(&super::quote(s)),
+            Value::Array(items) => {
+                text.push('[');
+                for (i, item) in items.iter().enumerate() {
+                    if i > 0 {
+                        text.push(',');
+                    }
+                    walk(item, text, numbers);
+                }
+                text.push(']');
+            }
+            Value::Object(entries) => {
+                text.push('{');
+                for (i, (key, item)) in entries.iter().enumerate() {
+                    if i > 0 {
+                        text.push(',');
+                    }
+                    text.push_str(&super::quote(key));
+                    text.push(':');
+                    walk(item, text, numbers);
+                }
+                text.push('}');
+            }
+        }
+    }
+    let (mut text, mut numbers) = (String::new(), Vec::new());
+    walk(value, &mut text, &mut numbers);
+    (text, numbers)
 }
 
 struct Parser<'a> {
@@ -67,7 +109,8 @@ struct Parser<'a> {
     bytes: &'a [u8],
     /// Byte offset of the next unread byte; always on a character boundary.
     at: usize,
-    non_finite: NonFinite,
+    /// The numbers not yet taken by a placeholder.
+    numbers: std::slice::Iter<'a, f64>,
     depth: usize,
 }
 
@@ -96,7 +139,7 @@ impl Parser<'_> {
         }
         Error::invalid(
             "problem",
-            format!("invalid JSON: {what} at line {line} column {column}"),
+            format!("invalid encoding: {what} at line {line} column {column}"),
         )
     }
 
@@ -111,7 +154,6 @@ impl Parser<'_> {
     }
 
     fn value(&mut self) -> Result<Value> {
-        let accept = self.non_finite == NonFinite::Accept;
         match self.peek() {
             None => Err(self.error("EOF while parsing a value")),
             Some(b'{') => self.object(),
@@ -120,77 +162,14 @@ impl Parser<'_> {
             Some(b't') => self.literal("true", Value::Bool(true)),
             Some(b'f') => self.literal("false", Value::Bool(false)),
             Some(b'n') => self.literal("null", Value::Null),
-            Some(b'N') if accept => self.literal("NaN", Value::Number(f64::NAN)),
-            Some(b'I') if accept => self.literal("Infinity", Value::Number(f64::INFINITY)),
-            Some(b'-') if accept && self.bytes.get(self.at + 1) == Some(&b'I') => {
-                self.literal("-Infinity", Value::Number(f64::NEG_INFINITY))
-            }
-            Some(b'-' | b'0'..=b'9') => self.number(),
+            Some(PLACEHOLDER) => match self.numbers.next() {
+                Some(&x) => {
+                    self.at += 1;
+                    Ok(Value::Number(x))
+                }
+                None => Err(self.error("more placeholders than numbers")),
+            },
             Some(_) => Err(self.error("expected value")),
-        }
-    }
-
-    fn digits(&mut self) -> usize {
-        let start = self.at;
-        while let Some(b'0'..=b'9') = self.peek() {
-            self.at += 1;
-        }
-        self.at - start
-    }
-
-    /// `-? (0 | [1-9][0-9]*) (. [0-9]+)? ([eE] [+-]? [0-9]+)?`, read exactly.
-    #[inline(never)]
-    fn number(&mut self) -> Result<Value> {
-        let negative = self.peek() == Some(b'-');
-        if negative {
-            self.at += 1;
-        }
-        let integer = self.at;
-        match self.peek() {
-            Some(b'0') => self.at += 1,
-            Some(b'1'..=b'9') => {
-                self.digits();
-            }
-            _ => return Err(self.error("invalid number")),
-        }
-        let integer = self.bytes.get(integer..self.at).unwrap_or_default();
-        let mut fraction: &[u8] = &[];
-        if self.peek() == Some(b'.') {
-            self.at += 1;
-            let start = self.at;
-            if self.digits() == 0 {
-                return Err(self.error("invalid number"));
-            }
-            fraction = self.bytes.get(start..self.at).unwrap_or_default();
-        }
-        let mut exponent: i64 = 0;
-        if let Some(b'e' | b'E') = self.peek() {
-            self.at += 1;
-            let sign = match self.peek() {
-                Some(b'-') => -1,
-                Some(b'+') => 1,
-                _ => 0,
-            };
-            if sign != 0 {
-                self.at += 1;
-            }
-            let start = self.at;
-            if self.digits() == 0 {
-                return Err(self.error("invalid number"));
-            }
-            // Saturated: far beyond ±10^400 the value is ∞ or 0 anyway.
-            for &d in self.bytes.get(start..self.at).unwrap_or_default() {
-                exponent = (exponent * 10 + i64::from(d - b'0')).min(1 << 40);
-            }
-            if sign < 0 {
-                exponent = -exponent;
-            }
-        }
-        let x = decimal::to_f64(negative, integer, fraction, exponent);
-        if x.is_finite() {
-            Ok(Value::Number(x))
-        } else {
-            Err(self.error("number out of range"))
         }
     }
 
@@ -358,12 +337,12 @@ impl Parser<'_> {
 mod tests {
     use super::*;
 
-    fn accept(text: &str) -> Value {
-        parse(text, NonFinite::Accept).unwrap_or_else(|e| panic!("{text}: {e}"))
+    fn ok(text: &str, numbers: &[f64]) -> Value {
+        parse(text, numbers).unwrap_or_else(|e| panic!("{text}: {e}"))
     }
 
-    fn message(text: &str, non_finite: NonFinite) -> String {
-        match parse(text, non_finite) {
+    fn message(text: &str, numbers: &[f64]) -> String {
+        match parse(text, numbers) {
             Ok(v) => panic!("{text}: parsed as {v:?}"),
             Err(e) => {
                 assert_eq!(e.field(), "problem");
@@ -372,76 +351,81 @@ mod tests {
         }
     }
 
+    fn bits(v: &Value) -> Vec<u64> {
+        match v {
+            Value::Number(x) => vec![x.to_bits()],
+            Value::Array(items) => items.iter().flat_map(bits).collect(),
+            Value::Object(entries) => entries.iter().flat_map(|(_, v)| bits(v)).collect(),
+            _ => vec![],
+        }
+    }
+
     #[test]
-    fn non_finite_tokens_only_when_asked() {
-        let v = accept("[NaN, Infinity, -Infinity, -0, 1e+21, 5e-324]");
-        let Value::Array(items) = v else {
-            panic!("not an array");
-        };
-        let numbers: Vec<f64> = items
-            .iter()
-            .map(|v| match v {
-                Value::Number(x) => *x,
-                other => panic!("{other:?}"),
-            })
-            .collect();
-        assert!(numbers[0].is_nan());
-        assert_eq!(numbers[1], f64::INFINITY);
-        assert_eq!(numbers[2], f64::NEG_INFINITY);
-        assert!(numbers[3] == 0.0 && numbers[3].is_sign_negative());
-        assert_eq!(numbers[4], 1e21);
-        assert_eq!(numbers[5].to_bits(), 1);
-        for token in [
+    fn numbers_come_from_the_array_bit_for_bit() {
+        let numbers = [
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -0.0,
+            1e21,
+            5e-324,
+        ];
+        let v = ok("[#, #,#\n,# ,#,#]", &numbers);
+        let expected: Vec<u64> = numbers.iter().map(|x| x.to_bits()).collect();
+        assert_eq!(bits(&v), expected);
+        // The count must match exactly.
+        assert_eq!(
+            message("[#, #]", &[1.0]),
+            "problem: invalid encoding: more placeholders than numbers at line 1 column 5"
+        );
+        assert_eq!(
+            message("[#]", &[1.0, 2.0]),
+            "problem: invalid encoding: more numbers than placeholders at line 1 column 4"
+        );
+        // A `#` inside a string is a character, not a number.
+        assert_eq!(ok(r##""#""##, &[]), Value::String("#".into()));
+        // Digits, signs and the JS spellings of non-finite numbers are not numbers here.
+        for bad in [
+            "1",
+            "-1",
+            "[0]",
+            "-#",
+            "#1",
+            "#.5",
+            "#e3",
             "NaN",
             "Infinity",
             "-Infinity",
-            "[1, NaN]",
-            r#"{"a": -Infinity}"#,
         ] {
-            let text = message(token, NonFinite::Reject);
-            assert!(text.starts_with("problem: invalid JSON: "), "{text}");
-            assert!(serde_json::from_str::<Value>(token).is_err(), "{token}");
-        }
-        for bad in [
-            "nan",
-            "inf",
-            "-inf",
-            "Infinit",
-            "NaNa",
-            "-Infinityx",
-            "+1",
-            "- Infinity",
-        ] {
-            message(bad, NonFinite::Accept);
+            message(bad, &[1.0]);
         }
     }
 
     #[test]
     fn errors_name_the_place() {
         assert_eq!(
-            message("{\n  \"a\": [1, 2,]\n}", NonFinite::Reject),
-            "problem: invalid JSON: expected value at line 2 column 14"
+            message("{\n  \"a\": [#, #,]\n}", &[1.0, 2.0]),
+            "problem: invalid encoding: expected value at line 2 column 14"
         );
         assert_eq!(
-            message("\"é\u{1}\"", NonFinite::Reject),
-            "problem: invalid JSON: control character (\\u0000-\\u001F) in a string at line 1 column 3"
+            message("\"é\u{1}\"", &[]),
+            "problem: invalid encoding: control character (\\u0000-\\u001F) in a string at line 1 column 3"
         );
-        assert!(message("1e400", NonFinite::Accept).contains("number out of range"));
-        assert!(message("[1] 2", NonFinite::Accept).contains("trailing characters"));
-        assert!(message("", NonFinite::Accept).contains("EOF while parsing a value"));
-        assert!(message(r#""\x""#, NonFinite::Accept).contains("invalid escape"));
-        assert!(message(r#""\u12g4""#, NonFinite::Accept).contains("invalid \\u escape"));
-        assert!(message("{1: 2}", NonFinite::Accept).contains("key must be a string"));
+        assert!(message("[#] #", &[1.0, 2.0]).contains("trailing characters"));
+        assert!(message("", &[]).contains("EOF while parsing a value"));
+        assert!(message(r#""\x""#, &[]).contains("invalid escape"));
+        assert!(message(r#""\u12g4""#, &[]).contains("invalid \\u escape"));
+        assert!(message("{#: #}", &[1.0, 2.0]).contains("key must be a string"));
     }
 
     #[test]
     fn deep_nesting_is_an_error_not_a_stack_overflow() {
-        let ok = format!("{}{}", "[".repeat(MAX_DEPTH), "]".repeat(MAX_DEPTH));
-        accept(&ok);
+        let ok_depth = format!("{}{}", "[".repeat(MAX_DEPTH), "]".repeat(MAX_DEPTH));
+        ok(&ok_depth, &[]);
         let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
-        assert!(message(&deep, NonFinite::Accept).contains("nested more than 128"));
+        assert!(message(&deep, &[]).contains("nested more than 128"));
         let objects = "{\"a\":".repeat(100_000);
-        assert!(message(&objects, NonFinite::Accept).contains("nested more than 128"));
+        assert!(message(&objects, &[]).contains("nested more than 128"));
     }
 
     #[test]
@@ -457,41 +441,75 @@ mod tests {
             (r#""\u00e9\n\t\"\\\/\b\f\r""#, "é\n\t\"\\/\u{8}\u{c}\r"),
         ];
         for (text, expected) in cases {
-            assert_eq!(accept(text), Value::String(expected.into()), "{text}");
+            assert_eq!(ok(text, &[]), Value::String(expected.into()), "{text}");
             // The same in keys, which are strings too.
-            let object = format!("{{{text}: 1}}");
+            let object = format!("{{{text}: #}}");
             assert_eq!(
-                accept(&object),
+                ok(&object, &[1.0]),
                 Value::Object(vec![(expected.into(), Value::Number(1.0))])
             );
         }
-        assert!(message(r#""\ud800\u12""#, NonFinite::Accept).contains("\\u escape"));
+        assert!(message(r#""\ud800\u12""#, &[]).contains("\\u escape"));
     }
 
-    #[test]
-    fn numbers_are_read_exactly() {
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut values = vec![5e-324, f64::MIN_POSITIVE, f64::MAX, 1e21, 1e-7, 0.1, -0.0];
-        for _ in 0..50_000 {
+    fn xorshift(mut state: u64) -> impl FnMut(usize) -> usize {
+        move |n: usize| {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
-            values.push(f64::from_bits(state));
+            (state % n as u64) as usize
         }
-        for x in values.into_iter().filter(|x| x.is_finite()) {
-            // Rust's shortest digits, plain and exponential, and JS's `1e+21` form.
-            let exponential = format!("{x:e}");
-            let js = if exponential.contains("e-") {
-                exponential.clone()
-            } else {
-                exponential.replace('e', "e+")
-            };
-            for text in [format!("{x}"), exponential, js] {
-                match accept(&text) {
-                    Value::Number(y) => assert_eq!(y.to_bits(), x.to_bits(), "{text}"),
-                    other => panic!("{text}: {other:?}"),
-                }
+    }
+
+    /// A random tree with every kind of value, random bit patterns as numbers
+    /// and strings that need escapes.
+    fn random_value(next: &mut impl FnMut(usize) -> usize, depth: usize) -> Value {
+        match next(if depth > 4 { 4 } else { 6 }) {
+            0 => Value::Null,
+            1 => Value::Bool(next(2) == 0),
+            2 => {
+                let bits = (0..4).fold(0u64, |acc, _| (acc << 16) | next(1 << 16) as u64);
+                Value::Number(f64::from_bits(bits))
             }
+            3 => {
+                let pool = ["", "#", "a\"b", "\\", "é😀", "\u{1}\n", "kind", "#,#"];
+                Value::String(pool[next(pool.len())].into())
+            }
+            4 => Value::Array(
+                (0..next(4))
+                    .map(|_| random_value(next, depth + 1))
+                    .collect(),
+            ),
+            _ => Value::Object(
+                (0..next(4))
+                    .map(|i| (format!("k{}#", i % 2), random_value(next, depth + 1)))
+                    .collect(),
+            ),
+        }
+    }
+
+    /// Shape equality with numbers compared by bits (NaN included).
+    fn same(a: &Value, b: &Value) -> bool {
+        match (a, b) {
+            (Value::Number(x), Value::Number(y)) => x.to_bits() == y.to_bits(),
+            (Value::Array(p), Value::Array(q)) => {
+                p.len() == q.len() && p.iter().zip(q).all(|(x, y)| same(x, y))
+            }
+            (Value::Object(p), Value::Object(q)) => {
+                p.len() == q.len() && p.iter().zip(q).all(|((k, x), (l, y))| k == l && same(x, y))
+            }
+            _ => a == b,
+        }
+    }
+
+    #[test]
+    fn encode_then_parse_is_the_identity() {
+        let mut next = xorshift(0x2545_f491_4f6c_dd1d);
+        for _ in 0..20_000 {
+            let value = random_value(&mut next, 0);
+            let (text, numbers) = encode(&value);
+            let back = ok(&text, &numbers);
+            assert!(same(&back, &value), "{text}: {back:?} vs {value:?}");
         }
     }
 
@@ -502,23 +520,39 @@ mod tests {
             .any(|rest| matches!(rest.as_bytes(), [b'd', b'8'..=b'9' | b'a'..=b'f', ..]))
     }
 
-    /// Strict mode accepts exactly what serde_json accepts, with the same tree,
-    /// over random edits of JSON texts (lone surrogates aside: serde_json rejects them).
+    /// `text` with each `#` outside a string spelled `0`, and how many there
+    /// were: the JSON text that reads as the same tree when every number is 0.
+    fn as_json(text: &str) -> (String, usize) {
+        let (mut out, mut count) = (String::new(), 0);
+        let (mut in_string, mut escaped) = (false, false);
+        for c in text.chars() {
+            if in_string {
+                (in_string, escaped) = (escaped || c != '"', !escaped && c == '\\');
+            } else if c == '"' {
+                in_string = true;
+            } else if c == '#' {
+                out.push('0');
+                count += 1;
+                continue;
+            }
+            out.push(c);
+        }
+        (out, count)
+    }
+
+    /// The grammar is JSON's: over random edits of encoded texts, the parser
+    /// accepts exactly what serde_json accepts once each placeholder is spelled
+    /// `0`, with the same tree (the edits leave out digits, signs, `.` and `e`,
+    /// so that a `0` cannot become part of a longer JSON number).
     #[test]
-    fn strict_mode_agrees_with_serde_json() {
+    fn grammar_agrees_with_serde_json() {
         let seeds = [
-            r#"{"kind": "geodesic", "body": {"inertia": [52, 4, 52], "mass": 12}, "samples": 21}"#,
-            r#"[0.5235987755982988, -1.5e-7, 1E+300, 0, -0.0, 18446744073709551615, "a\"b\\c\u00e9"]"#,
+            r#"{"kind": "geodesic", "body": {"inertia": [#, #, #], "mass": #}, "samples": #}"#,
+            r#"[#, #, #, #, "a\"b\\c\u00e9", null]"#,
             r#"{"a": [true, false, null, {}], "b": [], "a": {"c": "\ud83d\ude00 é"}}"#,
         ];
-        let alphabet = b" \t\n{}[],:\"\\-+.eE0123456789aeflnrstuNI/x";
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = move |n: usize| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % n as u64) as usize
-        };
+        let alphabet = b" \t\n{}[],:\"\\#aflnrstuNI/x";
+        let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
         let (mut agreed_ok, mut agreed_err) = (0, 0);
         for round in 0..40_000 {
             let mut bytes = seeds[round % seeds.len()].as_bytes().to_vec();
@@ -537,8 +571,9 @@ mod tests {
             let Ok(text) = String::from_utf8(bytes) else {
                 continue;
             };
-            let ours = parse(&text, NonFinite::Reject);
-            let theirs = serde_json::from_str::<Value>(&text);
+            let (json, count) = as_json(&text);
+            let ours = parse(&text, &vec![0.0; count]);
+            let theirs = serde_json::from_str::<Value>(&json);
             match (&ours, &theirs) {
                 (Ok(a), Ok(b)) => {
                     assert_eq!(a, b, "{text}");

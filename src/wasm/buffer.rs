@@ -2,7 +2,9 @@
 //!
 //! The buffer is user data: its `length` may be a throwing getter and its `set`
 //! a throwing own method. Every access goes through an import that catches, so
-//! nothing can unwind through wasm (see [`super::input`]).
+//! nothing can unwind through wasm: an import that did not catch would unwind
+//! the JS exception through the wasm frames, skipping their destructors and
+//! leaving the shadow stack pointer moved.
 
 use crate::error::{Error, Result};
 use js_sys::{ArrayBuffer, Float64Array, Reflect};
@@ -14,6 +16,10 @@ use wasm_bindgen::JsCast;
 extern "C" {
     /// The caller's `Float64Array`, seen through a catching `set`.
     type Target;
+
+    /// `Array.isArray`, which throws on a revoked Proxy.
+    #[wasm_bindgen(catch, js_namespace = Array, js_name = isArray)]
+    fn is_array(value: &JsValue) -> core::result::Result<bool, JsValue>;
 
     /// `target.set(source, offset)`, catching whatever a shadowing `set` throws.
     #[wasm_bindgen(method, catch, js_name = set)]
@@ -50,7 +56,7 @@ fn describe(value: &JsValue) -> String {
     if !value.is_object() {
         return "not an object".into();
     }
-    if super::input::is_array(value).unwrap_or(false) {
+    if is_array(value).unwrap_or(false) {
         return "an Array (use new Float64Array(16 * samples))".into();
     }
     if ArrayBuffer::is_view(value) {

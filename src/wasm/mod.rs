@@ -1,24 +1,20 @@
-//! WebAssembly bindings (wasm32 only): thin wrappers over the core.
+//! WebAssembly bindings (wasm32 only): thin wrappers over the core, for the
+//! npm entry points (npm/api.js), which are the public JS API.
 //!
-//! JS value → [`crate::value::Value`] → [`crate::problem::Problem`] →
-//! [`crate::solve`] → plain JS object of `Float64Array`s ([`output`]). Errors
-//! become a thrown JS `Error` ([`error`]). Nothing here unwraps what JS
-//! controls, and every import that can run user code catches, so bad input
-//! never traps or poisons the module.
-//!
-//! The value reaches wasm one of two ways, with the same `Value` and so the
-//! same messages:
-//! - `solveText` / `solveIntoText`, what the npm entry points call: the problem
-//!   encoded in JS as one JSON string (npm/encode.js; non-finite numbers as
-//!   bare `NaN` / `Infinity` tokens), parsed by [`crate::value::parse`]. One
-//!   boundary crossing per call instead of one per value read.
-//! - `solve` / `solveInto`: any JS value, read through catching imports
-//!   ([`input`]); slower, but safe for whatever a direct caller passes.
+//! npm/encode.js walks the user's JS value (running any getters and Proxy
+//! traps there, in JS, with the field paths and limits of the messages) into
+//! one JSON-like string whose numbers are `#` placeholders plus one
+//! `Float64Array` of the numbers in order. Here: text and numbers →
+//! [`crate::value::Value`] ([`crate::value::parse`]) →
+//! [`crate::problem::Problem`] → [`crate::solve`] → a [`packed`] header that
+//! api.js turns into the result object. One boundary crossing per call
+//! instead of one per value read, and no decimal conversion of numbers.
+//! Errors become a thrown JS `Error` ([`error`]). Nothing here unwraps what JS
+//! controls, and the one import that can run user code (the pose buffer's
+//! `set`, [`buffer`]) catches, so bad input never traps or poisons the module.
 
 pub mod buffer;
 pub mod error;
-pub mod input;
-pub mod output;
 pub mod packed;
 
 use js_sys::Float64Array;
@@ -45,39 +41,44 @@ fn thrown(error: crate::Error) -> JsValue {
     error::to_js(&error)
 }
 
-/// `solve(problem)`: the whole motion, as `{ kind, method, samples, times, poses,
-/// positions, quaternions, rotationVectors, angularVelocities, velocities, energy,
-/// iterations, residual, mesh?, branch?, minSingularValue? }`. Safe for any JS
-/// value (the npm entry points call [`solve_text`] instead).
-#[wasm_bindgen]
-pub fn solve(problem: JsValue) -> Result<JsValue, JsValue> {
-    let problem = input::problem(&problem).map_err(thrown)?;
-    let motion = crate::solve(&problem).map_err(thrown)?;
-    Ok(output::motion_to_js(&motion))
+/// Parses a problem encoded by npm/encode.js (JSON text with each number a
+/// `#` placeholder, the numbers in order in `numbers`; see
+/// [`crate::value::parse`]) and validates it with the core's messages.
+pub fn problem_from_text(text: &str, numbers: &[f64]) -> crate::Result<crate::Problem> {
+    crate::Problem::from_value(&crate::value::parse(text, numbers)?)
 }
 
-/// `solveText(text)`: [`solve`] for a problem already encoded by
-/// npm/encode.js (JSON with bare `NaN`, `Infinity`, `-Infinity`), returning
-/// the result as a [`packed`] header that npm/api.js turns into the same
-/// object as [`solve`]'s. Internal to the npm package; any string is safe (a
-/// malformed one is an error on field `problem`).
+/// `solveText(text, numbers)`: solves a problem encoded by npm/encode.js
+/// (see [`problem_from_text`]), returning the motion as a [`packed`] header
+/// that npm/api.js turns into `{ kind, method, samples, times, poses,
+/// positions, quaternions, rotationVectors, angularVelocities, velocities,
+/// energy, iterations, residual, mesh?, branch?, minSingularValue? }`.
+/// Internal to the npm package; any text and numbers are safe (a malformed
+/// text is an error on field `problem`).
 #[doc(hidden)]
 #[wasm_bindgen(js_name = solveText)]
-pub fn solve_text(text: &str) -> Result<Float64Array, JsValue> {
+pub fn solve_text(text: &str, numbers: &[f64]) -> Result<Float64Array, JsValue> {
     packed::release();
-    let problem = input::problem_from_text(text).map_err(thrown)?;
+    let problem = problem_from_text(text, numbers).map_err(thrown)?;
     let motion = crate::solve(&problem).map_err(thrown)?;
     Ok(packed::motion(motion))
 }
 
-/// `solveIntoText(text, poses)`: [`solve_into`] for an encoded problem (see
-/// [`solve_text`]), returning the scalars as a [`packed`] header. Internal to
-/// the npm package.
+/// `solveIntoText(text, numbers, poses)`: writes the poses (16 per sample,
+/// column-major) of an encoded problem (see [`solve_text`]) into `poses`, a
+/// `Float64Array` of length 16·samples, and returns the scalars as a
+/// [`packed`] header. The problem is checked first, then the buffer (in full:
+/// it is never copied on the JS side), before any solving. Internal to the
+/// npm package; safe for any `poses` value.
 #[doc(hidden)]
 #[wasm_bindgen(js_name = solveIntoText)]
-pub fn solve_into_text(text: &str, poses: JsValue) -> Result<Float64Array, JsValue> {
+pub fn solve_into_text(
+    text: &str,
+    numbers: &[f64],
+    poses: JsValue,
+) -> Result<Float64Array, JsValue> {
     packed::release();
-    let problem = input::problem_from_text(text).map_err(thrown)?;
+    let problem = problem_from_text(text, numbers).map_err(thrown)?;
     let (summary, samples) = into(&problem, &poses)?;
     Ok(packed::summary(&summary, samples))
 }
@@ -100,15 +101,4 @@ fn into(
         .write_with(length, |out| crate::solve_poses_into(problem, out))
         .map_err(thrown)?;
     Ok((summary, problem.samples()))
-}
-
-/// `solveInto(problem, poses)`: writes the poses (16 per sample, column-major)
-/// into `poses`, a `Float64Array` of length 16·samples, and returns the scalar
-/// fields. The problem is checked first, then the buffer (in full: it is never
-/// copied on the JS side), before any solving. Safe for any JS values.
-#[wasm_bindgen(js_name = solveInto)]
-pub fn solve_into(problem: JsValue, poses: JsValue) -> Result<JsValue, JsValue> {
-    let problem = input::problem(&problem).map_err(thrown)?;
-    let (summary, samples) = into(&problem, &poses)?;
-    Ok(output::summary_to_js(&summary, samples).into())
 }
