@@ -35,9 +35,8 @@ test('the installed package ships only what users need, with its types and licen
   assert.ok(!existsSync(join(installed, 'src')), 'no Rust sources in the package');
   assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
   const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;
-  // The issue's target is 200 KiB (missed: see the build's warning); 300 KiB is the ceiling
-  // scripts/build.mjs enforces, which an unoptimized or debug build would break.
-  assert.ok(wasmBytes <= 300 * 1024, `.wasm is ${wasmBytes} bytes`);
+  // The issue's target: ≤ 200 KB (as 200 KiB; the build is under 200,000 bytes too).
+  assert.ok(wasmBytes <= 200 * 1024, `.wasm is ${wasmBytes} bytes`);
   // Every runtime export is declared in the types.
   const types = readFileSync(join(installed, manifest.types), 'utf8');
   for (const name of Object.keys(pkg)) {

@@ -1,18 +1,15 @@
-// The package's one-string path (npm/encode.js → solveText → the Rust JSON
-// parser) against the module's raw exports, which read the same JS value
-// through catching imports (src/wasm/input.rs): for every value, the same
-// result bit for bit or the same error (message, field, code). The cases are
-// the ones where an encoding could go wrong: non-finite numbers, -0, the
-// extremes of the double range, lone surrogates, __proto__ keys, typed arrays,
-// undefined, getters and proxies.
+// npm/encode.js, the package's only reader of JS values: it walks the problem
+// (running getters and Proxy traps in JS, before wasm is entered) into JSON
+// text with `#` number placeholders and a Float64Array of the numbers, which
+// solveText parses. Every case where a reading could go wrong, each with the
+// literal message it must give or the plain-data problem it must equal:
+// non-finite numbers, -0, the extremes of the double range, lone surrogates,
+// __proto__ keys, typed arrays, undefined, holes, getters, proxies, cycles,
+// BigInts, symbols, functions and boxed primitives.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { Se3MotionError, solve, solveInto } from 'se3-motion';
 import { cubeProblem, slabProblem } from './helpers.mjs';
-
-// The wasm-bindgen glue of the installed package: the same module instance as
-// the package's own (same URL), already initialized by its Node entry.
-const raw = await import(new URL('./dist/se3_motion.js', import.meta.resolve('se3-motion')).href);
 
 function outcome(f) {
   try {
@@ -22,25 +19,27 @@ function outcome(f) {
   }
 }
 
-/** The package's answer and the raw reader's answer agree exactly. */
-function assertSame(problem, label) {
-  const text = outcome(() => solve(problem));
-  const reader = outcome(() => raw.solve(problem));
-  assert.deepEqual(text, reader, label);
-  if (text.error) {
-    assert.ok(text.error.message.startsWith(`${text.error.field}: `), `${label}: ${text.error.message}`);
+/** `problem` is rejected, through solve and solveInto, with exactly `message`. */
+function assertRejected(problem, message, label = message) {
+  const field = message.slice(0, message.indexOf(': '));
+  for (const [how, call] of [
+    ['solve', () => solve(problem)],
+    ['solveInto', () => solveInto(problem, new Float64Array(16 * 9))],
+  ]) {
+    const { error } = outcome(call);
+    assert.ok(error, `${label} (${how}): must be rejected`);
+    assert.deepEqual(error, { message, field, code: 'invalid-input', name: 'Se3MotionError' }, `${label} (${how})`);
   }
-  // solveInto too, with a right-sized buffer when the problem parses.
-  const samples = typeof problem?.samples === 'number' && problem.samples >= 2 && problem.samples <= 1e4 ? problem.samples : 101;
-  const a = new Float64Array(16 * samples);
-  const b = new Float64Array(16 * samples);
-  assert.deepEqual(
-    outcome(() => solveInto(problem, a)),
-    outcome(() => raw.solveInto(problem, b)),
-    `${label} (solveInto)`,
-  );
+}
+
+/** `problem` gives bit for bit the motion of `plain` (plain data), through solve and solveInto. */
+function assertSameAs(problem, plain, label) {
+  const expected = solve(plain);
+  assert.deepEqual(solve(problem), expected, label);
+  const a = new Float64Array(16 * expected.samples);
+  const b = new Float64Array(16 * expected.samples);
+  assert.deepEqual(solveInto(problem, a), solveInto(plain, b), `${label} (solveInto)`);
   assert.deepEqual(a, b, `${label} (solveInto poses)`);
-  return text;
 }
 
 const slab = (extra) => slabProblem({ samples: 9, ...extra });
@@ -48,85 +47,101 @@ const withEnd = (extra) => ({ ...slab(), end: { ...slab().end, ...extra } });
 
 test('non-finite numbers reach the core as themselves, not as null', () => {
   for (const x of [NaN, Infinity, -Infinity]) {
-    for (const problem of [slab({ samples: x }), slab({ tolerance: x }), withEnd({ position: [8, x, 12] }), slab({ body: { inertia: [52, 4, 52], mass: x } })]) {
-      const { error } = assertSame(problem, String(x));
-      assert.ok(error, `${x} must be rejected`);
-      assert.ok(error.message.includes(String(x)), error.message);
-      assert.ok(!error.message.includes('null'), error.message);
-    }
+    assertRejected(slab({ samples: x }), `samples: expected an integer, got ${x}`);
+    assertRejected(slab({ tolerance: x }), `tolerance: expected a finite number, got ${x}`);
+    assertRejected(withEnd({ position: [8, x, 12] }), `end.position[1]: expected a finite number, got ${x}`);
+    assertRejected(slab({ body: { inertia: [52, 4, 52], mass: x } }), `body.mass: expected a finite number, got ${x}`);
   }
 });
 
-test('numbers are exact: -0, 1e21, 5e-324, the largest double, 17-digit values', () => {
-  const cases = [
-    slab({ samples: -0 }),
-    slab({ samples: 1e21 }),
-    slab({ samples: 5e-324 }),
-    slab({ samples: Number.MAX_VALUE }),
-    slab({ samples: 2 ** 53 + 2 }),
-    slab({ mesh: 2 ** 31 }),
-    slab({ tolerance: 5e-324 }),
-    slab({ tolerance: 1e-300 }),
-    withEnd({ position: [-0, 5e-324, 1e21] }),
-    withEnd({ position: [1e300, 0, 0] }),
-    withEnd({ rotation: [0.1 + 0.2, 1 / 3, Math.PI / 7] }),
-    withEnd({ rotation: [Math.E / 10, -Math.SQRT2 / 3, 2 ** -30] }),
-    withEnd({ rotation: [-1.0471975511965976, 1.5707963267948966, 1e-17], position: [1e-7, 123456789.12345678, -9007199254740993] }),
-  ];
-  for (const [i, problem] of cases.entries()) assertSame(problem, `case ${i}`);
-  // A spread of random doubles at every scale, as positions (finite ones solve).
+test('numbers are exact: -0, 1e21, 5e-324, the largest double, 2^53 + 2', () => {
+  assertRejected(slab({ samples: -0 }), 'samples: must be at least 2, got -0');
+  assertRejected(slab({ samples: 1e21 }), 'samples: must be at most 100000, got 1e21');
+  assertRejected(slab({ samples: 5e-324 }), 'samples: expected an integer, got 5e-324');
+  assertRejected(slab({ samples: Number.MAX_VALUE }), 'samples: must be at most 100000, got 1.7976931348623157e308');
+  assertRejected(slab({ samples: 2 ** 53 + 2 }), 'samples: must be at most 100000, got 9007199254740994');
+  assertRejected(slab({ mesh: 2 ** 31 }), 'mesh: must be at most 20000, got 2147483648');
+  assertRejected(slab({ tolerance: 5e-324 }), 'tolerance: must be at least 1e-14, got 5e-324');
+  assertRejected(slab({ tolerance: 1e-300 }), 'tolerance: must be at least 1e-14, got 1e-300');
+  assertRejected(withEnd({ position: [-0, 5e-324, 1e21] }), 'end.position[2]: magnitude must be at most 1e15, got 1e21');
+  assertRejected(withEnd({ position: [1e300, 0, 0] }), 'end.position[0]: magnitude must be at most 1e15, got 1e300');
+});
+
+test('numbers cross bit for bit: the final position is the given d(1)', () => {
+  // A straight-line geodesic from d(0) = 0 ends at exactly d(1) = d(0) + (d(1) − d(0)).
   let state = 12345;
   const next = () => (state = (Math.imul(state, 1103515245) + 12345) >>> 0) / 2 ** 32;
-  for (let i = 0; i < 200; i++) {
-    const x = (next() - 0.5) * 10 ** Math.floor(next() * 40 - 20);
-    assertSame(withEnd({ position: [x, -x / 3, x * 7] }), `random ${x}`);
+  const values = [0.1 + 0.2, 1 / 3, Math.PI / 7, Math.E / 10, -Math.SQRT2 / 3, 2 ** -30, 1e-17, 123456789.12345678, -12345678901234.567, 5e-324];
+  for (let i = 0; i < 200; i++) values.push((next() - 0.5) * 10 ** Math.floor(next() * 30 - 15));
+  for (const x of values) {
+    const position = [x, -x / 3, x * 7];
+    const motion = solve(withEnd({ position }));
+    assert.deepEqual(Array.from(motion.positions.subarray(3 * 8)), position, String(x));
   }
-});
-
-test('the -0 of a field is kept (the messages tell it apart)', () => {
-  const { error } = assertSame(slab({ samples: -0 }), '-0');
-  assert.match(error.message, /-0/);
 });
 
 test('strings and keys: lone surrogates, escapes, non-ASCII, __proto__', () => {
-  const keys = ['\ud800', '\udc00x', 'a\ud83d', '\ud83d\ude00', 'é', '"quoted"\\', 'line\nbreak', '', ' ', '__proto__', 'constructor', '\u0000'];
-  for (const key of keys) {
+  // A lone surrogate becomes U+FFFD, as TextEncoder makes it; keys that are not
+  // identifiers are quoted in the field path.
+  const keys = [
+    ['\ud800', '"\ufffd"'],
+    ['\udc00x', '"\ufffdx"'],
+    ['a\ud83d', '"a\ufffd"'],
+    ['\ud83d\ude00', '"😀"'],
+    ['é', '"é"'],
+    ['"quoted"\\', '"\\"quoted\\"\\\\"'],
+    ['line\nbreak', '"line\\nbreak"'],
+    ['', '""'],
+    [' ', '" "'],
+    ['__proto__', '__proto__'],
+    ['constructor', 'constructor'],
+    ['\u0000', '"\\u0000"'],
+  ];
+  const top = 'expected one of "kind", "method", "body", "start", "end", "samples", "mesh", "tolerance", "maxIterations", "kinematics"';
+  for (const [key, spelled] of keys) {
     const problem = slab();
     Object.defineProperty(problem, key, { value: 1, enumerable: true, writable: true, configurable: true });
-    const { error } = assertSame(problem, JSON.stringify(key));
-    assert.equal(error.code, 'invalid-input');
+    assertRejected(problem, `${spelled}: unknown field; ${top}`);
     const nested = slab();
     Object.defineProperty(nested.body, key, { value: [1], enumerable: true, writable: true, configurable: true });
-    assertSame(nested, `body.${JSON.stringify(key)}`);
+    const hint = key === '\udc00x' ? ' (did you mean "box"?)' : '';
+    assertRejected(nested, `body.${spelled}: unknown field${hint}; expected one of "inertia", "box", "mass"`);
   }
-  for (const kind of ['geo\ud800desic', '\udfff', 'g\u00e9od\u00e9sique', 'geodesic\u0000', '😀'.repeat(30)]) {
-    const { error } = assertSame(slab({ kind }), JSON.stringify(kind));
-    assert.equal(error.field, 'kind');
-  }
+  const kinds = 'kind: expected one of "geodesic", "minimum-acceleration", got the string';
+  assertRejected(slab({ kind: 'geo\ud800desic' }), `${kinds} "geo\ufffddesic" (did you mean "geodesic"?)`);
+  assertRejected(slab({ kind: '\udfff' }), `${kinds} "\ufffd"`);
+  assertRejected(slab({ kind: 'g\u00e9od\u00e9sique' }), `${kinds} "géodésique"`);
+  assertRejected(slab({ kind: 'geodesic\u0000' }), `${kinds} "geodesic\\u0000" (did you mean "geodesic"?)`);
+  assertRejected(slab({ kind: '😀'.repeat(30) }), `${kinds} "${'😀'.repeat(24)}"…`);
   // __proto__ as JSON.parse makes it (an own property), nested too.
-  assertSame(JSON.parse(`{"__proto__": {"kind": "geodesic"}, ${JSON.stringify(slab()).slice(1)}`), 'JSON.parse __proto__');
+  assertRejected(
+    JSON.parse(`{"__proto__": {"kind": "geodesic"}, ${JSON.stringify(slab()).slice(1)}`),
+    `__proto__: unknown field; ${top}`,
+  );
 });
 
-test('undefined, typed arrays and holes read as they do through the reader', () => {
+test('undefined, typed arrays and holes read as JSON.stringify reads them', () => {
   const holes = [0, 0, 0];
   delete holes[1];
-  const cases = [
-    slab({ mesh: undefined, tolerance: undefined }),
-    withEnd({ position: new Float64Array([8, 10, 12]) }),
-    withEnd({ position: new Float32Array([8, 10, 12.5]) }),
-    withEnd({ position: new Int8Array([8, 10, 12]) }),
-    withEnd({ position: new BigInt64Array(3) }),
-    withEnd({ position: [8, undefined, 12] }),
-    withEnd({ position: holes }),
-    withEnd({ position: new DataView(new ArrayBuffer(24)) }),
-    withEnd({ position: Object.assign([8, 10, 12], { extra: 1 }) }),
-    { ...slab(), start: { ...slab().start, quaternion: undefined } },
-    cubeProblem({ samples: 5, body: { box: new Uint8Array([1, 2, 3]), mass: 12 }, kind: 'geodesic' }),
-  ];
-  for (const [i, problem] of cases.entries()) assertSame(problem, `case ${i}`);
+  assertSameAs(slab({ mesh: undefined, tolerance: undefined }), slab(), 'undefined properties are absent');
+  assertSameAs(withEnd({ position: new Float64Array([8, 10, 12]) }), withEnd({ position: [8, 10, 12] }), 'Float64Array');
+  assertSameAs(withEnd({ position: new Float32Array([8, 10, 12.5]) }), withEnd({ position: [8, 10, 12.5] }), 'Float32Array');
+  assertSameAs(withEnd({ position: new Int8Array([8, 10, 12]) }), withEnd({ position: [8, 10, 12] }), 'Int8Array');
+  assertSameAs(withEnd({ position: Object.assign([8, 10, 12], { extra: 1 }) }), withEnd({ position: [8, 10, 12] }), 'array properties');
+  assertSameAs({ ...slab(), start: { ...slab().start, quaternion: undefined } }, slab(), 'undefined quaternion');
+  const box = { box: [1, 2, 3], mass: 12 };
+  assertSameAs(
+    cubeProblem({ samples: 5, body: { ...box, box: new Uint8Array([1, 2, 3]) }, kind: 'geodesic' }),
+    cubeProblem({ samples: 5, body: box, kind: 'geodesic' }),
+    'Uint8Array',
+  );
+  assertRejected(withEnd({ position: new BigInt64Array(3) }), 'end.position[0]: expected a number, got a BigInt');
+  assertRejected(withEnd({ position: [8, undefined, 12] }), 'end.position[1]: expected a finite number, got null');
+  assertRejected(withEnd({ position: holes }), 'end.position[1]: expected a finite number, got null');
+  assertRejected(withEnd({ position: new DataView(new ArrayBuffer(24)) }), 'end.position: expected 3 finite numbers, got an object');
 });
 
-test('getters that throw, proxies, cycles, depth and size fail identically', () => {
+test('getters that throw, proxies, cycles, depth and size: errors naming the field', () => {
   const revocable = Proxy.revocable({}, {});
   revocable.revoke();
   const cyclic = slab();
@@ -134,38 +149,45 @@ test('getters that throw, proxies, cycles, depth and size fail identically', () 
   let deep = [1];
   for (let i = 0; i < 20; i++) deep = [deep];
   const cases = [
-    { ...slab(), get end() { throw new TypeError('no end'); } },
-    { ...slab(), get end() { throw 'a string'; } },
-    { ...slab(), get end() { throw Object.create(Error.prototype); } },
-    withEnd({ position: new Proxy([1, 2, 3], { get() { throw new RangeError('trap'); } }) }),
-    withEnd({ position: revocable.proxy }),
-    new Proxy(slab(), { ownKeys() { throw new Error('keys'); } }),
-    new Proxy(slab(), {}),
-    cyclic,
-    slab({ deep }),
-    slab({ big: new Array(70000).fill(0) }),
-    slab({ many: Array.from({ length: 300 }, () => new Array(300).fill(0)) }),
-    slab({ samples: 10n }),
-    slab({ samples: Symbol('s') }),
-    slab({ samples: () => 9 }),
-    slab({ samples: new Number(9) }),
-    slab({ kind: new String('geodesic') }),
+    [{ ...slab(), get end() { throw new TypeError('no end'); } }, 'end: cannot be read (it threw: no end)'],
+    [{ ...slab(), get end() { throw 'a string'; } }, 'end: cannot be read (it threw: a string)'],
+    [{ ...slab(), get end() { throw Object.create(Error.prototype); } }, 'end: cannot be read (it threw: an Error)'],
+    [{ ...slab(), get end() { throw 17; } }, 'end: cannot be read (it threw: a non-Error value)'],
+    [withEnd({ position: new Proxy([1, 2, 3], { get() { throw new RangeError('trap'); } }) }), 'end.position: cannot be read (it threw: trap)'],
+    [withEnd({ position: revocable.proxy }), "end.position: cannot be read (it threw: Cannot perform 'IsArray' on a proxy that has been revoked)"],
+    [new Proxy(slab(), { ownKeys() { throw new Error('keys'); } }), 'problem: cannot be read (it threw: keys)'],
+    [cyclic, 'body.self.body.self.body.self.body.inertia: nested more than 8 levels deep (a cycle?)'],
+    [slab({ deep }), 'deep[0][0][0][0][0][0][0]: nested more than 8 levels deep (a cycle?)'],
+    [slab({ big: new Array(70000).fill(0) }), 'big: too long: 70000 elements'],
+    [slab({ many: Array.from({ length: 300 }, () => new Array(300).fill(0)) }), 'problem: too large: more than 65536 values'],
+    [slab({ samples: 10n }), 'samples: expected a number, got a BigInt'],
+    [slab({ samples: Symbol('s') }), 'samples: expected plain data, got a symbol'],
+    [slab({ samples: () => 9 }), 'samples: expected plain data, got a function'],
+    [slab({ samples: new Number(9) }), 'samples: expected an integer, got an object'],
+    [slab({ kind: new String('geodesic') }), 'kind: expected one of "geodesic", "minimum-acceleration", got an object'],
+    [() => 1, 'problem: expected plain data, got a function'],
+    [Symbol('p'), 'problem: expected plain data, got a symbol'],
+    [10n, 'problem: expected a number, got a BigInt'],
+    [slab({ start: [0, 0, 0] }), 'start: expected an object, got an array of 3'],
   ];
-  for (const [i, problem] of cases.entries()) {
-    const { error } = assertSame(problem, `case ${i}`);
-    if (i !== 6) assert.ok(error, `case ${i} must be rejected`);
-  }
+  for (const [problem, message] of cases) assertRejected(problem, message);
+  // A transparent Proxy is read like its target.
+  assertSameAs(new Proxy(slab(), {}), slab(), 'Proxy');
 });
 
-test('every valid paper problem gives the same motion through both paths', () => {
-  for (const method of ['relaxation', 'projection', 'auto']) {
-    assertSame(slabProblem({ method, samples: 33 }), `slab ${method}`);
-    assertSame(cubeProblem({ method, samples: 33 }), `cube ${method}`);
-  }
-  assertSame(cubeProblem({ kind: 'geodesic', method: 'closed-form', samples: 33 }), 'closed form');
-  assertSame({ ...slabProblem({ samples: 9 }), start: { quaternion: [0, 0, 0, 1], position: [0, 0, 0] } }, 'quaternion');
-  // The long branch of the relaxation (a result field only it reports).
-  assertSame(slabProblem({ method: 'relaxation', samples: 9, end: { ...slabProblem().end, rotation: [0, 0, 3.3] } }), 'near π');
+test('a getter that calls solve() itself does not disturb the outer problem', () => {
+  const inner = slab({ samples: 5 });
+  const problem = slab();
+  let innerSamples;
+  Object.defineProperty(problem, 'end', {
+    enumerable: true,
+    get() {
+      innerSamples = solve(inner).samples; // encodes into its own numbers array
+      return slab().end;
+    },
+  });
+  assertSameAs(problem, slab(), 're-entrant getter');
+  assert.equal(innerSamples, 5);
 });
 
 test('a Se3MotionError from the encoder is the exported class, like the core errors', () => {

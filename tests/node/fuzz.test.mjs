@@ -1,14 +1,14 @@
 // Thousands of malformed problems: every one either solves to finite numbers or
 // throws a Se3MotionError naming a field; none traps the module or throws a
 // non-Error, and a valid problem gets bit-identical answers before and after.
+// The mutations that are plain JSON data are also solved by the native CLI
+// (serde_json reading JSON.stringify's text): the same message, or the same motion.
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import { test } from 'node:test';
+import { types } from 'node:util';
 import { Se3MotionError, solve, solveInto } from 'se3-motion';
-import { arrayFields, cubeProblem, random, slabProblem } from './helpers.mjs';
-
-// The raw wasm-bindgen exports of the installed package (same module instance),
-// which read a JS value through catching imports instead of npm/encode.js's string.
-const raw = await import(new URL('./dist/se3_motion.js', import.meta.resolve('se3-motion')).href);
+import { arrayFields, cli, cubeProblem, random, slabProblem } from './helpers.mjs';
 
 const CASES = Number(process.env.SE3_MOTION_FUZZ_CASES ?? 4000);
 
@@ -143,6 +143,40 @@ test(`fuzz: ${CASES} malformed problems through solve and solveInto`, () => {
   assert.deepEqual(solve(reference), before);
 });
 
+/**
+ * True when `value` is JSON data that JSON.stringify writes as it is: finite
+ * numbers other than -0, strings, booleans, null, plain arrays without holes
+ * or extra properties, plain objects of data properties; no Proxy, not deeper
+ * than the encoder's limit. For such a problem the native CLI, reading
+ * JSON.stringify's text with serde_json, is an independent reader.
+ */
+function jsonFaithful(value, depth = 0) {
+  switch (typeof value) {
+    case 'number':
+      return Number.isFinite(value) && !Object.is(value, -0);
+    case 'string':
+    case 'boolean':
+      return true;
+    case 'object':
+      break;
+    default:
+      return false;
+  }
+  if (value === null) return true;
+  if (depth >= 8 || types.isProxy(value)) return false;
+  const keys = Object.keys(value);
+  if (Array.isArray(value)) {
+    if (Object.getPrototypeOf(value) !== Array.prototype || keys.length !== value.length || value.length > 1000) return false;
+  } else {
+    const prototype = Object.getPrototypeOf(value);
+    if (prototype !== Object.prototype && prototype !== null) return false;
+  }
+  return keys.every((key) => {
+    const descriptor = Object.getOwnPropertyDescriptor(value, key);
+    return descriptor && 'value' in descriptor && jsonFaithful(descriptor.value, depth + 1);
+  });
+}
+
 function outcome(f) {
   try {
     return { result: f() };
@@ -151,15 +185,33 @@ function outcome(f) {
   }
 }
 
-test(`fuzz: ${CASES} malformed problems give the same answer through the package and the raw reader`, () => {
+const NATIVE_CASES = Math.min(400, CASES);
+
+test(`fuzz: ${NATIVE_CASES} malformed JSON problems give the native CLI's answer`, () => {
   const next = random(20261215);
+  let compared = 0;
   let rejected = 0;
-  for (let n = 0; n < CASES; n++) {
+  for (let n = 0; compared < NATIVE_CASES && n < 20 * NATIVE_CASES; n++) {
     const problem = mutate(next);
+    if (!jsonFaithful(problem)) continue;
+    compared += 1;
+    const label = `case ${n}: ${JSON.stringify(problem).slice(0, 300)}`;
     const packaged = outcome(() => solve(problem));
-    const reader = outcome(() => raw.solve(problem));
-    assert.deepEqual(packaged, reader, `case ${n}`);
-    if (packaged.error) rejected += 1;
+    const native = spawnSync(cli, [], { input: JSON.stringify(problem), encoding: 'utf8', maxBuffer: 1 << 28 });
+    if (native.status === 0) {
+      assert.ok(packaged.result, `${label}: native solved, the package threw ${packaged.error?.message}`);
+      const expected = JSON.parse(native.stdout);
+      for (const key of ['kind', 'method', 'samples', 'iterations', 'mesh', 'branch']) {
+        assert.equal(packaged.result[key], expected[key], `${label}: ${key}`);
+      }
+      const scale = Math.max(1, Math.abs(expected.energy));
+      assert.ok(Math.abs(packaged.result.energy - expected.energy) <= 1e-9 * scale, `${label}: energy`);
+    } else {
+      rejected += 1;
+      assert.ok(packaged.error, `${label}: native rejected it (${native.stderr.trim()}), the package solved it`);
+      assert.equal(packaged.error.message, native.stderr.trim(), label);
+    }
   }
-  assert.ok(rejected > CASES / 2, `rejected ${rejected}`);
+  assert.equal(compared, NATIVE_CASES, 'not enough JSON-faithful mutations');
+  assert.ok(rejected > NATIVE_CASES / 4 && rejected < NATIVE_CASES, `rejected ${rejected} of ${compared}`);
 });
