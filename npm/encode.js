@@ -8,13 +8,13 @@
 // (the parser turns it into U+FFFD, as the TextEncoder that carries other JS
 // strings into wasm does).
 //
-// This is the JS twin of src/wasm/input.rs, with the same limits, the same
-// field paths and the same messages: `undefined` properties are left out,
-// `undefined` elsewhere becomes null, typed arrays read as arrays, and getters
-// that throw, Proxy traps, BigInts, symbols, functions, cycles and oversized
-// values are errors naming the field. All user code (getters, Proxy traps)
-// runs here, before wasm is entered, and the problem crosses the boundary in
-// one call instead of one call per value read.
+// This is the package's only reader of JS values (tests/node/encode.test.mjs):
+// `undefined` properties are left out, `undefined` elsewhere becomes null,
+// typed arrays read as arrays, and getters that throw, Proxy traps, BigInts,
+// symbols, functions, cycles and oversized values are errors naming the field
+// (`field: reason`, as the core's messages). All user code (getters, Proxy
+// traps) runs here, before wasm is entered, and the problem crosses the
+// boundary in one call instead of one call per value read.
 
 import { Se3MotionError } from './error.js';
 
