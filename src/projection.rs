@@ -7,10 +7,13 @@
 //! the special orthogonal Procrustes problem: R(t) maximizes tr(RᵀA) over SO(3)
 //! for A = M(t)W. The translation is the polynomial (13) or (21) itself.
 //!
-//! Sampling is fast: instead of an SVD per pose, the rotation is warm-started
-//! from the previous sample (advanced by its angular velocity) and refined by
-//! Newton's method for tr(RᵀA) on SO(3), which converges quadratically to the
-//! same Procrustes maximizer. The full SVD is the fallback.
+//! Sampling is fast: instead of an SVD per pose, each rotation is predicted
+//! from the previous poses (a Magnus step on their exact ω) and refined by a
+//! Newton step for tr(RᵀA) on SO(3), corrected to second order so that it
+//! converges cubically to the same Procrustes maximizer. [`Trajectory::sample_uniform`]
+//! runs two such sweeps, forward from R(0) and backward from R(1) (both exact:
+//! A = R W there, W positive definite), advanced together in two-wide lanes
+//! (`paired`). A 3×3 SVD (`svd3`) is the cold start and the fallback.
 //!
 //! The body angular velocity is exact, not a finite difference: with
 //! P = RᵀA symmetric (the optimality of R), differentiating A = RP gives
@@ -18,10 +21,13 @@
 //!
 //! The smallest singular value of M(t)W, the figure that shows how close the
 //! projection came to degenerate, is |λ_min(P)|: exact (to ~1e-13 relative),
-//! cheap because it is only recomputed when a pose may lower the running minimum.
+//! cheap because a pose is only a candidate when Sylvester's criterion cannot
+//! show P − mI positive definite for the running minimum m, and the candidates
+//! of a sweep are resolved at its end, latest first.
 //!
-//! The energy, (11) or (19), is integrated by adaptive Gauss–Kronrod over the
-//! exact ω(t) and ω̇(t), independent of the samples.
+//! The energy, (11) or (19), is integrated over the exact ω(t) and ω̇(t),
+//! independent of the samples: Clenshaw–Curtis with 33 (or 65) nodes, adaptive
+//! Gauss–Kronrod where that does not resolve the integrand.
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
@@ -1072,12 +1078,12 @@ impl Trajectory for Projection {
         self.chain.state(&self.curve, t)
     }
 
-    /// See [`Projection::sweep`].
+    /// Two interleaved sweeps, from t = 0 and from t = 1 (see the module docs).
     fn sample_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         self.sweep(samples, Exactness::Full, visit);
     }
 
-    /// See [`Projection::sweep`]; ω is then only approximate.
+    /// As [`Trajectory::sample_uniform`]; ω is then only what the predictor needs.
     fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         self.sweep(samples, Exactness::Rotation, visit);
     }
