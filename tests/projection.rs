@@ -355,6 +355,25 @@ fn near_half_turn_geodesic_reports_its_near_singularity() {
     }
     assert!(expected < 1e-4);
     assert!((p.min_singular_value() - expected).abs() < 1e-12);
+    // The two sweeps meet at the near-singular middle, where the paired step
+    // gives way to the scalar one and back.
+    for samples in [101, 1001] {
+        let mut q = Projection::geodesic(&body, &bc).unwrap();
+        let mut expected = w.diagonal().min();
+        for (s, t) in uniform_states(&mut q, samples, false)
+            .iter()
+            .zip(times(samples))
+        {
+            let (r, sv) = svd_polar(&(paper_m(Kind::Geodesic, &bc, t) * w));
+            expected = expected.min(sv.min());
+            assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
+            assert!(
+                rotation_error(&s.rotation, &r) < 1e-7,
+                "samples {samples} t {t}"
+            );
+        }
+        assert!((q.min_singular_value() - expected).abs() < 1e-12);
+    }
 }
 
 /// Every state of `sample_uniform` (or of `sample_poses_uniform`), by index,
