@@ -4,6 +4,8 @@
 //   node scripts/bench.mjs [--quick]
 // Medians of batches of about 2 ms each; no figure here is asserted by any test.
 import { spawnSync } from 'node:child_process';
+import v8 from 'node:v8';
+import vm from 'node:vm';
 import { join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { buildPackage, targetDir } from './build.mjs';
@@ -112,10 +114,16 @@ export async function bench() {
   const native = nativeTimings(list);
   const rows = [];
   const wasm = {};
+  // A full collection before each case, so that no case pays for the garbage of the one before it
+  // (a 1,001-sample solve returns 264 KB of arrays; each case still pays for its own).
+  v8.setFlagsFromString('--expose-gc');
+  const collect = vm.runInNewContext('gc');
   for (const { name, problem } of list) {
     const poses = new Float64Array(16 * problem.samples);
+    collect();
     solve(problem); // fails loudly here rather than inside a timing loop
     const solveS = median(() => solve(problem));
+    collect();
     const intoS = median(() => solveInto(problem, poses));
     wasm[name] = { solve: solveS, solveInto: intoS };
     const n = native[name];
