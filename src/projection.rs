@@ -518,16 +518,7 @@ fn smallest_eigenpair(p: &Matrix3<f64>) -> (f64, Vector3<f64>) {
     ) else {
         return (q - radius, Vector3::x());
     };
-    // An orthonormal basis (e1, e2) of v⊥, from the axis least aligned with v.
-    let axis = if v.x.abs() <= v.y.abs() && v.x.abs() <= v.z.abs() {
-        Vector3::x()
-    } else if v.y.abs() <= v.z.abs() {
-        Vector3::y()
-    } else {
-        Vector3::z()
-    };
-    let e1 = v.cross(&axis).normalize();
-    let e2 = v.cross(&e1);
+    let [e1, e2] = orthonormal_complement(&v);
     let sym = Matrix3::new(b00 + q, b01, b02, b01, b11 + q, b12, b02, b12, b22 + q);
     let pe1 = sym * e1;
     let pe2 = sym * e2;
@@ -551,6 +542,21 @@ fn smallest_eigenpair(p: &Matrix3<f64>) -> (f64, Vector3<f64>) {
         e2
     };
     (lambda, vector)
+}
+
+/// An orthonormal basis (e1, e2) of the plane orthogonal to the unit vector
+/// `v`, with (v, e1, e2) right-handed: e1 from the coordinate axis least
+/// aligned with v, so that the cross product is well conditioned.
+fn orthonormal_complement(v: &Vector3<f64>) -> [Vector3<f64>; 2] {
+    let axis = if v.x.abs() <= v.y.abs() && v.x.abs() <= v.z.abs() {
+        Vector3::x()
+    } else if v.y.abs() <= v.z.abs() {
+        Vector3::y()
+    } else {
+        Vector3::z()
+    };
+    let e1 = v.cross(&axis).normalize();
+    [e1, v.cross(&e1)]
 }
 
 /// A unit vector spanning the null space of a rank-2 symmetric matrix, as

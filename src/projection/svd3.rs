@@ -73,16 +73,7 @@ pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matr
         _ => {
             let first = known.first().map(|&i| u.column(i).into_owned());
             let e = first.unwrap_or_else(Vector3::x);
-            // The axis least aligned with e, made orthogonal to it.
-            let axis = if e.x.abs() <= e.y.abs() && e.x.abs() <= e.z.abs() {
-                Vector3::x()
-            } else if e.y.abs() <= e.z.abs() {
-                Vector3::y()
-            } else {
-                Vector3::z()
-            };
-            let f = e.cross(&axis).normalize();
-            let g = e.cross(&f);
+            let [f, g] = super::orthonormal_complement(&e);
             let mut rest = [e, f, g].into_iter().skip(usize::from(first.is_some()));
             for i in 0..3 {
                 if !known.contains(&i) {
