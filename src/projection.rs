@@ -336,9 +336,12 @@ pub(crate) fn procrustes_svd(a: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 /// optimality condition skew(exp(−φ̂)S) = 0 expands to
 /// Hφ = 2k − φ × k + ½(P₀φ) × φ + O(‖φ‖³), H = tr(P₀)I − P₀.
 /// The Newton step φ₁ = 2H⁻¹k is the linear part; evaluating the quadratic terms
-/// at φ₁ gives φ with a residual of O(‖φ‖³). Steps of up to `CUBIC_STEP_TOLERANCE`
-/// therefore end the iteration, and a step of at most `NEWTON_STEP_TOLERANCE` is
-/// applied to first order (R ← R(I + φ̂), P = sym((I − φ̂)S)), exact to O(‖φ‖²).
+/// at φ₁ gives φ with a residual of O(‖φ₁‖³). A Newton step of up to
+/// `CUBIC_STEP_TOLERANCE` is therefore corrected and ends the iteration, one of
+/// at most `NEWTON_STEP_TOLERANCE` is applied to first order (R ← R(I + φ̂),
+/// P = sym((I − φ̂)S)), exact to O(‖φ‖²), and a larger one is taken as it is.
+/// The test is on φ₁, not on the corrected φ: far away the quadratic terms
+/// can cancel the linear one and make φ small without R being near.
 ///
 /// Returns R with P = sym(RᵀA) and the factored H at it. `None` if H is not
 /// safely positive definite or the iteration does not settle.
@@ -360,14 +363,16 @@ fn newton_polar(r: &mut Matrix3<f64>, a: &Matrix3<f64>) -> Option<Polar> {
             let h = SpdInverse::new(&hessian(&p))?;
             return Some(Polar::exact(*r, p, h));
         }
-        let phi = corrected_step(&s, &k, &phi1, &h);
-        *r *= cayley(&phi);
-        if phi.norm_squared() <= CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE {
+        if step2 <= CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE {
+            *r *= cayley(&corrected_step(&s, &k, &phi1, &h));
             let s = r.tr_mul(a);
             let p = (s + s.transpose()) * 0.5;
             let h = SpdInverse::new(&hessian(&p))?;
             return Some(Polar::exact(*r, p, h));
         }
+        // Far from the maximizer the quadratic terms are no better than the
+        // linear one (and may cancel it): a plain Newton step, then again.
+        *r *= cayley(&phi1);
     }
     None
 }

@@ -47,23 +47,35 @@ fn svd_polar(a: &Matrix3<f64>) -> (Matrix3<f64>, Vector3<f64>) {
     (polish(r, a), sv)
 }
 
-/// One Newton step for max tr(RᵀA) on SO(3), written here: the SVD's rotation
-/// carries a rounding residual of order ε·σ₁/(σ_i − σ_j) when the singular values
-/// cluster (about 1e-12 at the ends of the cube's cubic); the SVD picks the
-/// maximizer, the step removes its rounding.
-fn polish(r: Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
-    let s = r.transpose() * a;
-    let sym = (s + s.transpose()) * 0.5;
-    let h = Matrix3::identity() * sym.trace() - sym;
-    let b = Vector3::new(
-        s[(2, 1)] - s[(1, 2)],
-        s[(0, 2)] - s[(2, 0)],
-        s[(1, 0)] - s[(0, 1)],
-    );
-    match h.try_inverse() {
-        Some(h_inv) if h.determinant() > 0.0 && h.trace() > 0.0 => r * so3::exp(&(h_inv * b)),
-        _ => r,
+/// Newton's method for max tr(RᵀA) on SO(3), written here, from the SVD's
+/// rotation: that carries a rounding residual of order ε·σ₁/(σ_i − σ_j) when the
+/// singular values cluster (about 1e-12 at the ends of the cube's cubic), and
+/// nalgebra's 3×3 SVD is sometimes off by far more (7e-3 rad on a cubic with
+/// |ω| ≈ 10 at t = 1, where the answer is R(1) exactly). The SVD picks the
+/// maximizer's basin, Newton converges in it.
+fn polish(mut r: Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
+    for _ in 0..20 {
+        let s = r.transpose() * a;
+        let sym = (s + s.transpose()) * 0.5;
+        let h = Matrix3::identity() * sym.trace() - sym;
+        let b = Vector3::new(
+            s[(2, 1)] - s[(1, 2)],
+            s[(0, 2)] - s[(2, 0)],
+            s[(1, 0)] - s[(0, 1)],
+        );
+        let Some(h_inv) = h
+            .try_inverse()
+            .filter(|_| h.determinant() > 0.0 && h.trace() > 0.0)
+        else {
+            return r;
+        };
+        let step = h_inv * b;
+        r *= so3::exp(&step);
+        if step.norm() < 1e-15 {
+            break;
+        }
     }
+    r
 }
 
 fn times(samples: usize) -> impl Iterator<Item = f64> {
@@ -511,7 +523,8 @@ fn endpoint_strategy() -> impl Strategy<Value = Endpoint> {
     (
         rotation_strategy(),
         vector_strategy(10.0),
-        vector_strategy(3.0),
+        // Up to 12 rad/s: fast ends bend M(t) far from SO(3) (20,000 cases pass).
+        vector_strategy(12.0),
         vector_strategy(5.0),
     )
         .prop_map(

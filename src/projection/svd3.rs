@@ -6,6 +6,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+/// Column pairs with |cos| of their angle below this many ε are orthogonal.
+const SETTLED: f64 = 8.0;
+
 /// Sweeps over the three column pairs before giving up (each sweep roughly
 /// squares the off-orthogonality; 3×3 matrices settle in 4–6).
 const MAX_SWEEPS: usize = 30;
@@ -27,7 +30,10 @@ pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matr
             let alpha = b.column(p).norm_squared();
             let beta = b.column(q).norm_squared();
             let gamma = b.column(p).dot(&b.column(q));
-            if alpha.min(beta) <= negligible || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt()
+            // Rounding leaves |γ| of a few ε·√(αβ) after a rotation; a tighter
+            // test could rotate back and forth forever.
+            if alpha.min(beta) <= negligible
+                || gamma.abs() <= SETTLED * f64::EPSILON * (alpha * beta).sqrt()
             {
                 continue;
             }
@@ -89,6 +95,24 @@ pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matr
 mod tests {
     use super::*;
 
+    /// The decomposition is orthogonal, reconstructs A, and its singular values
+    /// match `expected` (sorted ascending) to `tolerance`·‖A‖.
+    fn check_against(a: &Matrix3<f64>, expected: [f64; 3], tolerance: f64) {
+        let (u, s, v) = svd3(a).expect("settles");
+        let scale = a.norm().max(1e-300);
+        assert!((u * Matrix3::from_diagonal(&s) * v.transpose() - a).norm() <= 1e-14 * scale);
+        assert!((u.transpose() * u - Matrix3::identity()).norm() < 1e-14);
+        assert!((v.transpose() * v - Matrix3::identity()).norm() < 1e-14);
+        let mut ours = [s[0], s[1], s[2]];
+        ours.sort_by(f64::total_cmp);
+        for (x, y) in ours.iter().zip(&expected) {
+            assert!(
+                (x - y).abs() <= tolerance * scale,
+                "{ours:?} vs {expected:?}"
+            );
+        }
+    }
+
     fn check(a: &Matrix3<f64>) {
         let (u, s, v) = svd3(a).expect("settles");
         let scale = a.norm().max(1e-300);
@@ -118,5 +142,60 @@ mod tests {
         let r = crate::so3::exp(&Vector3::new(0.3, -1.2, 2.0));
         check(&(r * Matrix3::from_diagonal(&Vector3::new(1e-9, 1.0, 1e9))));
         assert!(svd3(&Matrix3::repeat(f64::NAN)).is_none());
+    }
+
+    /// Regression: with a tolerance of exactly ε·√(αβ) the rotations of this
+    /// pencil (the shrunk proptest case of the projection's left invariance)
+    /// never settled, so the cold start failed and σ_min was reported as 0.
+    #[test]
+    fn jacobi_sweeps_settle_on_the_left_invariance_pencil() {
+        let r0 = Matrix3::from_column_slice(&[
+            -0.7658131160794366,
+            0.6263209749984044,
+            0.14578171187687117,
+            0.13285310386351024,
+            0.3759016930734641,
+            -0.9170866752593969,
+            -0.6291902129201744,
+            -0.6829494515859509,
+            -0.3710791324554834,
+        ]);
+        let ra = Matrix3::from_column_slice(&[
+            -0.9931071467963002,
+            0.06343403044790819,
+            -0.09856124371803333,
+            -0.1171949528403699,
+            -0.5508944581228659,
+            0.8263054151088794,
+            -0.001880960088673625,
+            0.8321606934905349,
+            0.5545313716991104,
+        ]);
+        let w = Matrix3::from_diagonal(&Vector3::new(6.896, 22.568, 24.518));
+        let (s, e) = (ra * r0, ra);
+        for k in 0..=32 {
+            let t = f64::from(k) / 32.0;
+            check(&((s + (e - s) * t) * w));
+        }
+    }
+
+    #[test]
+    fn settles_on_many_random_matrices() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..20_000 {
+            let mut v = || Vector3::new(uniform(), uniform(), uniform()) * 3.0;
+            let (p, q) = (crate::so3::exp(&v()), crate::so3::exp(&v()));
+            // Singular values known by construction (to the rounding of the product).
+            let d = v().map(|x| 10f64.powf(2.0 * x));
+            let mut expected = [d[0], d[1], d[2]];
+            expected.sort_by(f64::total_cmp);
+            check_against(&(p * Matrix3::from_diagonal(&d) * q), expected, 1e-14);
+        }
     }
 }
