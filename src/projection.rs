@@ -974,10 +974,11 @@ impl Projection {
                 warm = start();
             }
             last = t;
-            let (w, w_dot) = self.angular_motion(&mut warm, t);
+            let (polar, rt_a_dot, w) = self.angular_velocity(&mut warm, t);
             match self.kind {
                 Kind::Geodesic => functionals::energy_density(body, &w, &self.curve.d_dot(t)),
                 Kind::MinimumAcceleration => {
+                    let w_dot = self.angular_acceleration_from(&polar, &rt_a_dot, &w, t);
                     functionals::acceleration_density(body, &w, &w_dot, &self.curve.d_ddot(t))
                 }
             }
@@ -986,30 +987,44 @@ impl Projection {
             .unwrap_or_else(|| functionals::integrate_adaptive(&mut density, ENERGY_TOLERANCE))
     }
 
-    /// ω(t) and ω̇(t) in the body frame, exactly.
-    ///
-    /// With H = tr(P)I − P and b = vee(RᵀȦ − ȦᵀR): Hω = b, and
-    /// Hω̇ = ḃ − Ḣω where Ṗ = sym(RᵀȦ − ω̂P), ḃ = vee(X − Xᵀ), X = RᵀÄ − ω̂RᵀȦ.
-    fn angular_motion(&self, warm: &mut WarmStart, t: f64) -> (Vector3<f64>, Vector3<f64>) {
+    /// R(t) by the warm start, RᵀȦ, and ω(t) in the body frame, exactly:
+    /// Hω = b with H = tr(P)I − P and b = vee(RᵀȦ − ȦᵀR).
+    fn angular_velocity(
+        &self,
+        warm: &mut WarmStart,
+        t: f64,
+    ) -> (Polar, Matrix3<f64>, Vector3<f64>) {
         let a = self.curve.a(t);
         let polar = warm.project(t, &a);
-        let r = polar.rotation;
-        let rt_a_dot = r.tr_mul(&self.curve.a_dot(t));
+        let rt_a_dot = polar.rotation.tr_mul(&self.curve.a_dot(t));
         let w = polar.solve(&(so3::vee(&rt_a_dot) * 2.0));
-        let w_hat = so3::hat(&w);
+        warm.remember(t, polar.rotation, w, polar.h.is_some());
+        (polar, rt_a_dot, w)
+    }
+
+    /// ω̇(t) in the body frame, exactly, from what [`Projection::angular_velocity`]
+    /// found at t: Hω̇ = ḃ − Ḣω where Ṗ = sym(RᵀȦ − ω̂P), ḃ = vee(X − Xᵀ),
+    /// X = RᵀÄ − ω̂RᵀȦ.
+    fn angular_acceleration_from(
+        &self,
+        polar: &Polar,
+        rt_a_dot: &Matrix3<f64>,
+        w: &Vector3<f64>,
+        t: f64,
+    ) -> Vector3<f64> {
+        let w_hat = so3::hat(w);
         let p_dot = rt_a_dot - w_hat * polar.p;
         let h_dot = hessian(&p_dot);
-        let x = r.tr_mul(&self.curve.a_ddot(t)) - w_hat * rt_a_dot;
-        let w_dot = polar.solve(&(so3::vee(&x) * 2.0 - h_dot * w));
-        warm.remember(t, r, w, polar.h.is_some());
-        (w, w_dot)
+        let x = polar.rotation.tr_mul(&self.curve.a_ddot(t)) - w_hat * rt_a_dot;
+        polar.solve(&(so3::vee(&x) * 2.0 - h_dot * w))
     }
 
     /// ω̇(t) in the body frame, exactly (see [`Projection::energy`]). Does not
     /// change the warm start of [`Trajectory::state`].
     pub fn angular_acceleration(&self, t: f64) -> Vector3<f64> {
         let mut warm = WarmStart::default();
-        self.angular_motion(&mut warm, t).1
+        let (polar, rt_a_dot, w) = self.angular_velocity(&mut warm, t);
+        self.angular_acceleration_from(&polar, &rt_a_dot, &w, t)
     }
 
     /// d̈(t), fixed frame.
