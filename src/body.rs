@@ -46,7 +46,10 @@ impl Body {
     /// them, and W = ½tr(G)I − G of the projection would not be positive definite.
     pub fn from_inertia(inertia: [f64; 3], mass: f64) -> Result<Body> {
         for (i, &g) in inertia.iter().enumerate() {
-            check_positive(&format!("body.inertia[{i}]"), g)?;
+            // The path is formatted only for an error (this runs on every solve).
+            if !(g.is_finite() && g > 0.0) {
+                check_positive(&format!("body.inertia[{i}]"), g)?;
+            }
         }
         check_positive("body.mass", mass)?;
         let names = ["Gxx", "Gyy", "Gzz"];

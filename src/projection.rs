@@ -1058,20 +1058,25 @@ impl Projection {
             if paired.is_none() {
                 paired = paired::PairedSweep::from_chains(&forward, &backward);
             }
-            let states = paired.as_mut().and_then(|sweep| {
-                sweep.advance(&mut forward, &mut backward, &self.curve, ti, tj, exactness)
+            let paired_step = paired.as_mut().is_some_and(|sweep| {
+                let curve = &self.curve;
+                sweep.advance(
+                    &mut forward,
+                    &mut backward,
+                    curve,
+                    (i, ti),
+                    (j, tj),
+                    exactness,
+                    visit,
+                )
             });
-            let (a, b) = states.unwrap_or_else(|| {
+            if !paired_step {
                 if let Some(sweep) = paired.take() {
                     sweep.write_back(&mut forward, &mut backward);
                 }
-                (
-                    forward.state(&self.curve, ti),
-                    backward.state(&self.curve, tj),
-                )
-            });
-            visit(i, ti, &a);
-            visit(j, tj, &b);
+                visit(i, ti, &forward.state(&self.curve, ti));
+                visit(j, tj, &backward.state(&self.curve, tj));
+            }
             i += 1;
             j -= 1;
         }

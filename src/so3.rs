@@ -10,6 +10,9 @@
 //! assert!((so3::log(&r) - sigma).norm() < 1e-12);
 //! ```
 
+mod half_angle;
+
+pub use half_angle::half_angle;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -223,11 +226,10 @@ pub fn quaternion_to_rotation_vector(q: &[f64; 4]) -> Vector3<f64> {
         (Vector3::new(q[0], q[1], q[2]), q[3])
     };
     let s = v.norm();
-    let theta = 2.0 * s.atan2(w);
     if s < 1e-12 {
         v * 2.0
     } else {
-        v * (theta / s)
+        v * (2.0 * half_angle(s, w) / s)
     }
 }
 

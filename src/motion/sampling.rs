@@ -82,7 +82,7 @@ fn continuous_rotation_vector(q: &[f64; 4], previous: &Vector3<f64>) -> Vector3<
         // The principal value (series near the identity), ‖σ‖ ≤ π.
         so3::quaternion_to_rotation_vector(q)
     } else {
-        v * (2.0 * s.atan2(w) / s)
+        v * (2.0 * so3::half_angle(s, w) / s)
     };
     if (candidate - previous).norm_squared() < CONTINUITY_STEP * CONTINUITY_STEP {
         candidate

@@ -163,18 +163,39 @@ impl PairedSweep {
         }
     }
 
-    /// The states at `ti` (forward) and `tj` (backward), one uniform step on,
-    /// or `None` with nothing changed when either needs the scalar path.
+    /// Visits the states of samples `i` at `ti` (forward) and `j` at `tj`
+    /// (backward), one uniform step on, and returns true; or returns false
+    /// with nothing changed and nothing visited when either needs the scalar path.
+    // The states are visited from here, by reference: returning them by value
+    // cost a memcpy call per pose (15% of the sweep).
+    #[allow(clippy::too_many_arguments)]
     #[inline(never)]
     pub fn advance(
         &mut self,
         forward: &mut Chain,
         backward: &mut Chain,
         curve: &Curve,
-        ti: f64,
-        tj: f64,
+        (i, ti): (usize, f64),
+        (j, tj): (usize, f64),
         exactness: Exactness,
-    ) -> Option<(State, State)> {
+        visit: &mut dyn FnMut(usize, f64, &State),
+    ) -> bool {
+        self.try_advance(forward, backward, curve, (i, ti), (j, tj), exactness, visit)
+            .is_some()
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn try_advance(
+        &mut self,
+        forward: &mut Chain,
+        backward: &mut Chain,
+        curve: &Curve,
+        (i, ti): (usize, f64),
+        (j, tj): (usize, f64),
+        exactness: Exactness,
+        visit: &mut dyn FnMut(usize, f64, &State),
+    ) -> Option<()> {
         let t = X2::new(ti, tj);
         let h = t - self.t;
         // Uniform steps: R(t + h) ≈ R(t) exp(Ω̂) with, from the Magnus expansion
@@ -260,17 +281,20 @@ impl PairedSweep {
         self.w = w;
         self.r = r;
         self.since_reorthonormalized = since;
-        let state = |chain: &mut Chain, lane: usize, time: f64| -> State {
+        let mut deliver = |chain: &mut Chain, lane: usize, k: usize, time: f64| {
             if !bound[lane] {
                 chain.account(&p.lane(lane), true);
             }
-            State {
+            let state = State {
                 rotation: r.lane(lane),
                 angular_velocity: w.lane(lane),
                 position: curve.d(time),
                 velocity: curve.d_dot(time),
-            }
+            };
+            visit(k, time, &state);
         };
-        Some((state(forward, 0, ti), state(backward, 1, tj)))
+        deliver(forward, 0, i, ti);
+        deliver(backward, 1, j, tj);
+        Some(())
     }
 }

@@ -125,8 +125,12 @@ impl<'a> PoseBuffer<'a> {
             if buffer.capacity() > 4 * length.max(1 << 14) {
                 *buffer = Vec::new();
             }
-            buffer.clear();
-            buffer.resize(length, 0.0);
+            // The solver writes every number (or fails, and nothing is copied
+            // out), so a buffer of the right length is reused as it is.
+            if buffer.len() != length {
+                buffer.clear();
+                buffer.resize(length, 0.0);
+            }
             let out = fill(buffer)?;
             // SAFETY: the view is used at once, before anything can allocate in
             // wasm (and so grow and detach the memory it points into).
