@@ -128,7 +128,8 @@ pub trait Trajectory {
     }
 
     /// As [`Trajectory::sample_uniform`], for callers that use only each
-    /// state's rotation and position: ω and ḋ may then be approximations.
+    /// state's rotation and position: ω and ḋ may then be approximations,
+    /// or zero.
     fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         self.sample_uniform(samples, visit);
     }

@@ -89,6 +89,8 @@ struct Curve {
     /// Ȧ's coefficients (A₁, 2A₂, 3A₃), for Horner without rescaling.
     a_dot: [Matrix3<f64>; 3],
     d: [Vector3<f64>; 4],
+    /// ḋ's coefficients, as `a_dot`.
+    d_dot: [Vector3<f64>; 3],
     cubic: bool,
 }
 
@@ -138,6 +140,7 @@ impl Curve {
         Curve {
             a_dot: [a[1], a[2] * 2.0, a[3] * 3.0],
             a,
+            d_dot: [d[1], d[2] * 2.0, d[3] * 3.0],
             d,
             cubic,
         }
@@ -177,7 +180,7 @@ impl Curve {
 
     #[inline]
     fn d_dot(&self, t: f64) -> Vector3<f64> {
-        (self.d[3] * (3.0 * t) + self.d[2] * 2.0) * t + self.d[1]
+        (self.d_dot[2] * t + self.d_dot[1]) * t + self.d_dot[0]
     }
 
     #[inline]
@@ -787,6 +790,13 @@ impl Chain {
             self.record_singular_value(f64::NAN, false);
             return;
         }
+        self.account_unproven(p);
+    }
+
+    /// [`Chain::account`] for a defined P that the caller could not prove
+    /// above the running minimum.
+    #[inline]
+    fn account_unproven(&mut self, p: &Matrix3<f64>) {
         if let Some(list) = &mut self.deferred {
             list.push([
                 p[(0, 0)],

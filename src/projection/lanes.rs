@@ -118,6 +118,22 @@ impl V3 {
         Vector3::new(self.0[0].0[l], self.0[1].0[l], self.0[2].0[l])
     }
 
+    /// Σ_k v_k t^k (at least one coefficient), as [`M3::polynomial`].
+    #[inline(always)]
+    pub fn polynomial<const N: usize>(coefficients: &[Vector3<f64>; N], t: X2) -> Self {
+        let mut out = V3::default();
+        if let Some((leading, rest)) = coefficients.split_last() {
+            for (i, x) in out.0.iter_mut().enumerate() {
+                let mut acc = X2::splat(leading[i]);
+                for v in rest.iter().rev() {
+                    acc = acc * t + v[i];
+                }
+                *x = acc;
+            }
+        }
+        out
+    }
+
     #[inline(always)]
     pub fn scale(&self, s: X2) -> V3 {
         V3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
@@ -168,28 +184,26 @@ impl M3 {
         Matrix3::from_fn(|i, j| self.c[j][i].0[l])
     }
 
-    /// Both lanes from one matrix.
-    #[inline(always)]
-    pub fn splat(a: &Matrix3<f64>) -> Self {
-        M3::from_lanes(a, a)
-    }
-
     #[inline(always)]
     pub fn at(&self, i: usize, j: usize) -> X2 {
         self.c[j][i]
     }
 
-    /// Σ_k m_k t^k entrywise, the coefficients the same in both lanes.
+    /// Σ_k m_k t^k entrywise (at least one coefficient), the coefficients the
+    /// same in both lanes. Horner from the leading one: 0·t + m is not m to
+    /// the compiler (t may be infinite), so starting from zero costs a step.
     #[inline(always)]
-    pub fn polynomial(coefficients: &[Matrix3<f64>], t: X2) -> Self {
+    pub fn polynomial<const N: usize>(coefficients: &[Matrix3<f64>; N], t: X2) -> Self {
         let mut c = [[X2::default(); 3]; 3];
-        for (j, column) in c.iter_mut().enumerate() {
-            for (i, x) in column.iter_mut().enumerate() {
-                let mut acc = X2::default();
-                for m in coefficients.iter().rev() {
-                    acc = acc * t + m[(i, j)];
+        if let Some((leading, rest)) = coefficients.split_last() {
+            for (j, column) in c.iter_mut().enumerate() {
+                for (i, x) in column.iter_mut().enumerate() {
+                    let mut acc = X2::splat(leading[(i, j)]);
+                    for m in rest.iter().rev() {
+                        acc = acc * t + m[(i, j)];
+                    }
+                    *x = acc;
                 }
-                *x = acc;
             }
         }
         M3 { c }

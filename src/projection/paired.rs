@@ -103,6 +103,48 @@ fn skew_of_tr_mul(r: &M3, m: &M3) -> V3 {
     ])
 }
 
+/// One paired step's results, handed to the chains and the visitor.
+struct Step {
+    r: M3,
+    w: V3,
+    position: V3,
+    velocity: V3,
+    /// P, where `bound` is false.
+    p: Sym3,
+    /// Whether P − mI ≻ 0 was proven, per lane.
+    bound: [bool; 2],
+}
+
+impl Step {
+    /// Lane by lane with constant indices, so that each extraction is one
+    /// instruction, and out of line: inlined into the step, it made the
+    /// compiler spill the step's registers (200 instructions a pair more).
+    #[inline(never)]
+    fn deliver(
+        &self,
+        forward: &mut Chain,
+        backward: &mut Chain,
+        (i, ti): (usize, f64),
+        (j, tj): (usize, f64),
+        visit: &mut dyn FnMut(usize, f64, &State),
+    ) {
+        if !self.bound[0] {
+            forward.account_unproven(&self.p.lane(0));
+        }
+        if !self.bound[1] {
+            backward.account_unproven(&self.p.lane(1));
+        }
+        let state = |lane: usize| State {
+            rotation: self.r.lane(lane),
+            angular_velocity: self.w.lane(lane),
+            position: self.position.lane(lane),
+            velocity: self.velocity.lane(lane),
+        };
+        visit(i, ti, &state(0));
+        visit(j, tj, &state(1));
+    }
+}
+
 /// The two sweeps' last poses, held in lanes between steps: lane 0 is the
 /// forward sweep, lane 1 the backward one.
 #[derive(Debug, Clone, Copy)]
@@ -232,12 +274,20 @@ impl PairedSweep {
         }
 
         // One Newton step for max tr(RᵀA), as `newton_polar`.
-        let degree = if curve.cubic { 4 } else { 2 };
-        let a = M3::polynomial(&curve.a[..degree], t);
-        let a_dot = if curve.cubic {
-            M3::polynomial(&curve.a_dot, t)
+        // Fixed-length coefficient arrays, so that each Horner loop unrolls.
+        let ([a0, a1, ..], [d0, d1, ..]) = (curve.a, curve.d);
+        let (a, a_dot, position) = if curve.cubic {
+            (
+                M3::polynomial(&curve.a, t),
+                M3::polynomial(&curve.a_dot, t),
+                V3::polynomial(&curve.d, t),
+            )
         } else {
-            M3::splat(&curve.a[1])
+            (
+                M3::polynomial(&[a0, a1], t),
+                M3::polynomial(&[a1], t),
+                V3::polynomial(&[d0, d1], t),
+            )
         };
         let mut r = r_prev.mul(&rotation_of(&step));
         let s = r.tr_mul(&a);
@@ -281,20 +331,20 @@ impl PairedSweep {
         self.w = w;
         self.r = r;
         self.since_reorthonormalized = since;
-        let mut deliver = |chain: &mut Chain, lane: usize, k: usize, time: f64| {
-            if !bound[lane] {
-                chain.account(&p.lane(lane), true);
-            }
-            let state = State {
-                rotation: r.lane(lane),
-                angular_velocity: w.lane(lane),
-                position: curve.d(time),
-                velocity: curve.d_dot(time),
-            };
-            visit(k, time, &state);
+        let velocity = match exactness {
+            Exactness::Full if curve.cubic => V3::polynomial(&curve.d_dot, t),
+            Exactness::Full => V3::polynomial(&[d1], t),
+            Exactness::Rotation => V3::default(), // unused (sample_poses_uniform)
         };
-        deliver(forward, 0, i, ti);
-        deliver(backward, 1, j, tj);
+        let step = Step {
+            r,
+            w,
+            position,
+            velocity,
+            p,
+            bound,
+        };
+        step.deliver(forward, backward, (i, ti), (j, tj), visit);
         Some(())
     }
 }
