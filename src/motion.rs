@@ -11,6 +11,7 @@ mod sampling;
 
 pub(crate) use sampling::check_samples;
 pub use sampling::sample_poses_into;
+pub(crate) use sampling::{write_poses_into, PoseWriter};
 
 /// Which functional the motion minimizes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -33,7 +33,7 @@ use crate::body::Body;
 use crate::boundary::BoundaryConditions;
 use crate::error::Result;
 use crate::functionals;
-use crate::motion::{uniform_time, Kind, State, Trajectory};
+use crate::motion::{uniform_time, Kind, PoseWriter, State, Trajectory};
 use crate::so3;
 use nalgebra::{Matrix3, Vector3};
 
@@ -742,6 +742,22 @@ enum Exactness {
     Rotation,
 }
 
+/// Where a sweep puts its samples: a caller's visitor, or a pose buffer.
+enum Sink<'s, 'o> {
+    States(&'s mut dyn FnMut(usize, f64, &State)),
+    Poses(&'s mut PoseWriter<'o>),
+}
+
+impl Sink<'_, '_> {
+    #[inline]
+    fn state(&mut self, k: usize, t: f64, state: &State) {
+        match self {
+            Sink::States(visit) => visit(k, t, state),
+            Sink::Poses(writer) => writer.write_state(k, t, state),
+        }
+    }
+}
+
 /// One warm-started sweep through the motion: the previous poses, and the
 /// smallest singular value of M(t)W met so far with its eigenvector.
 #[derive(Debug, Clone)]
@@ -1046,12 +1062,7 @@ impl Projection {
     /// R(0) and one backward from t = 1 seeded with R(1), interleaved pose by
     /// pose: each pose depends on the one before it in its sweep, so two sweeps
     /// keep the processor busier, and neither needs an SVD to start.
-    fn sweep(
-        &mut self,
-        samples: usize,
-        exactness: Exactness,
-        visit: &mut dyn FnMut(usize, f64, &State),
-    ) {
+    fn sweep(&mut self, samples: usize, exactness: Exactness, sink: &mut Sink<'_, '_>) {
         if samples < 2 {
             return;
         }
@@ -1077,15 +1088,15 @@ impl Projection {
                     (i, ti),
                     (j, tj),
                     exactness,
-                    visit,
+                    sink,
                 )
             });
             if !paired_step {
                 if let Some(sweep) = paired.take() {
                     sweep.write_back(&mut forward, &mut backward);
                 }
-                visit(i, ti, &forward.state(&self.curve, ti));
-                visit(j, tj, &backward.state(&self.curve, tj));
+                sink.state(i, ti, &forward.state(&self.curve, ti));
+                sink.state(j, tj, &backward.state(&self.curve, tj));
             }
             i += 1;
             j -= 1;
@@ -1095,13 +1106,19 @@ impl Projection {
         }
         if i == j {
             let t = uniform_time(i, last);
-            visit(i, t, &forward.state(&self.curve, t));
+            sink.state(i, t, &forward.state(&self.curve, t));
         }
         forward.resolve_deferred();
         backward.resolve_deferred();
         self.chain.min_singular_value = floor
             .min(forward.min_singular_value)
             .min(backward.min_singular_value);
+    }
+
+    /// The poses of [`Trajectory::sample_poses_uniform`], written as column-major
+    /// matrices straight from the sweeps (no [`State`] per pose).
+    pub(crate) fn write_poses_uniform(&mut self, samples: usize, writer: &mut PoseWriter<'_>) {
+        self.sweep(samples, Exactness::Rotation, &mut Sink::Poses(writer));
     }
 
     /// The smallest singular value of M(t)W over the times evaluated so far
@@ -1121,11 +1138,11 @@ impl Trajectory for Projection {
 
     /// Two interleaved sweeps, from t = 0 and from t = 1 (see the module docs).
     fn sample_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
-        self.sweep(samples, Exactness::Full, visit);
+        self.sweep(samples, Exactness::Full, &mut Sink::States(visit));
     }
 
     /// As [`Trajectory::sample_uniform`]; ω is then only what the predictor needs.
     fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
-        self.sweep(samples, Exactness::Rotation, visit);
+        self.sweep(samples, Exactness::Rotation, &mut Sink::States(visit));
     }
 }

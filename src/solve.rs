@@ -148,6 +148,13 @@ pub fn solve_poses_into(problem: &Problem, out: &mut [f64]) -> Result<MotionSumm
         ));
     }
     let mut solved = Solved::new(problem)?;
-    motion::sample_poses_into(&mut solved, problem.samples(), out)?;
+    let samples = problem.samples();
+    match &mut solved {
+        // The paired sweep writes its matrices straight into `out`.
+        Solved::Projection(p) => {
+            motion::write_poses_into(samples, out, |w| p.write_poses_uniform(samples, w))?
+        }
+        other => motion::sample_poses_into(other, samples, out)?,
+    }
     Ok(solved.summary(problem.kind()))
 }

@@ -6,8 +6,8 @@
 use nalgebra::{Matrix3, Vector3};
 use se3_motion::closed_form::ClosedFormGeodesic;
 use se3_motion::{
-    so3, solve, solve_poses_into, Error, Kind, Method, MethodChoice, Motion, Problem,
-    RelaxationOptions,
+    so3, solve, solve_poses_into, Error, Kind, Method, MethodChoice, Motion, MotionSummary,
+    Problem, RelaxationOptions,
 };
 
 fn paper(kind: &str, inertia: &str, method: &str, samples: usize) -> Problem {
@@ -145,6 +145,51 @@ fn poses_only_path_matches_solve() {
     let p = paper("geodesic", SLAB, "relaxation", 33);
     let e = solve_poses_into(&p, &mut [0.0; 16]).expect_err("short buffer");
     assert_eq!(e.field(), "out");
+}
+
+/// The projection's poses-only path writes its matrices straight from the
+/// paired sweep (and its ω only feeds the predictor): the same poses as the
+/// full sampling, to rounding, at every sample count the sweeps treat apart.
+#[test]
+fn projection_poses_only_path_matches_solve() {
+    for kind in ["geodesic", "minimum-acceleration"] {
+        for inertia in [CUBE, SLAB] {
+            for samples in [2, 3, 4, 7, 8, 101, 1001] {
+                let p = paper(kind, inertia, "projection", samples);
+                let m = solved(&p);
+                let mut out = vec![f64::NAN; 16 * samples];
+                let summary = solve_poses_into(&p, &mut out).expect("solves");
+                let full = m.summary();
+                let (a, b) = (summary.min_singular_value, full.min_singular_value);
+                let (a, b) = (a.expect("projection"), b.expect("projection"));
+                assert!((a - b).abs() <= 1e-14 * b, "σ_min {a} vs {b}");
+                assert_eq!(
+                    MotionSummary {
+                        min_singular_value: None,
+                        ..summary
+                    },
+                    MotionSummary {
+                        min_singular_value: None,
+                        ..full
+                    },
+                    "{kind} {inertia} {samples}"
+                );
+                for k in 0..samples {
+                    let (a, b) = (&out[16 * k..16 * k + 16], &m.poses[16 * k..16 * k + 16]);
+                    let worst = a
+                        .iter()
+                        .zip(b)
+                        .map(|(x, y)| (x - y).abs())
+                        .fold(0.0, f64::max);
+                    assert!(
+                        worst <= 1e-13,
+                        "{kind} {inertia} {samples}: {worst} at sample {k}"
+                    );
+                    assert_eq!([a[3], a[7], a[11], a[15]], [0.0, 0.0, 0.0, 1.0]);
+                }
+            }
+        }
+    }
 }
 
 #[test]

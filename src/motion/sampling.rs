@@ -31,16 +31,49 @@ pub(crate) fn check_samples(samples: usize) -> Result<()> {
 /// The homogeneous 4×4 matrix [R d; 0 1] in column-major order, the layout of
 /// three.js `Matrix4.fromArray` and of WebGL uniforms.
 #[inline]
-fn write_pose(out: &mut [f64], r: &Matrix3<f64>, d: &Vector3<f64>) {
+fn pose_matrix(r: &Matrix3<f64>, d: &Vector3<f64>) -> [f64; POSE_STRIDE] {
     // nalgebra stores matrices column-major, so its slice is already R's columns.
     let c = r.as_slice();
-    let pose = [
+    [
         c[0], c[1], c[2], 0.0, //
         c[3], c[4], c[5], 0.0, //
         c[6], c[7], c[8], 0.0, //
         d.x, d.y, d.z, 1.0,
-    ];
-    out.copy_from_slice(&pose);
+    ]
+}
+
+#[inline]
+fn write_pose(out: &mut [f64], r: &Matrix3<f64>, d: &Vector3<f64>) {
+    out.copy_from_slice(&pose_matrix(r, d));
+}
+
+/// Poses written straight into a caller's buffer of 16·samples numbers, with
+/// the bookkeeping of [`sample_poses_into`]: each sample once, and the
+/// earliest non-finite one. A [`Trajectory`] that can produce the column-major
+/// matrices itself (the projection's paired sweep) writes them here without
+/// building a [`State`].
+pub(crate) struct PoseWriter<'a> {
+    out: &'a mut [f64],
+    visits: Visits,
+}
+
+impl PoseWriter<'_> {
+    /// The pose of sample `k` at `t`, column-major.
+    #[inline]
+    pub(crate) fn write(&mut self, k: usize, t: f64, pose: &[f64; POSE_STRIDE]) {
+        let finite = pose.iter().sum::<f64>().is_finite();
+        if self.visits.accept(k, t, finite) {
+            if let Some(slot) = self.out.get_mut(POSE_STRIDE * k..POSE_STRIDE * (k + 1)) {
+                slot.copy_from_slice(pose);
+            }
+        }
+    }
+
+    /// The pose of a state.
+    #[inline]
+    pub(crate) fn write_state(&mut self, k: usize, t: f64, s: &State) {
+        self.write(k, t, &pose_matrix(&s.rotation, &s.position));
+    }
 }
 
 /// Whether every number of the state is finite. Adding them is cheap, and a
@@ -253,6 +286,17 @@ pub fn sample_poses_into(
     samples: usize,
     out: &mut [f64],
 ) -> Result<()> {
+    write_poses_into(samples, out, |writer| {
+        trajectory.sample_poses_uniform(samples, &mut |k, t, s| writer.write_state(k, t, s));
+    })
+}
+
+/// [`sample_poses_into`] with the poses written by `fill`.
+pub(crate) fn write_poses_into(
+    samples: usize,
+    out: &mut [f64],
+    fill: impl FnOnce(&mut PoseWriter<'_>),
+) -> Result<()> {
     check_samples(samples)?;
     let expected = POSE_STRIDE * samples;
     if out.len() != expected {
@@ -264,17 +308,12 @@ pub fn sample_poses_into(
             ),
         ));
     }
-    let mut visits = Visits::new(samples);
-    trajectory.sample_poses_uniform(samples, &mut |k, t, s| {
-        if visits.accept(k, t, (s.rotation.sum() + s.position.sum()).is_finite()) {
-            write_pose(
-                &mut out[POSE_STRIDE * k..][..POSE_STRIDE],
-                &s.rotation,
-                &s.position,
-            );
-        }
-    });
-    visits.check(|t| {
+    let mut writer = PoseWriter {
+        out,
+        visits: Visits::new(samples),
+    };
+    fill(&mut writer);
+    writer.visits.check(|t| {
         Error::unsupported(
             "method",
             format!(

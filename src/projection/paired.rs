@@ -11,8 +11,8 @@
 
 use super::lanes::{SpdInverse2, Sym3, M3, V3, X2};
 use super::{
-    Chain, Curve, Exactness, CUBIC_STEP_TOLERANCE, DEFINITENESS_TOLERANCE, NEWTON_STEP_TOLERANCE,
-    REORTHONORMALIZE_EVERY,
+    Chain, Curve, Exactness, Sink, CUBIC_STEP_TOLERANCE, DEFINITENESS_TOLERANCE,
+    NEWTON_STEP_TOLERANCE, REORTHONORMALIZE_EVERY,
 };
 use crate::motion::State;
 
@@ -126,7 +126,7 @@ impl Step {
         backward: &mut Chain,
         (i, ti): (usize, f64),
         (j, tj): (usize, f64),
-        visit: &mut dyn FnMut(usize, f64, &State),
+        sink: &mut Sink<'_, '_>,
     ) {
         if !self.bound[0] {
             forward.account_unproven(&self.p.lane(0));
@@ -134,14 +134,47 @@ impl Step {
         if !self.bound[1] {
             backward.account_unproven(&self.p.lane(1));
         }
-        let state = |lane: usize| State {
-            rotation: self.r.lane(lane),
-            angular_velocity: self.w.lane(lane),
-            position: self.position.lane(lane),
-            velocity: self.velocity.lane(lane),
-        };
-        visit(i, ti, &state(0));
-        visit(j, tj, &state(1));
+        match sink {
+            Sink::States(visit) => {
+                let state = |lane: usize| State {
+                    rotation: self.r.lane(lane),
+                    angular_velocity: self.w.lane(lane),
+                    position: self.position.lane(lane),
+                    velocity: self.velocity.lane(lane),
+                };
+                visit(i, ti, &state(0));
+                visit(j, tj, &state(1));
+            }
+            Sink::Poses(writer) => {
+                writer.write(i, ti, &self.pose(0));
+                writer.write(j, tj, &self.pose(1));
+            }
+        }
+    }
+
+    /// The pose [R d; 0 1] of a lane, column-major.
+    #[inline(always)]
+    fn pose(&self, lane: usize) -> [f64; 16] {
+        let (c, d) = (&self.r.c, &self.position.0);
+        let x = |v: X2| v.0[lane];
+        [
+            x(c[0][0]),
+            x(c[0][1]),
+            x(c[0][2]),
+            0.0, //
+            x(c[1][0]),
+            x(c[1][1]),
+            x(c[1][2]),
+            0.0, //
+            x(c[2][0]),
+            x(c[2][1]),
+            x(c[2][2]),
+            0.0, //
+            x(d[0]),
+            x(d[1]),
+            x(d[2]),
+            1.0,
+        ]
     }
 }
 
@@ -220,9 +253,9 @@ impl PairedSweep {
         (i, ti): (usize, f64),
         (j, tj): (usize, f64),
         exactness: Exactness,
-        visit: &mut dyn FnMut(usize, f64, &State),
+        sink: &mut Sink<'_, '_>,
     ) -> bool {
-        self.try_advance(forward, backward, curve, (i, ti), (j, tj), exactness, visit)
+        self.try_advance(forward, backward, curve, (i, ti), (j, tj), exactness, sink)
             .is_some()
     }
 
@@ -236,7 +269,7 @@ impl PairedSweep {
         (i, ti): (usize, f64),
         (j, tj): (usize, f64),
         exactness: Exactness,
-        visit: &mut dyn FnMut(usize, f64, &State),
+        sink: &mut Sink<'_, '_>,
     ) -> Option<()> {
         let t = X2::new(ti, tj);
         let h = t - self.t;
@@ -344,7 +377,7 @@ impl PairedSweep {
             p,
             bound,
         };
-        step.deliver(forward, backward, (i, ti), (j, tj), visit);
+        step.deliver(forward, backward, (i, ti), (j, tj), sink);
         Some(())
     }
 }
