@@ -809,6 +809,13 @@ impl Chain {
         self.account_unproven(p);
     }
 
+    /// Lowers the running minimum to σ_min of a defined P, now.
+    #[inline]
+    fn account_unproven_now(&mut self, p: &Matrix3<f64>) {
+        let sigma = self.lower_singular_value(p);
+        self.record_singular_value(sigma, true);
+    }
+
     /// [`Chain::account`] for a defined P that the caller could not prove
     /// above the running minimum.
     #[inline]
@@ -824,8 +831,7 @@ impl Chain {
             ]);
             return;
         }
-        let sigma = self.lower_singular_value(p);
-        self.record_singular_value(sigma, true);
+        self.account_unproven_now(p);
     }
 
     /// Resolves the deferred candidates, latest first (see [`Chain::deferring`]).
@@ -836,8 +842,7 @@ impl Chain {
         for &[a, b, c, d, e, f] in list.iter().rev() {
             let p = Matrix3::new(a, d, e, d, b, f, e, f, c);
             if !above(&p, self.min_singular_value) {
-                let sigma = self.lower_singular_value(&p);
-                self.record_singular_value(sigma, true);
+                self.account_unproven_now(&p);
             }
         }
     }
@@ -1074,6 +1079,7 @@ impl Projection {
         let last = samples - 1;
         let (mut i, mut j) = (0, last);
         let mut paired: Option<paired::PairedSweep> = None;
+        let mut pairs = paired::PairCandidates::with_capacity(half);
         while i < j {
             let (ti, tj) = (uniform_time(i, last), uniform_time(j, last));
             if paired.is_none() {
@@ -1088,6 +1094,7 @@ impl Projection {
                     (i, ti),
                     (j, tj),
                     exactness,
+                    &mut pairs,
                     sink,
                 )
             });
@@ -1108,6 +1115,8 @@ impl Projection {
             let t = uniform_time(i, last);
             sink.state(i, t, &forward.state(&self.curve, t));
         }
+        // The latest candidates first: most of a sweep's are paired.
+        pairs.resolve(&mut forward, &mut backward);
         forward.resolve_deferred();
         backward.resolve_deferred();
         self.chain.min_singular_value = floor

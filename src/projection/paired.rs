@@ -103,6 +103,34 @@ fn skew_of_tr_mul(r: &M3, m: &M3) -> V3 {
     ])
 }
 
+/// P at the poses of paired steps that were not proven above their sweep's
+/// running minimum of σ_min (per lane), both lanes together: the paired form
+/// of [`Chain::deferring`], resolved two at a time.
+#[derive(Debug, Default)]
+pub(super) struct PairCandidates(Vec<(Sym3, [bool; 2])>);
+
+impl PairCandidates {
+    pub fn with_capacity(capacity: usize) -> Self {
+        PairCandidates(Vec::with_capacity(capacity))
+    }
+
+    /// Lowers each chain's running minimum to its candidates' σ_min, latest
+    /// first (see [`Chain::deferring`]): each is proven above the minimum by
+    /// Sylvester's criterion in both lanes at once, or computed.
+    pub fn resolve(self, forward: &mut Chain, backward: &mut Chain) {
+        for (p, unproven) in self.0.iter().rev() {
+            let floor = X2::new(forward.min_singular_value, backward.min_singular_value);
+            let proved = p.above(floor);
+            if unproven[0] && !proved[0] {
+                forward.account_unproven_now(&p.lane(0));
+            }
+            if unproven[1] && !proved[1] {
+                backward.account_unproven_now(&p.lane(1));
+            }
+        }
+    }
+}
+
 /// One paired step's results, handed to the chains and the visitor.
 struct Step {
     r: M3,
@@ -122,17 +150,13 @@ impl Step {
     #[inline(never)]
     fn deliver(
         &self,
-        forward: &mut Chain,
-        backward: &mut Chain,
+        pairs: &mut PairCandidates,
         (i, ti): (usize, f64),
         (j, tj): (usize, f64),
         sink: &mut Sink<'_, '_>,
     ) {
-        if !self.bound[0] {
-            forward.account_unproven(&self.p.lane(0));
-        }
-        if !self.bound[1] {
-            backward.account_unproven(&self.p.lane(1));
+        if self.bound != [true, true] {
+            pairs.0.push((self.p, self.bound.map(|b| !b)));
         }
         match sink {
             Sink::States(visit) => {
@@ -191,6 +215,8 @@ pub(super) struct PairedSweep {
     t2: X2,
     w2: V3,
     since_reorthonormalized: u32,
+    /// Whether the last step proved both poses above the running minimum of σ_min.
+    proved_last: bool,
 }
 
 /// Steps of one sweep must agree to this (relative) for the uniform-step
@@ -222,6 +248,7 @@ impl PairedSweep {
             t2: X2::new(tf2, tb2),
             w2: V3::from_lanes(&wf2, &wb2),
             since_reorthonormalized: wf.since_reorthonormalized.max(wb.since_reorthonormalized),
+            proved_last: true,
         })
     }
 
@@ -253,10 +280,20 @@ impl PairedSweep {
         (i, ti): (usize, f64),
         (j, tj): (usize, f64),
         exactness: Exactness,
+        pairs: &mut PairCandidates,
         sink: &mut Sink<'_, '_>,
     ) -> bool {
-        self.try_advance(forward, backward, curve, (i, ti), (j, tj), exactness, sink)
-            .is_some()
+        self.try_advance(
+            forward,
+            backward,
+            curve,
+            (i, ti),
+            (j, tj),
+            exactness,
+            pairs,
+            sink,
+        )
+        .is_some()
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -269,6 +306,7 @@ impl PairedSweep {
         (i, ti): (usize, f64),
         (j, tj): (usize, f64),
         exactness: Exactness,
+        pairs: &mut PairCandidates,
         sink: &mut Sink<'_, '_>,
     ) -> Option<()> {
         let t = X2::new(ti, tj);
@@ -329,30 +367,51 @@ impl PairedSweep {
         let k = s.vee();
         let phi1 = h_inv.solve(&k.scale(X2::splat(2.0)));
         let step2 = phi1.norm_squared();
-        let (p, h_inv) = if step2.all_le(X2::splat(NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE)) {
-            r = r.add(&r.skew_product(&phi1));
-            let p = symmetric_part_after_step(&s, &phi1);
-            match exactness {
-                Exactness::Full => (p, SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?),
-                Exactness::Rotation => (p, h_inv),
-            }
-        } else if step2.all_le(X2::splat(CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE)) {
-            let quadratic = phi1
-                .cross(&k)
-                .scale(X2::splat(-1.0))
-                .add(&s_sym.mul_vec(&phi1).cross(&phi1).scale(X2::splat(0.5)));
-            let phi = h_inv.solve(&k.scale(X2::splat(2.0)).add(&quadratic));
-            r = r.mul(&cayley(&phi));
-            let p = r.tr_mul(&a).symmetric_part();
-            (p, SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?)
-        } else {
-            return None;
-        };
+        let floor = X2::new(forward.min_singular_value, backward.min_singular_value);
+        let (bound, p, h_inv) =
+            if step2.all_le(X2::splat(NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE)) {
+                r = r.add(&r.skew_product(&phi1));
+                match exactness {
+                    Exactness::Full => {
+                        let p = symmetric_part_after_step(&s, &phi1);
+                        let h_inv = SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?;
+                        (p.above(floor), p, h_inv)
+                    }
+                    Exactness::Rotation => {
+                        // P after the step is sym(S) − sym(φ̂₁S), and ‖sym(φ̂₁S)‖₂ ≤
+                        // ‖φ₁‖σ₁(A) ≤ ‖φ₁‖ tr P (σ₁ ≤ σ₁ + σ₂ ± σ₃ = tr P at the maximizer,
+                        // and tr sym(S) = tr P to first order in ‖φ₁‖ ≤ 1e-8, which the
+                        // factor 2 covers). So sym(S) − (m + margin)I ≻ 0 proves P − mI ≻ 0
+                        // without forming P. Tried only after a step that proved both
+                        // lanes: along a descending run of σ_min every pose fails it.
+                        let proved = if self.proved_last {
+                            let margin = step2.sqrt() * s_sym.trace().abs() * 2.0;
+                            s_sym.above(floor + margin)
+                        } else {
+                            [false, false]
+                        };
+                        if proved == [true, true] {
+                            (proved, s_sym, h_inv) // P itself is not needed
+                        } else {
+                            let p = symmetric_part_after_step(&s, &phi1);
+                            (p.above(floor), p, h_inv)
+                        }
+                    }
+                }
+            } else if step2.all_le(X2::splat(CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE)) {
+                let quadratic = phi1
+                    .cross(&k)
+                    .scale(X2::splat(-1.0))
+                    .add(&s_sym.mul_vec(&phi1).cross(&phi1).scale(X2::splat(0.5)));
+                let phi = h_inv.solve(&k.scale(X2::splat(2.0)).add(&quadratic));
+                r = r.mul(&cayley(&phi));
+                let p = r.tr_mul(&a).symmetric_part();
+                let h_inv = SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?;
+                (p.above(floor), p, h_inv)
+            } else {
+                return None;
+            };
         let w = h_inv.solve(&skew_of_tr_mul(&r, &a_dot));
-        let bound = p.above(X2::new(
-            forward.min_singular_value,
-            backward.min_singular_value,
-        ));
 
         // Nothing fails from here on: commit both lanes.
         // Field by field: a whole-struct assignment compiles to a memcpy call.
@@ -364,6 +423,7 @@ impl PairedSweep {
         self.w = w;
         self.r = r;
         self.since_reorthonormalized = since;
+        self.proved_last = bound == [true, true];
         let velocity = match exactness {
             Exactness::Full if curve.cubic => V3::polynomial(&curve.d_dot, t),
             Exactness::Full => V3::polynomial(&[d1], t),
@@ -377,7 +437,7 @@ impl PairedSweep {
             p,
             bound,
         };
-        step.deliver(forward, backward, (i, ti), (j, tj), sink);
+        step.deliver(pairs, (i, ti), (j, tj), sink);
         Some(())
     }
 }
