@@ -111,9 +111,15 @@ fn continuous_rotation_vector(q: &[f64; 4], previous: &Vector3<f64>) -> Vector3<
     let v = Vector3::new(q[0], q[1], q[2]);
     let s = v.norm();
     let w = q[3];
-    let candidate = if w > 0.0 || s < 1e-6 {
-        // The principal value (series near the identity), ‖σ‖ ≤ π.
-        so3::quaternion_to_rotation_vector(q)
+    // As so3::quaternion_to_rotation_vector (the principal value, ‖σ‖ ≤ π)
+    // where w > 0 or ‖v‖ vanishes, with its one norm and its one atan2 shared.
+    let (v, w) = if w < 0.0 && s < 1e-6 {
+        (-v, -w)
+    } else {
+        (v, w)
+    };
+    let candidate = if s < 1e-12 {
+        v * 2.0
     } else {
         v * (2.0 * so3::half_angle(s, w) / s)
     };
