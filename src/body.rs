@@ -45,11 +45,10 @@ impl Body {
     /// triangle inequality (Gxx ≤ Gyy + Gzz, and cyclically): no rigid body has
     /// them, and W = ½tr(G)I − G of the projection would not be positive definite.
     pub fn from_inertia(inertia: [f64; 3], mass: f64) -> Result<Body> {
-        for (i, &g) in inertia.iter().enumerate() {
-            // The path is formatted only for an error (this runs on every solve).
-            if !(g.is_finite() && g > 0.0) {
-                check_positive(&format!("body.inertia[{i}]"), g)?;
-            }
+        // Static paths: formatting them on every solve showed in profiles.
+        let fields = ["body.inertia[0]", "body.inertia[1]", "body.inertia[2]"];
+        for (&g, field) in inertia.iter().zip(fields) {
+            check_positive(field, g)?;
         }
         check_positive("body.mass", mass)?;
         let names = ["Gxx", "Gyy", "Gzz"];

@@ -189,7 +189,9 @@ fn kronrod_panel(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> (f64, f64, f
         (kronrod * half, gauss * half, absolute * half, spread * half);
     let mut error = (kronrod - gauss).abs();
     if spread > 0.0 && error > 0.0 {
-        error = spread * (200.0 * error / spread).powf(1.5).min(1.0);
+        // QUADPACK's (200 e/s)^1.5, as x·√x (powf would link libm's pow into the wasm).
+        let x = 200.0 * error / spread;
+        error = spread * (x * x.sqrt()).min(1.0);
     }
     error = error.max(50.0 * f64::EPSILON * absolute);
     (kronrod, error, absolute)

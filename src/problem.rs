@@ -580,8 +580,9 @@ fn check_finite(field: &str, x: f64) -> Result<f64> {
     Ok(x)
 }
 
-fn check_vector(field: Field<'_>, v: &Vector3<f64>) -> Result<()> {
+fn check_vector(field: &str, v: &Vector3<f64>) -> Result<()> {
     for (i, &x) in v.iter().enumerate() {
+        // The element's path is formatted only for its error.
         if !(x.is_finite() && x.abs() <= MAX_MAGNITUDE) {
             check_finite(&format!("{field}[{i}]"), x)?;
         }
@@ -590,7 +591,7 @@ fn check_vector(field: Field<'_>, v: &Vector3<f64>) -> Result<()> {
 }
 
 fn check_body(body: &Body) -> Result<()> {
-    check_vector(Field::Name("body.inertia"), &body.inertia())?;
+    check_vector("body.inertia", &body.inertia())?;
     check_finite("body.mass", body.mass())?;
     Ok(())
 }
@@ -598,13 +599,13 @@ fn check_body(body: &Body) -> Result<()> {
 /// Checks an endpoint given through the builder and replaces its rotation by the
 /// nearest rotation matrix.
 fn checked_endpoint(name: &str, end: &Endpoint) -> Result<Endpoint> {
-    let field = Field::Member(name, "rotation");
+    let field = endpoint_path(name, "rotation");
     let r = end.rotation;
     for (i, &x) in r.iter().enumerate() {
         if !x.is_finite() {
             // Column-major storage: element i is at row i % 3, column i / 3.
             return Err(Error::invalid(
-                field.to_string(),
+                field,
                 format!(
                     "expected a finite rotation matrix, entry ({}, {}) is {}",
                     i % 3,
@@ -617,7 +618,7 @@ fn checked_endpoint(name: &str, end: &Endpoint) -> Result<Endpoint> {
     let deviation = (r.transpose() * r - Matrix3::identity()).abs().max();
     if deviation > ORTHONORMALITY_TOLERANCE || r.determinant() <= 0.0 {
         return Err(Error::invalid(
-            field.to_string(),
+            field,
             format!(
                 "not a rotation matrix: max |RᵀR − I| = {}, det R = {}",
                 format_number(deviation),
@@ -625,12 +626,12 @@ fn checked_endpoint(name: &str, end: &Endpoint) -> Result<Endpoint> {
             ),
         ));
     }
-    check_vector(Field::Member(name, "position"), &end.position)?;
+    check_vector(endpoint_path(name, "position"), &end.position)?;
     check_vector(
-        Field::Member(name, "angularVelocity"),
+        endpoint_path(name, "angularVelocity"),
         &end.angular_velocity,
     )?;
-    check_vector(Field::Member(name, "velocity"), &end.velocity)?;
+    check_vector(endpoint_path(name, "velocity"), &end.velocity)?;
     Ok(Endpoint {
         rotation: nearest_rotation(&r),
         ..*end
@@ -827,36 +828,19 @@ fn integer(field: &str, v: &Value, min: usize, max: usize) -> Result<usize> {
     Ok(x as usize)
 }
 
-/// A field's path: a name, or a member `object.key`, spelled out only when an
-/// error names it (the common, valid case runs on every solve).
-#[derive(Clone, Copy)]
-enum Field<'a> {
-    Name(&'a str),
-    Member(&'a str, &'a str),
-}
-
-impl std::fmt::Display for Field<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Field::Name(name) => f.write_str(name),
-            Field::Member(object, key) => write!(f, "{object}.{key}"),
-        }
-    }
-}
-
 /// Exactly `N` finite numbers.
-fn numbers<const N: usize>(field: Field<'_>, v: &Value) -> Result<[f64; N]> {
+fn numbers<const N: usize>(field: &str, v: &Value) -> Result<[f64; N]> {
     let items = match v {
         Value::Array(items) if items.len() == N => items,
         Value::Array(items) => {
             return Err(Error::invalid(
-                field.to_string(),
+                field,
                 format!("expected {N} finite numbers, got {}", items.len()),
             ))
         }
         other => {
             return Err(Error::invalid(
-                field.to_string(),
+                field,
                 format!("expected {N} finite numbers, got {}", other.describe()),
             ))
         }
@@ -872,7 +856,7 @@ fn numbers<const N: usize>(field: Field<'_>, v: &Value) -> Result<[f64; N]> {
     Ok(out)
 }
 
-fn vector3(field: Field<'_>, v: &Value) -> Result<Vector3<f64>> {
+fn vector3(field: &str, v: &Value) -> Result<Vector3<f64>> {
     numbers::<3>(field, v).map(Vector3::from)
 }
 
@@ -891,11 +875,9 @@ fn parse_body(v: &Value) -> Result<Body> {
             "body.inertia",
             "3 positive numbers [Gxx, Gyy, Gzz] (or \"box\": [a, b, c])",
         )),
-        (Some(inertia), None) => {
-            Body::from_inertia(numbers(Field::Name("body.inertia"), inertia)?, mass)
-        }
+        (Some(inertia), None) => Body::from_inertia(numbers("body.inertia", inertia)?, mass),
         (None, Some(size)) => {
-            let body = Body::from_box(numbers(Field::Name("body.box"), size)?, mass)?;
+            let body = Body::from_box(numbers("body.box", size)?, mass)?;
             // The moments of a huge box can exceed the bound although the edges do not.
             check_body(&body).map_err(|_| {
                 Error::invalid(
@@ -911,6 +893,25 @@ fn parse_body(v: &Value) -> Result<Body> {
     }
 }
 
+/// `name.key` for the endpoints' fields, as static strings: formatting them
+/// on every solve showed in profiles (a tenth of a small solve in wasm).
+fn endpoint_path(name: &str, key: &'static str) -> &'static str {
+    let start = name == "start";
+    match key {
+        "rotation" if start => "start.rotation",
+        "rotation" => "end.rotation",
+        "quaternion" if start => "start.quaternion",
+        "quaternion" => "end.quaternion",
+        "position" if start => "start.position",
+        "position" => "end.position",
+        "angularVelocity" if start => "start.angularVelocity",
+        "angularVelocity" => "end.angularVelocity",
+        "velocity" if start => "start.velocity",
+        "velocity" => "end.velocity",
+        _ => key, // no other fields (END_FIELDS)
+    }
+}
+
 fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Result<Endpoint> {
     let Some(v) = v else {
         return Err(missing(
@@ -919,7 +920,7 @@ fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Result<Endpoint>
         ));
     };
     let fields = Fields::new(name, name, v, &END_FIELDS)?;
-    let path = |key: &'static str| Field::Member(name, key);
+    let path = |key: &'static str| endpoint_path(name, key);
 
     let rotation = match (fields.get("rotation"), fields.get("quaternion")) {
         (Some(_), Some(_)) => {
@@ -930,7 +931,7 @@ fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Result<Endpoint>
         }
         (None, None) => {
             return Err(missing(
-                &path("rotation").to_string(),
+                path("rotation"),
                 "3 finite numbers, a rotation vector (or \"quaternion\": [x, y, z, w])",
             ))
         }
@@ -941,7 +942,7 @@ fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Result<Endpoint>
         )?),
     };
     let position = match fields.required("position") {
-        None => return Err(missing(&path("position").to_string(), "3 finite numbers")),
+        None => return Err(missing(path("position"), "3 finite numbers")),
         Some(v) => vector3(path("position"), v)?,
     };
     let velocity_field = |key: &'static str, what: &str| -> Result<Vector3<f64>> {
@@ -952,7 +953,7 @@ fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Result<Endpoint>
         match given {
             Some(v) => vector3(path(key), v),
             None if kind == Kind::MinimumAcceleration => Err(Error::invalid(
-                path(key).to_string(),
+                path(key),
                 format!(
                     "missing; required for minimum-acceleration motions: {what}, 3 finite numbers"
                 ),
@@ -971,19 +972,19 @@ fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Result<Endpoint>
 }
 
 /// Normalises a nearly unit quaternion; rejects zero and other norms.
-fn unit_quaternion(field: Field<'_>, q: &[f64; 4]) -> Result<[f64; 4]> {
+fn unit_quaternion(field: &str, q: &[f64; 4]) -> Result<[f64; 4]> {
     // Scale first so that the norm of large finite components cannot overflow.
     let scale = q.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     if scale == 0.0 {
         return Err(Error::invalid(
-            field.to_string(),
+            field,
             "the zero quaternion is not a rotation; expected a unit quaternion [x, y, z, w]",
         ));
     }
     let norm = scale * q.iter().map(|x| (x / scale).powi(2)).sum::<f64>().sqrt();
     if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
         return Err(Error::invalid(
-            field.to_string(),
+            field,
             format!(
                 "expected a unit quaternion [x, y, z, w], got norm {}; norms within \
                  {} of 1 are normalised",

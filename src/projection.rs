@@ -749,7 +749,8 @@ enum Sink<'s, 'o> {
 }
 
 impl Sink<'_, '_> {
-    #[inline]
+    // Out of line: only the scalar steps (the ends of each sweep) come here.
+    #[inline(never)]
     fn state(&mut self, k: usize, t: f64, state: &State) {
         match self {
             Sink::States(visit) => visit(k, t, state),

@@ -233,7 +233,7 @@ pub fn quaternion_to_rotation_vector(q: &[f64; 4]) -> Vector3<f64> {
     if s < 1e-12 {
         v * 2.0
     } else {
-        v * (2.0 * half_angle(s, w) / s)
+        v * (2.0 * s.atan2(w) / s)
     }
 }
 

@@ -31,11 +31,6 @@ impl X2 {
     }
 
     #[inline(always)]
-    pub fn sqrt(self) -> Self {
-        X2([self.0[0].sqrt(), self.0[1].sqrt()])
-    }
-
-    #[inline(always)]
     pub fn abs(self) -> Self {
         X2([self.0[0].abs(), self.0[1].abs()])
     }

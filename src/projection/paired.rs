@@ -117,6 +117,7 @@ impl PairCandidates {
     /// Lowers each chain's running minimum to its candidates' σ_min, latest
     /// first (see [`Chain::deferring`]): each is proven above the minimum by
     /// Sylvester's criterion in both lanes at once, or computed.
+    #[inline(never)]
     pub fn resolve(self, forward: &mut Chain, backward: &mut Chain) {
         for (p, unproven) in self.0.iter().rev() {
             let floor = X2::new(forward.min_singular_value, backward.min_singular_value);
@@ -215,8 +216,6 @@ pub(super) struct PairedSweep {
     t2: X2,
     w2: V3,
     since_reorthonormalized: u32,
-    /// Whether the last step proved both poses above the running minimum of σ_min.
-    proved_last: bool,
 }
 
 /// Steps of one sweep must agree to this (relative) for the uniform-step
@@ -248,7 +247,6 @@ impl PairedSweep {
             t2: X2::new(tf2, tb2),
             w2: V3::from_lanes(&wf2, &wb2),
             since_reorthonormalized: wf.since_reorthonormalized.max(wb.since_reorthonormalized),
-            proved_last: true,
         })
     }
 
@@ -378,24 +376,8 @@ impl PairedSweep {
                         (p.above(floor), p, h_inv)
                     }
                     Exactness::Rotation => {
-                        // P after the step is sym(S) − sym(φ̂₁S), and ‖sym(φ̂₁S)‖₂ ≤
-                        // ‖φ₁‖σ₁(A) ≤ ‖φ₁‖ tr P (σ₁ ≤ σ₁ + σ₂ ± σ₃ = tr P at the maximizer,
-                        // and tr sym(S) = tr P to first order in ‖φ₁‖ ≤ 1e-8, which the
-                        // factor 2 covers). So sym(S) − (m + margin)I ≻ 0 proves P − mI ≻ 0
-                        // without forming P. Tried only after a step that proved both
-                        // lanes: along a descending run of σ_min every pose fails it.
-                        let proved = if self.proved_last {
-                            let margin = step2.sqrt() * s_sym.trace().abs() * 2.0;
-                            s_sym.above(floor + margin)
-                        } else {
-                            [false, false]
-                        };
-                        if proved == [true, true] {
-                            (proved, s_sym, h_inv) // P itself is not needed
-                        } else {
-                            let p = symmetric_part_after_step(&s, &phi1);
-                            (p.above(floor), p, h_inv)
-                        }
+                        let p = symmetric_part_after_step(&s, &phi1);
+                        (p.above(floor), p, h_inv)
                     }
                 }
             } else if step2.all_le(X2::splat(CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE)) {
@@ -423,7 +405,6 @@ impl PairedSweep {
         self.w = w;
         self.r = r;
         self.since_reorthonormalized = since;
-        self.proved_last = bound == [true, true];
         let velocity = match exactness {
             Exactness::Full if curve.cubic => V3::polynomial(&curve.d_dot, t),
             Exactness::Full => V3::polynomial(&[d1], t),

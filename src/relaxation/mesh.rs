@@ -253,7 +253,8 @@ pub(crate) fn refine(
         }
         // h needed for the target, with a safety factor; at least 1.5× finer.
         let intervals = (m_fine - 1) as f64;
-        let wanted = intervals * (estimate / TARGET_ERROR).powf(0.25) * 1.25;
+        // The fourth root as √√ (powf would link libm's pow into the wasm).
+        let wanted = intervals * (estimate / TARGET_ERROR).sqrt().sqrt() * 1.25;
         // (Clamped as a float first: the estimate may be huge or NaN.)
         let next = (wanted.max(1.5 * intervals).min(MAX_AUTO_MESH as f64).ceil() as usize + 1)
             .min(MAX_AUTO_MESH);
