@@ -2,7 +2,7 @@
 // a three.js baseline (slerp + lerp + compose per pose, into a Float64Array) and the
 // native figures of the same cases (examples/bench_native.rs). Prints a markdown table.
 //   node scripts/bench.mjs [--quick]
-// Medians of batches of about 2 ms each; no figure here is asserted by any test.
+// Medians of batches of about 2 ms each, over interleaved rounds; no figure here is asserted by any test.
 import { spawnSync } from 'node:child_process';
 import v8 from 'node:v8';
 import vm from 'node:vm';
@@ -46,26 +46,39 @@ export function cases() {
   return only ? list.filter(({ name }) => name.includes(only)) : list;
 }
 
-/** Median seconds per call of `f`, from batches of about 2 ms, over about budgetMs after a warm-up. */
-function median(f) {
+// The wasm cases and the three.js baseline are timed in ROUNDS interleaved rounds, and each
+// figure is the median of all its batches: a slow or fast phase of the machine (this is a VM)
+// then touches every figure alike instead of one case.
+const ROUNDS = quick ? 1 : 3;
+
+/**
+ * Per-call seconds of `f` from batches of about 2 ms over about budgetMs / ROUNDS, after a
+ * warm-up, appended to `samples` (which collects one figure's batches across rounds).
+ */
+function timeBatches(f, samples) {
   const now = () => Number(process.hrtime.bigint()) / 1e9;
+  const budget = budgetMs / ROUNDS / 1000;
   let calls = 0;
   const warm = now();
-  while (now() - warm < budgetMs / 4000 || calls < 3) {
+  while (now() - warm < budget / 4 || calls < 3) {
     f();
     calls++;
   }
   const perCall = (now() - warm) / calls;
   const batch = Math.max(1, Math.ceil(2e-3 / perCall));
-  const samples = [];
   const start = now();
-  while (now() - start < budgetMs / 1000 || samples.length < 5) {
+  let taken = 0;
+  while (now() - start < budget || taken < 5) {
     const t = now();
     for (let i = 0; i < batch; i++) f();
     samples.push((now() - t) / batch);
+    taken++;
   }
-  samples.sort((a, b) => a - b);
-  return samples[Math.floor(samples.length / 2)];
+}
+
+function median(samples) {
+  const sorted = [...samples].sort((a, b) => a - b);
+  return sorted[Math.floor(sorted.length / 2)];
 }
 
 /** What a three.js user would do instead: slerp the rotation, lerp the position, compose, store. */
@@ -118,13 +131,26 @@ export async function bench() {
   // (a 1,001-sample solve returns 264 KB of arrays; each case still pays for its own).
   v8.setFlagsFromString('--expose-gc');
   const collect = vm.runInNewContext('gc');
+  const batches = new Map(); // figure → its batches, over all rounds
+  const record = (key, f) => {
+    if (!batches.has(key)) batches.set(key, []);
+    timeBatches(f, batches.get(key));
+  };
+  const baselines = { 101: threeBaseline(THREE, 101), 1001: threeBaseline(THREE, 1001) };
+  for (let round = 0; round < ROUNDS; round++) {
+    for (const { name, problem } of list) {
+      const poses = new Float64Array(16 * problem.samples);
+      collect();
+      solve(problem); // fails loudly here rather than inside a timing loop
+      record(`${name}/solve`, () => solve(problem));
+      collect();
+      record(`${name}/solveInto`, () => solveInto(problem, poses));
+    }
+    for (const samples of [101, 1001]) record(`three/${samples}`, baselines[samples]);
+  }
   for (const { name, problem } of list) {
-    const poses = new Float64Array(16 * problem.samples);
-    collect();
-    solve(problem); // fails loudly here rather than inside a timing loop
-    const solveS = median(() => solve(problem));
-    collect();
-    const intoS = median(() => solveInto(problem, poses));
+    const solveS = median(batches.get(`${name}/solve`));
+    const intoS = median(batches.get(`${name}/solveInto`));
     wasm[name] = { solve: solveS, solveInto: intoS };
     const n = native[name];
     rows.push(
@@ -134,9 +160,9 @@ export async function bench() {
     );
   }
   const baseline = {};
-  for (const samples of [101, 1001]) baseline[samples] = median(threeBaseline(THREE, samples));
+  for (const samples of [101, 1001]) baseline[samples] = median(batches.get(`three/${samples}`));
 
-  console.log(`\n### se3-motion benchmark (Node ${process.version}, medians)\n`);
+  console.log(`\n### se3-motion benchmark (Node ${process.version}, medians of ${ROUNDS} interleaved rounds)\n`);
   console.log(
     '| case | wasm solve | wasm solveInto | native solve | native solve_poses_into | native parse + solve | wasm/native (parse + solve) | wasm solveInto per pose |',
   );
