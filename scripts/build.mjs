@@ -52,7 +52,7 @@ function upToDate() {
 }
 
 /**
- * Builds npm/dist: cargo (release, wasm32) → wasm-bindgen --target web → wasm-opt -O3.
+ * Builds npm/dist: cargo (release, wasm32) → wasm-bindgen --target web → wasm-opt -Os.
  * Skips the work when npm/dist is newer than src/**, Cargo.toml, Cargo.lock and this script.
  */
 export async function buildPackage({ force = false } = {}) {
@@ -74,11 +74,13 @@ export async function buildPackage({ force = false } = {}) {
   mkdirSync(distDir, { recursive: true });
   log('wasm-bindgen --target web');
   run('wasm-bindgen', [raw, '--target', 'web', '--out-dir', distDir, '--out-name', 'se3_motion', '--no-typescript']);
-  // -O3: -Oz saves under 1% here; the size is in the Rust code (cargo opt-level decides it).
-  log('wasm-opt -O3');
+  // -Os: 1.4 KB smaller than -O3 at the same speed (within 1% for the projection and the
+  // closed form, 2.5% slower for a 101-sample relaxation; tested with scripts/bench.mjs cases),
+  // which keeps the .wasm under 200,000 bytes. -Oz is larger here.
+  log('wasm-opt -Os');
   const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
   // Rust's wasm32 layout leaves low memory unused and a fresh instance's memory is zeroed.
-  const flags = ['-O3', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
+  const flags = ['-Os', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
   run(wasmOpt, [wasmFile, ...flags, ...wasmFeatures, '-o', wasmFile]);
   const size = statSync(wasmFile).size;
   log(`se3_motion_bg.wasm: ${(size / 1024).toFixed(1)} KiB`);

@@ -100,7 +100,7 @@ struct WarmStart {
     /// t, R and ω of the last pose.
     previous: Option<(f64, Matrix3<f64>, Vector3<f64>)>,
     /// t and ω of the two poses before it (most recent first), for the predictor.
-    history: [Option<(f64, Vector3<f64>)>; 2],
+    history: [Option<(f64, Vector3<f64>)>; 3],
     since_reorthonormalized: u32,
     /// Where Newton starts for the first pose instead of an SVD.
     seed: Option<Matrix3<f64>>,
@@ -639,24 +639,31 @@ impl WarmStart {
     #[inline]
     fn remember(&mut self, t: f64, rotation: Matrix3<f64>, w: Vector3<f64>, defined: bool) {
         if defined {
-            self.history = [self.previous.map(|(tp, _, wp)| (tp, wp)), self.history[0]];
+            self.history = [
+                self.previous.map(|(tp, _, wp)| (tp, wp)),
+                self.history[0],
+                self.history[1],
+            ];
             self.previous = Some((t, rotation, w));
         } else {
-            self.history = [None, None];
+            self.history = [None; 3];
             self.previous = None;
         }
     }
 
     /// Ω with R(t_prev + Δ) ≈ R(t_prev) exp(Ω̂), from the Magnus expansion of
-    /// Ṙ = Rω̂ with ω(t_prev + τ) ≈ ω + ω̇τ + ½ω̈τ²:
-    /// Ω = ωΔ + ½ω̇Δ² + Δ³(ω̈/6 + ω × ω̇/12) + O(Δ⁴). ω̇ and ω̈ come from the
-    /// quadratic through the last three exact ω (lower order with less history),
-    /// so that one corrected Newton step usually reaches full precision. Time may
+    /// Ṙ = Rω̂ with ω(t_prev + τ) ≈ ω + ω̇τ + ½ω̈τ² + ⅙ω⃛τ³:
+    /// Ω = ωΔ + ½ω̇Δ² + Δ³(ω̈/6 + ω × ω̇/12) + Δ⁴(ω⃛/24 + ω × ω̈/24) + O(Δ⁵).
+    /// ω̇, ω̈ and ω⃛ come from the cubic through the last four exact ω (lower
+    /// order with less history), so that one corrected Newton step usually
+    /// reaches full precision, also across the energy quadrature's nodes, up to
+    /// 0.05 apart (with the cubic term alone most of them needed two). Time may
     /// run either way (the backward chain of [`Projection::sample_uniform`]), as
     /// long as it keeps its direction and its steps stay comparable.
-    #[inline]
+    // Out of line: one copy for every warm start's caller (the .wasm size).
+    #[inline(never)]
     fn predicted_step(&self, t_prev: f64, w_prev: Vector3<f64>, dt: f64) -> Vector3<f64> {
-        let mut step = w_prev * dt;
+        let step = w_prev * dt;
         let Some((t1, w1)) = self.history[0] else {
             return step;
         };
@@ -665,17 +672,34 @@ impl WarmStart {
             return step;
         }
         let d01 = (w_prev - w1) * (1.0 / h1);
-        let (w_dot, w_ddot) = match self.history[1] {
-            Some((t2, w2)) if (t1 - t2) * h1 > 0.0 && (t_prev - t2).abs() <= 3.0 * h1.abs() => {
-                let d12 = (w1 - w2) * (1.0 / (t1 - t2));
-                let d012 = (d01 - d12) * (1.0 / (t_prev - t2));
-                (d01 + d012 * h1, d012 * 2.0)
-            }
-            _ => (d01, Vector3::zeros()),
+        let Some((t2, w2)) = self.history[1]
+            .filter(|&(t2, _)| (t1 - t2) * h1 > 0.0 && (t_prev - t2).abs() <= 3.0 * h1.abs())
+        else {
+            return step + d01 * (0.5 * dt * dt) + w_prev.cross(&d01) * (dt * dt * dt / 12.0);
         };
-        step += w_dot * (0.5 * dt * dt)
-            + (w_ddot * (1.0 / 6.0) + w_prev.cross(&w_dot) * (1.0 / 12.0)) * (dt * dt * dt);
-        step
+        // Newton's divided differences through (t_prev, ω), (t1, ω₁), (t2, ω₂), (t3, ω₃).
+        let d12 = (w1 - w2) * (1.0 / (t1 - t2));
+        let d012 = (d01 - d12) * (1.0 / (t_prev - t2));
+        let h2 = t_prev - t2;
+        let (w_dot, w_ddot, w_dddot) = match self.history[2]
+            .filter(|&(t3, _)| (t2 - t3) * h1 > 0.0 && (t_prev - t3).abs() <= 4.5 * h1.abs())
+        {
+            Some((t3, w3)) => {
+                let d23 = (w2 - w3) * (1.0 / (t2 - t3));
+                let d123 = (d12 - d23) * (1.0 / (t1 - t3));
+                let d0123 = (d012 - d123) * (1.0 / (t_prev - t3));
+                (
+                    d01 + d012 * h1 + d0123 * (h1 * h2),
+                    (d012 + d0123 * (h1 + h2)) * 2.0,
+                    d0123 * 6.0,
+                )
+            }
+            None => (d01 + d012 * h1, d012 * 2.0, Vector3::zeros()),
+        };
+        let (dt2, dt3) = (dt * dt, dt * dt * dt);
+        step + w_dot * (0.5 * dt2)
+            + (w_ddot * (1.0 / 6.0) + w_prev.cross(&w_dot) * (1.0 / 12.0)) * dt3
+            + (w_dddot + w_prev.cross(&w_ddot)) * (dt3 * dt * (1.0 / 24.0))
     }
 
     /// The projection of A(t), warm-started when possible.
@@ -1154,5 +1178,48 @@ impl Trajectory for Projection {
     /// As [`Trajectory::sample_uniform`]; ω is then only what the predictor needs.
     fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         self.sweep(samples, Exactness::Rotation, &mut Sink::States(visit));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::paper;
+
+    /// R(t) and ω(t) exactly: a cold start (SVD, then Newton to convergence).
+    fn exact(p: &Projection, t: f64) -> (Matrix3<f64>, Vector3<f64>) {
+        let (polar, _, w) = p.angular_velocity(&mut WarmStart::default(), t);
+        (polar.rotation, w)
+    }
+
+    /// The warm start's predictor from four exact poses h apart: its error at
+    /// the fifth is O(h⁵) (the Δ⁴ Magnus terms of `predicted_step`; a wrong sign
+    /// of ω × ω̈ leaves O(h⁴)), so halving h divides it by 32, not 16.
+    #[test]
+    fn the_predictor_is_fifth_order() {
+        for p in [
+            Projection::geodesic(&paper::slab(), &paper::boundary()).expect("projection"),
+            Projection::minimum_acceleration(&paper::cube(), &paper::boundary())
+                .expect("projection"),
+        ] {
+            let error = |h: f64| {
+                let mut warm = WarmStart::default();
+                for k in 0..4 {
+                    let t = 0.3 + h * k as f64;
+                    let (r, w) = exact(&p, t);
+                    warm.remember(t, r, w, true);
+                }
+                let (t3, r3, w3) = warm.previous.expect("remembered");
+                let step = warm.predicted_step(t3, w3, h);
+                so3::angle_between(&(r3 * so3::exp(&step)), &exact(&p, t3 + h).0)
+            };
+            let (coarse, fine) = (error(0.01), error(0.005));
+            assert!(fine > 1e-13, "{fine:e}: too small to measure the order");
+            let ratio = coarse / fine;
+            assert!(
+                (28.0..36.0).contains(&ratio),
+                "error ratio {ratio} ({coarse:e} / {fine:e})"
+            );
+        }
     }
 }

@@ -258,6 +258,7 @@ impl PairedSweep {
             warm.history = [
                 Some((self.t1.0[lane], self.w1.lane(lane))),
                 Some((self.t2.0[lane], self.w2.lane(lane))),
+                None,
             ];
             warm.since_reorthonormalized = self.since_reorthonormalized;
         }
