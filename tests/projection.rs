@@ -577,6 +577,27 @@ proptest! {
         }
         prop_assert!((q.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
             "two sweeps: {} vs {}", q.min_singular_value(), min_sv);
+        // The poses-only path, which writes the matrices straight from the sweeps' lanes.
+        let method = se3_motion::MethodChoice::Projection;
+        let problem = se3_motion::Problem::new(kind, body, bc)
+            .and_then(|p| p.with_method(method))
+            .and_then(|p| p.with_samples(201));
+        if let Ok(problem) = problem {
+            let mut poses = vec![f64::NAN; 16 * 201];
+            let summary = se3_motion::solve_poses_into(&problem, &mut poses).unwrap();
+            for (k, (r, _, _)) in reference.iter().enumerate() {
+                let pose = &poses[16 * k..16 * k + 16];
+                let written = Matrix3::new(
+                    pose[0], pose[4], pose[8], pose[1], pose[5], pose[9], pose[2], pose[6], pose[10],
+                );
+                prop_assert!((written - r).abs().max() < 1e-12,
+                    "poses only, k {}: {:e}", k, (written - r).abs().max());
+                prop_assert_eq!([pose[3], pose[7], pose[11], pose[15]], [0.0, 0.0, 0.0, 1.0]);
+            }
+            let reported = summary.min_singular_value.unwrap();
+            prop_assert!((reported - min_sv).abs() < 1e-12 * (1.0 + min_sv),
+                "poses only: {} vs {}", reported, min_sv);
+        }
     }
 
     /// Premultiplying both ends by A₀ = (R₀, d₀) premultiplies the motion; ω is unchanged.
