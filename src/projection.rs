@@ -1112,16 +1112,18 @@ impl Projection {
             }
             let paired_step = paired.as_mut().is_some_and(|sweep| {
                 let curve = &self.curve;
-                sweep.advance(
-                    &mut forward,
-                    &mut backward,
-                    curve,
-                    (i, ti),
-                    (j, tj),
-                    exactness,
-                    &mut pairs,
-                    sink,
-                )
+                sweep
+                    .advance(
+                        &mut forward,
+                        &mut backward,
+                        curve,
+                        (i, ti),
+                        (j, tj),
+                        exactness,
+                        &mut pairs,
+                        sink,
+                    )
+                    .is_some()
             });
             if !paired_step {
                 if let Some(sweep) = paired.take() {

@@ -265,39 +265,13 @@ impl PairedSweep {
     }
 
     /// Visits the states of samples `i` at `ti` (forward) and `j` at `tj`
-    /// (backward), one uniform step on, and returns true; or returns false
-    /// with nothing changed and nothing visited when either needs the scalar path.
+    /// (backward), one uniform step on; or returns `None` with nothing changed
+    /// and nothing visited when either needs the scalar path.
     // The states are visited from here, by reference: returning them by value
     // cost a memcpy call per pose (15% of the sweep).
     #[allow(clippy::too_many_arguments)]
     #[inline(never)]
     pub fn advance(
-        &mut self,
-        forward: &mut Chain,
-        backward: &mut Chain,
-        curve: &Curve,
-        (i, ti): (usize, f64),
-        (j, tj): (usize, f64),
-        exactness: Exactness,
-        pairs: &mut PairCandidates,
-        sink: &mut Sink<'_, '_>,
-    ) -> bool {
-        self.try_advance(
-            forward,
-            backward,
-            curve,
-            (i, ti),
-            (j, tj),
-            exactness,
-            pairs,
-            sink,
-        )
-        .is_some()
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    #[inline(always)]
-    fn try_advance(
         &mut self,
         forward: &mut Chain,
         backward: &mut Chain,
