@@ -76,6 +76,14 @@ impl PoseWriter<'_> {
     }
 }
 
+/// Writes v into `out[3k..3k + 3]` (fixed-size stores; out of range: nothing).
+#[inline]
+fn put3(out: &mut [f64], k: usize, v: &Vector3<f64>) {
+    if let Some(slot) = out.get_mut(3 * k..3 * k + 3) {
+        slot.copy_from_slice(&[v.x, v.y, v.z]);
+    }
+}
+
 /// Whether every number of the state is finite. Adding them is cheap, and a
 /// NaN or an infinity anywhere makes the sum non-finite (∞ − ∞ is NaN).
 #[inline]
@@ -208,8 +216,8 @@ impl Motion {
             times: vec![0.0; n],
             poses: vec![0.0; POSE_STRIDE * n],
             positions: vec![0.0; 3 * n],
-            quaternions: Vec::with_capacity(4 * n),
-            rotation_vectors: Vec::with_capacity(3 * n),
+            quaternions: vec![0.0; 4 * n],
+            rotation_vectors: vec![0.0; 3 * n],
             angular_velocities: vec![0.0; 3 * n],
             velocities: vec![0.0; 3 * n],
             energy: summary.energy,
@@ -231,15 +239,20 @@ impl Motion {
                 &s.rotation,
                 &s.position,
             );
-            motion.positions[3 * k..][..3].copy_from_slice(s.position.as_slice());
-            motion.angular_velocities[3 * k..][..3].copy_from_slice(s.angular_velocity.as_slice());
-            motion.velocities[3 * k..][..3].copy_from_slice(s.velocity.as_slice());
+            put3(&mut motion.positions, k, &s.position);
+            put3(&mut motion.angular_velocities, k, &s.angular_velocity);
+            put3(&mut motion.velocities, k, &s.velocity);
         });
         visits.check(|t| not_finite(&summary, t))?;
         // …then make the quaternions and exponential coordinates continuous, in order.
         let mut previous_q = [0.0, 0.0, 0.0, 1.0];
         let mut previous_sigma = Vector3::zeros();
-        for (k, pose) in motion.poses.chunks_exact(POSE_STRIDE).enumerate() {
+        let rows = motion
+            .poses
+            .chunks_exact(POSE_STRIDE)
+            .zip(motion.quaternions.chunks_exact_mut(4))
+            .zip(motion.rotation_vectors.chunks_exact_mut(3));
+        for (k, ((pose, q_out), sigma_out)) in rows.enumerate() {
             let rotation = Matrix3::from_column_slice(&[
                 pose[0], pose[1], pose[2], pose[4], pose[5], pose[6], pose[8], pose[9], pose[10],
             ]);
@@ -255,8 +268,8 @@ impl Motion {
             };
             previous_q = q;
             previous_sigma = sigma;
-            motion.quaternions.extend_from_slice(&q);
-            motion.rotation_vectors.extend_from_slice(sigma.as_slice());
+            q_out.copy_from_slice(&q);
+            sigma_out.copy_from_slice(&[sigma.x, sigma.y, sigma.z]);
         }
         Ok(motion)
     }
