@@ -28,6 +28,8 @@ pub mod projection;
 pub mod relaxation;
 pub mod so3;
 mod solve;
+#[cfg(test)]
+mod test_random;
 pub mod value;
 
 #[cfg(target_arch = "wasm32")]

@@ -366,12 +366,9 @@ mod tests {
         ]);
         values.extend([f64::NAN, f64::INFINITY, f64::NEG_INFINITY]);
         // A deterministic spread over every decade, with all 17 digits in play.
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut random = crate::test_random::Xorshift::new(0x9e37_79b9_7f4a_7c15);
         for _ in 0..20_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let x = f64::from_bits(state);
+            let x = f64::from_bits(random.bits());
             if x.is_finite() {
                 values.push(x);
             }

@@ -181,13 +181,8 @@ mod tests {
 
     #[test]
     fn settles_on_many_random_matrices() {
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut uniform = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut random = crate::test_random::Xorshift::new(0x9e37_79b9_7f4a_7c15);
+        let mut uniform = move || random.unit() * 2.0 - 1.0;
         for _ in 0..20_000 {
             let mut v = || Vector3::new(uniform(), uniform(), uniform()) * 3.0;
             let (p, q) = (crate::so3::exp(&v()), crate::so3::exp(&v()));

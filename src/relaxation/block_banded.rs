@@ -274,13 +274,8 @@ mod tests {
     /// staircase systems, and the solution satisfies every block equation.
     #[test]
     fn agrees_with_dense_elimination() {
-        let mut state = 12345u64;
-        let mut rand = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut random = crate::test_random::Xorshift::new(12345);
+        let mut rand = move || random.unit() - 0.5;
         for (n, m) in [(6, 3), (6, 9), (12, 4), (12, 17)] {
             let nn = n * n;
             let intervals = m - 1;

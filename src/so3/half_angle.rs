@@ -97,13 +97,8 @@ mod tests {
     #[test]
     fn agrees_with_atan2_to_an_ulp() {
         // A deterministic spread over angles and magnitudes, and the reduction boundaries.
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut random = crate::test_random::Xorshift::new(0x9e37_79b9_7f4a_7c15);
+        let mut next = || random.unit();
         let mut worst = 0;
         for _ in 0..200_000 {
             let angle = std::f64::consts::PI * next();

@@ -452,13 +452,9 @@ mod tests {
         assert!(message(r#""\ud800\u12""#, &[]).contains("\\u escape"));
     }
 
-    fn xorshift(mut state: u64) -> impl FnMut(usize) -> usize {
-        move |n: usize| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state % n as u64) as usize
-        }
+    fn xorshift(seed: u64) -> impl FnMut(usize) -> usize {
+        let mut random = crate::test_random::Xorshift::new(seed);
+        move |n: usize| (random.bits() % n as u64) as usize
     }
 
     /// A random tree with every kind of value, random bit patterns as numbers
