@@ -808,10 +808,12 @@ impl Chain {
 
     /// A chain that defers λ_min to the end of its sweep: along a run of poses
     /// each below the last, the last is the lowest, so resolving the candidates
-    /// latest first computes one λ_min and proves the rest above it.
-    fn deferring(warm: WarmStart, min_singular_value: f64, capacity: usize) -> Self {
+    /// latest first computes one λ_min and proves the rest above it. (Only the
+    /// scalar steps land here, a few per sweep; the paired ones go to
+    /// [`paired::PairCandidates`], so the list starts empty.)
+    fn deferring(warm: WarmStart, min_singular_value: f64) -> Self {
         Chain {
-            deferred: Some(Vec::with_capacity(capacity)),
+            deferred: Some(Vec::new()),
             ..Chain::new(warm, min_singular_value)
         }
     }
@@ -1099,8 +1101,8 @@ impl Projection {
         let [r0, r1] = self.end_rotations;
         let floor = self.chain.min_singular_value;
         let half = samples / 2 + 1;
-        let mut forward = Chain::deferring(WarmStart::seeded(r0), floor, half);
-        let mut backward = Chain::deferring(WarmStart::seeded(r1), floor, half);
+        let mut forward = Chain::deferring(WarmStart::seeded(r0), floor);
+        let mut backward = Chain::deferring(WarmStart::seeded(r1), floor);
         let last = samples - 1;
         let (mut i, mut j) = (0, last);
         let mut paired: Option<paired::PairedSweep> = None;
