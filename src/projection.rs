@@ -65,6 +65,11 @@ const DEFINITENESS_TOLERANCE: f64 = 1e-10;
 /// Relative tolerance of the energy quadrature.
 const ENERGY_TOLERANCE: f64 = 1e-10;
 
+/// From this many samples on, a sweep starts from σ_min at the middle sample
+/// ([`Projection::middle_probe`]): its cold start (about 3,000 instructions)
+/// costs what keeping and resolving the candidates of about 50 samples does.
+const MIDDLE_PROBE_SAMPLES: usize = 64;
+
 /// Poses between re-orthonormalizations of the warm start (rounding drift).
 const REORTHONORMALIZE_EVERY: u32 = 32;
 
@@ -1099,11 +1104,14 @@ impl Projection {
             return;
         }
         let [r0, r1] = self.end_rotations;
-        let floor = self.chain.min_singular_value;
+        let mut floor = self.chain.min_singular_value;
+        let last = samples - 1;
+        if samples >= MIDDLE_PROBE_SAMPLES {
+            floor = self.middle_probe(floor, uniform_time(last / 2, last));
+        }
         let half = samples / 2 + 1;
         let mut forward = Chain::deferring(WarmStart::seeded(r0), floor);
         let mut backward = Chain::deferring(WarmStart::seeded(r1), floor);
-        let last = samples - 1;
         let (mut i, mut j) = (0, last);
         let mut paired: Option<paired::PairedSweep> = None;
         let mut pairs = paired::PairCandidates::with_capacity(half);
@@ -1151,6 +1159,18 @@ impl Projection {
         self.chain.min_singular_value = floor
             .min(forward.min_singular_value)
             .min(backward.min_singular_value);
+    }
+
+    /// `floor` lowered to σ_min(M(t)W) at the middle sample t, from a cold
+    /// start. Where σ_min dips towards the middle, as it does between two
+    /// rotations (M(t) averages them), this floor proves nearly every pose of
+    /// both sweeps above it on the spot, so none is kept as a candidate; and
+    /// as a sample's value, it leaves the minimum over the samples exact.
+    #[cold]
+    fn middle_probe(&self, floor: f64, t: f64) -> f64 {
+        let mut probe = Chain::new(WarmStart::default(), floor);
+        probe.state(&self.curve, t);
+        probe.min_singular_value
     }
 
     /// The poses of [`Trajectory::sample_poses_uniform`], written as column-major

@@ -451,6 +451,52 @@ fn two_sweep_sampling_equals_the_svd_polar_and_the_single_sweep() {
     }
 }
 
+/// The sweeps start from σ_min at the middle sample (a cold probe): where the
+/// minimum lies elsewhere, the poses below that floor must still lower it, so
+/// the reported value stays the exact minimum over the samples.
+#[test]
+fn middle_probe_keeps_an_off_center_minimum_exact() {
+    let fast = Vector3::new(-12.0, 6.0, 0.0);
+    // A fast start puts the minimum in the backward sweep's half, a fast end
+    // in the forward sweep's.
+    for (w0, w1) in [(fast, Vector3::zeros()), (Vector3::zeros(), fast)] {
+        let mut bc = paper_boundary();
+        bc.start.angular_velocity = w0;
+        bc.end.angular_velocity = w1;
+        for body in [cube(), slab()] {
+            let w = body.projection_weight();
+            for samples in [64, 101, 1001] {
+                let sv: Vec<f64> = times(samples)
+                    .map(|t| {
+                        svd_polar(&(paper_m(Kind::MinimumAcceleration, &bc, t) * w))
+                            .1
+                            .min()
+                    })
+                    .collect();
+                let (argmin, min_sv) = sv
+                    .iter()
+                    .copied()
+                    .enumerate()
+                    .fold((0, f64::INFINITY), |m, x| if x.1 < m.1 { x } else { m });
+                let middle = (samples - 1) / 2;
+                assert!(
+                    argmin.abs_diff(middle) > samples / 20 && min_sv < sv[middle] - 1e-2,
+                    "the case must have its minimum away from the middle: {argmin} of {samples}"
+                );
+                for poses_only in [false, true] {
+                    let mut p = build(Kind::MinimumAcceleration, &body, &bc).unwrap();
+                    uniform_states(&mut p, samples, poses_only);
+                    let reported = p.min_singular_value();
+                    assert!(
+                        (reported - min_sv.min(w.diagonal().min())).abs() < 1e-12 * (1.0 + min_sv),
+                        "{samples}: {reported} vs {min_sv}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn rank_one_interior_pose_is_survived_and_reported() {
     // Planar case: R(1) = rot(z, π/2), ω(0) = ω(1) = (0, 0, −4 cot(π/4)). The xy
