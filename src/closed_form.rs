@@ -8,7 +8,7 @@ use crate::body::Body;
 use crate::boundary::BoundaryConditions;
 pub use crate::boundary::HALF_TURN_TOLERANCE;
 use crate::error::{Error, Result};
-use crate::motion::{Branch, State, Trajectory};
+use crate::motion::{uniform_time, Branch, State, Trajectory};
 use crate::so3;
 use crate::value::Plain;
 use nalgebra::{Matrix3, Vector3};
@@ -86,13 +86,46 @@ impl ClosedFormGeodesic {
     }
 }
 
-impl Trajectory for ClosedFormGeodesic {
-    fn state(&mut self, t: f64) -> State {
+/// Samples from one exact R(0)exp(t ω̂₀) to the next in
+/// [`ClosedFormGeodesic::sample_uniform`]; in between, each rotation is the
+/// previous one times exp(h ω̂₀), whose rounding adds at most a few ε per step.
+const EXACT_EVERY: usize = 16;
+
+impl ClosedFormGeodesic {
+    fn state_with(&self, t: f64, rotation: Matrix3<f64>) -> State {
         State {
-            rotation: self.start_rotation * so3::exp(&(self.omega * t)),
+            rotation,
             angular_velocity: self.omega,
             position: self.start_position + self.displacement * t,
             velocity: self.displacement,
+        }
+    }
+}
+
+impl Trajectory for ClosedFormGeodesic {
+    fn state(&mut self, t: f64) -> State {
+        self.state_with(t, self.start_rotation * so3::exp(&(self.omega * t)))
+    }
+
+    /// R(t_(k+1)) = R(t_k) exp(h ω̂₀), h = 1/(samples − 1): a one-parameter
+    /// subgroup, so one matrix product per sample instead of sin, cos and a
+    /// product, and exactly [`Trajectory::state`] at every `EXACT_EVERY`-th sample
+    /// and the last.
+    fn sample_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
+        if samples < 2 {
+            return;
+        }
+        let last = samples - 1;
+        let step = so3::exp(&(self.omega / last as f64));
+        let mut rotation = self.start_rotation;
+        for k in 0..samples {
+            let t = uniform_time(k, last);
+            rotation = if k % EXACT_EVERY == 0 || k == last {
+                self.start_rotation * so3::exp(&(self.omega * t))
+            } else {
+                rotation * step
+            };
+            visit(k, t, &self.state_with(t, rotation));
         }
     }
 }

@@ -96,6 +96,47 @@ fn rotations_near_zero_and_near_pi() {
     }
 }
 
+/// `sample_uniform` steps R(t_k) by products with exp(hω̂₀): at every sample it
+/// must agree with R(0)exp(t_k ω̂₀) by an independent exponential (nalgebra's
+/// Rodrigues), stay on SO(3), and end exactly on R(1), near 0 and near π too.
+#[test]
+fn uniform_sampling_by_products_matches_the_exponential() {
+    let axis = Vector3::new(0.3, -0.4, 0.866).normalize();
+    let base = so3::exp(&Vector3::new(-2.0, 0.4, 1.1));
+    for angle in [0.0, 1e-9, 0.7, 2.5, PI - 1e-3] {
+        let bc = BoundaryConditions {
+            start: Endpoint::at_rest(base, Vector3::zeros()),
+            end: Endpoint::at_rest(
+                base * so3::exp(&(axis * angle)),
+                Vector3::new(1.0, 2.0, 3.0),
+            ),
+        };
+        let mut g = ClosedFormGeodesic::new(&cube(), &bc).unwrap();
+        let w = g.angular_velocity();
+        for samples in [2, 3, 16, 17, 18, 101, 1001, 10001] {
+            let mut visited = vec![false; samples];
+            g.sample_uniform(samples, &mut |k, t, s| {
+                assert_eq!(t, k as f64 / (samples - 1) as f64);
+                visited[k] = true;
+                let reference = base * *nalgebra::Rotation3::from_scaled_axis(w * t).matrix();
+                let e = (s.rotation - reference).abs().max();
+                assert!(e < 2e-14, "angle {angle}, samples {samples}, k {k}: {e:e}");
+                assert!((s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-14);
+                assert!((s.position - bc.end.position * t).norm() < 1e-13);
+                assert_eq!(s.angular_velocity, w);
+            });
+            assert!(visited.iter().all(|&v| v), "samples {samples}");
+        }
+        let mut last = Matrix3::zeros();
+        g.sample_uniform(101, &mut |k, _, s| {
+            if k == 100 {
+                last = s.rotation;
+            }
+        });
+        assert_eq!(last, g.state(1.0).rotation, "angle {angle}");
+    }
+}
+
 #[test]
 fn half_turn_is_rejected_on_end_rotation() {
     let axis = Vector3::new(1.0, 2.0, -2.0).normalize();
