@@ -92,6 +92,11 @@ impl ClosedFormGeodesic {
 const EXACT_EVERY: usize = 16;
 
 impl ClosedFormGeodesic {
+    /// R(t) = R(0) exp(t ω̂₀), eq. (16), evaluated exactly.
+    fn rotation_at(&self, t: f64) -> Matrix3<f64> {
+        self.start_rotation * so3::exp(&(self.omega * t))
+    }
+
     fn state_with(&self, t: f64, rotation: Matrix3<f64>) -> State {
         State {
             rotation,
@@ -104,7 +109,7 @@ impl ClosedFormGeodesic {
 
 impl Trajectory for ClosedFormGeodesic {
     fn state(&mut self, t: f64) -> State {
-        self.state_with(t, self.start_rotation * so3::exp(&(self.omega * t)))
+        self.state_with(t, self.rotation_at(t))
     }
 
     /// R(t_(k+1)) = R(t_k) exp(h ω̂₀), h = 1/(samples − 1): a one-parameter
@@ -121,7 +126,7 @@ impl Trajectory for ClosedFormGeodesic {
         for k in 0..samples {
             let t = uniform_time(k, last);
             rotation = if k % EXACT_EVERY == 0 || k == last {
-                self.start_rotation * so3::exp(&(self.omega * t))
+                self.rotation_at(t)
             } else {
                 rotation * step
             };
