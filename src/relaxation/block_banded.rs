@@ -16,7 +16,11 @@ pub(crate) struct BlockBandedSolver {
     n: usize,
     p: usize,
     m: usize,
-    /// Per interval: the pivot rows, w_k × (2N + 1) (row stride 2N + 1).
+    /// Per interval k, at k·N·(2N + 1): its w_k pivot rows (row stride 2N + 1),
+    /// then N − w_k rows that are never read. Appended by each forward sweep in
+    /// interval order and cleared by [`BlockBandedSolver::begin`], so that the
+    /// allocation (N·(2N + 1) numbers per interval: 24 MB at mesh 10,000) is
+    /// never zero-filled: in wasm that fill cost 4% of a mesh-10,000 solve.
     store: Vec<f64>,
     /// The rows being eliminated, (N + p) × (2N + 1).
     work: Vec<f64>,
@@ -46,18 +50,24 @@ fn offset(p: usize, m: usize, k: usize) -> usize {
     }
 }
 
+/// The row stride of the elimination: N coefficients of Δy_k and of Δy_{k+1}, and the right-hand side.
+#[inline]
+fn stride_of(n: usize) -> usize {
+    2 * n + 1
+}
+
 /// A pivot below this (relative to the row scale) counts as singular.
 const SINGULAR: f64 = 1e-300;
 
 impl BlockBandedSolver {
     pub(crate) fn new(n: usize, m: usize) -> Self {
-        let stride = 2 * n + 1;
+        let stride = stride_of(n);
         let p = n / 2;
         BlockBandedSolver {
             n,
             p,
             m,
-            store: vec![0.0; m.saturating_sub(1) * n * stride],
+            store: Vec::with_capacity(m.saturating_sub(1) * n * stride),
             work: vec![0.0; (n + p) * stride],
             carry: vec![0.0; p * (n + 1)],
             x: vec![0.0; m * n],
@@ -88,6 +98,7 @@ impl BlockBandedSolver {
     /// Starts a new system (the forward sweep goes k = 0, 1, …, M − 2).
     pub(crate) fn begin(&mut self) {
         self.singular = false;
+        self.store.clear();
     }
 
     /// Forward elimination of interval k, given its blocks ∂r_k/∂y_k = a,
@@ -125,7 +136,7 @@ impl BlockBandedSolver {
             self.singular = true;
             return;
         }
-        let stride = 2 * n + 1;
+        let stride = stride_of(n);
         let wc = width(n, p, m, k);
         let wn = width(n, p, m, k + 1);
         let (oc, on) = (offset(p, m, k), offset(p, m, k + 1));
@@ -178,8 +189,11 @@ impl BlockBandedSolver {
                 }
             }
         }
-        let st = &mut self.store[k * n * stride..];
-        st[..wc * stride].copy_from_slice(&w[..wc * stride]);
+        if self.store.len() != k * n * stride {
+            self.singular = true; // intervals out of order: a caller's bug, refused
+            return;
+        }
+        self.store.extend_from_slice(&w[..n * stride]);
         // The p rows left form the next carry (columns of Δy_{k+1} and rhs).
         for i in 0..p {
             let src = (wc + i) * stride;
@@ -191,10 +205,10 @@ impl BlockBandedSolver {
 
     fn finish_n<const N: usize, const P: usize>(&mut self, dy: &mut [f64]) -> bool {
         let (n, p, m) = (N, P, self.m);
-        if self.singular || m < 2 {
+        if self.singular || m < 2 || self.store.len() != (m - 1) * n * stride_of(n) {
             return false;
         }
-        let stride = 2 * n + 1;
+        let stride = stride_of(n);
         // Last node: p × p system in the free components of Δy_{M−1}.
         let last = m - 1;
         let wl = width(n, p, m, last);
@@ -271,7 +285,8 @@ mod tests {
     use crate::relaxation::dense::DenseSolver;
 
     /// Block elimination and dense Gaussian elimination agree on random
-    /// staircase systems, and the solution satisfies every block equation.
+    /// staircase systems, and the solution satisfies every block equation;
+    /// one solver serves several systems in turn, as in a Newton iteration.
     #[test]
     fn agrees_with_dense_elimination() {
         let mut random = crate::test_random::Xorshift::new(12345);
@@ -279,39 +294,69 @@ mod tests {
         for (n, m) in [(6, 3), (6, 9), (12, 4), (12, 17)] {
             let nn = n * n;
             let intervals = m - 1;
-            let mut a = vec![0.0; intervals * nn];
-            let mut b = vec![0.0; intervals * nn];
-            let mut r = vec![0.0; intervals * n];
-            for k in 0..intervals {
-                for i in 0..n {
-                    for j in 0..n {
-                        a[k * nn + i * n + j] = rand() + if i == j { -1.0 } else { 0.0 };
-                        b[k * nn + i * n + j] = rand() + if i == j { 1.0 } else { 0.0 };
-                    }
-                    r[k * n + i] = rand();
-                }
-            }
             let mut banded = BlockBandedSolver::new(n, m);
             let mut dense = DenseSolver::new(n, m);
-            let (mut x1, mut x2) = (vec![0.0; m * n], vec![0.0; m * n]);
-            assert!(banded.solve(&a, &b, &r, &mut x1));
-            assert!(dense.solve(&a, &b, &r, &mut x2));
-            for (u, v) in x1.iter().zip(&x2) {
-                assert!((u - v).abs() < 1e-9 * (1.0 + v.abs()), "{u} vs {v}");
-            }
-            for k in 0..intervals {
-                for i in 0..n {
-                    let mut s = r[k * n + i];
-                    for j in 0..n {
-                        s += a[k * nn + i * n + j] * x1[k * n + j]
-                            + b[k * nn + i * n + j] * x1[(k + 1) * n + j];
+            for _system in 0..3 {
+                let mut a = vec![0.0; intervals * nn];
+                let mut b = vec![0.0; intervals * nn];
+                let mut r = vec![0.0; intervals * n];
+                for k in 0..intervals {
+                    for i in 0..n {
+                        for j in 0..n {
+                            a[k * nn + i * n + j] = rand() + if i == j { -1.0 } else { 0.0 };
+                            b[k * nn + i * n + j] = rand() + if i == j { 1.0 } else { 0.0 };
+                        }
+                        r[k * n + i] = rand();
                     }
-                    assert!(s.abs() < 1e-9, "interval {k} row {i}: {s}");
+                }
+                let (mut x1, mut x2) = (vec![0.0; m * n], vec![0.0; m * n]);
+                assert!(banded.solve(&a, &b, &r, &mut x1));
+                assert!(dense.solve(&a, &b, &r, &mut x2));
+                for (u, v) in x1.iter().zip(&x2) {
+                    assert!((u - v).abs() < 1e-9 * (1.0 + v.abs()), "{u} vs {v}");
+                }
+                for k in 0..intervals {
+                    for i in 0..n {
+                        let mut s = r[k * n + i];
+                        for j in 0..n {
+                            s += a[k * nn + i * n + j] * x1[k * n + j]
+                                + b[k * nn + i * n + j] * x1[(k + 1) * n + j];
+                        }
+                        assert!(s.abs() < 1e-9, "interval {k} row {i}: {s}");
+                    }
+                }
+                for k in [0, m - 1] {
+                    assert!(x1[k * n..k * n + n / 2].iter().all(|&v| v == 0.0));
                 }
             }
-            for k in [0, m - 1] {
-                assert!(x1[k * n..k * n + n / 2].iter().all(|&v| v == 0.0));
-            }
         }
+    }
+
+    /// The pivot rows are appended in interval order; a sweep that skips or
+    /// repeats an interval is refused as singular instead of reading stale rows.
+    #[test]
+    fn intervals_out_of_order_are_refused() {
+        let (n, m) = (6, 4);
+        let a: Vec<f64> = (0..n * n)
+            .map(|i| if i % (n + 1) == 0 { -1.0 } else { 0.1 })
+            .collect();
+        let b: Vec<f64> = (0..n * n)
+            .map(|i| if i % (n + 1) == 0 { 1.0 } else { 0.2 })
+            .collect();
+        let r = vec![0.5; n];
+        let mut dy = vec![0.0; m * n];
+        let mut solver = BlockBandedSolver::new(n, m);
+        for order in [&[0, 2, 1][..], &[0, 1], &[0, 1, 1, 2]] {
+            solver.begin();
+            for &k in order {
+                solver.eliminate(k, &a, &b, &r);
+            }
+            assert!(!solver.finish(&mut dy), "order {order:?}");
+        }
+        solver.begin();
+        for k in 0..m - 1 {
+            solver.eliminate(k, &a, &b, &r);
+        }
+        assert!(solver.finish(&mut dy));
     }
 }

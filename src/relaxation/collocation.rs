@@ -146,7 +146,11 @@ impl Collocation {
             for i in 0..N {
                 let v = y1[i] - y0[i] - h / 6.0 * (f0[i] + 4.0 * fm[i] + f1[i]);
                 r[i] = v;
-                norms.max = norms.max.max(v.abs());
+                // Not f64::max, which is a libm call in wasm; the same result
+                // here (a NaN is skipped, as by max, and caught by sum_sq).
+                if v.abs() > norms.max {
+                    norms.max = v.abs();
+                }
                 norms.sum_sq += v * v;
             }
             if jacobian {

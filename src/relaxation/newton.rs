@@ -102,7 +102,10 @@ pub(crate) fn newton(
                 failure: Some(FailureReason::Stalled),
             };
         }
-        let correction = dy.iter().fold(0.0_f64, |acc, v| acc.max(v.abs()));
+        // As fold(f64::max) (NaN skipped), without the libm call that max is in wasm.
+        let correction = dy
+            .iter()
+            .fold(0.0_f64, |acc, v| if v.abs() > acc { v.abs() } else { acc });
         let phi = 0.5 * norms.sum_sq;
         let mut lambda = 1.0;
         let mut left_chart = false;
