@@ -210,6 +210,58 @@ fn long_branch_is_detected_and_cheaper() {
     assert!(angle_between(&mid, &long_mid) < angle_between(&mid, &short_mid));
 }
 
+/// Regression: with equal end rotations the long class was skipped (the
+/// relative rotation defines no axis), so a body spinning at 4 rad/s about z
+/// was wound back and forth (L_a = 192) instead of turned on once. Now it turns
+/// about the spin axis: the cubic angle φ with φ(0) = 0, φ(1) = 2π,
+/// φ̇(0) = φ̇(1) = 4 gives L_a = 12(2π − 4)² for G = I, continuous with a
+/// relative rotation of 1e-5 rad (whose axis the data do define).
+#[test]
+fn equal_end_rotations_with_spin_turn_about_the_spin_axis() {
+    let spin = Vector3::new(0.0, 0.0, 4.0);
+    let unit = Body::from_inertia([1.0, 1.0, 1.0], 1.0).unwrap();
+    let boundary = |end: Matrix3<f64>| BoundaryConditions {
+        start: Endpoint {
+            rotation: Matrix3::identity(),
+            position: Vector3::zeros(),
+            angular_velocity: spin,
+            velocity: Vector3::zeros(),
+        },
+        end: Endpoint {
+            rotation: end,
+            position: Vector3::zeros(),
+            angular_velocity: spin,
+            velocity: Vector3::zeros(),
+        },
+    };
+    let exact = 12.0 * (2.0 * PI - 4.0).powi(2);
+    let same = boundary(Matrix3::identity());
+    let mut turned = solve(&unit, &same);
+    assert_eq!(turned.branch, Branch::Long);
+    assert!(
+        (turned.energy - exact).abs() < 1e-6 * exact,
+        "{} vs {exact}",
+        turned.energy
+    );
+    assert_boundary_met(&mut turned, &same);
+    assert_matches_shooting(&mut turned, &same, 101);
+    for tiny in [
+        Vector3::new(0.0, 0.0, 1e-5),
+        Vector3::new(0.0, 1e-7, 0.0),
+        Vector3::new(3e-7, 0.0, 0.0),
+    ] {
+        let nearby = boundary(rodrigues(&tiny));
+        let mut motion = solve(&unit, &nearby);
+        assert_eq!(motion.branch, Branch::Long, "{tiny:?}");
+        assert!(
+            (motion.energy - exact).abs() < 1e-3 * exact,
+            "{tiny:?}: {}",
+            motion.energy
+        );
+        assert_boundary_met(&mut motion, &nearby);
+    }
+}
+
 #[test]
 fn near_half_turn_relative_rotations_work() {
     let mut rng = Rng(5);

@@ -45,8 +45,9 @@ use std::f64::consts::PI;
 /// to be discarded without refinement (the coarse energy is far more accurate).
 pub(crate) const SCREEN_MARGIN: f64 = 1e-2;
 
-/// Below this relative angle the long class (a full turn about an axis the
-/// data do not define) is not considered.
+/// Below this relative angle the relative rotation defines no axis for the
+/// long class (a full turn). A geodesic then has no long class; a
+/// minimum-acceleration motion turns about its boundary spin's axis.
 pub(crate) const LONG_MIN_ANGLE: f64 = 1e-6;
 
 /// What to solve.
@@ -64,14 +65,42 @@ pub(crate) struct BranchRequest<'a> {
 
 impl BranchRequest<'_> {
     fn problem(&self, winding: i32) -> ChartedProblem {
-        ChartedProblem::new(self.boundary, &self.short, winding, self.kinematics)
+        match self.spin_axis() {
+            Some(axis) if winding != 0 => {
+                ChartedProblem::full_turn(self.boundary, &axis, winding, self.kinematics)
+            }
+            _ => ChartedProblem::new(self.boundary, &self.short, winding, self.kinematics),
+        }
+    }
+
+    /// Where the ends' rotations (nearly) coincide, θ < [`LONG_MIN_ANGLE`], a
+    /// minimum-acceleration motion's long class turns once about the axis of the
+    /// boundary spin ω(0) + ω(1) (the ends' body frames coincide), or of ω(0)
+    /// or ω(1) alone when they cancel. `None` otherwise, and when nothing spins.
+    ///
+    /// Regression: without it a body spinning at 4 rad/s with equal end
+    /// rotations was wound back (L_a = 192) instead of turned on (62.6), while a
+    /// 1e-5 rad change of the end rotation gave the turn.
+    fn spin_axis(&self) -> Option<Vector3<f64>> {
+        if self.short.norm() >= LONG_MIN_ANGLE || !matches!(self.ode, Ode::MinimumAcceleration(_)) {
+            return None;
+        }
+        let (w0, w1) = (
+            self.boundary.start.angular_velocity,
+            self.boundary.end.angular_velocity,
+        );
+        [w0 + w1, w0, w1]
+            .into_iter()
+            .find(|w| w.norm() > 1e-9 * (w0.norm() + w1.norm()) && w.norm() > 0.0)
+            .map(|w| w.normalize())
     }
 
     /// The windings to consider for a class (`None`: both classes).
     fn windings(&self, class: Option<Branch>) -> Vec<i32> {
         // The paper's truncated series (25) is kept only to reproduce the
         // paper, which solved the short branch alone.
-        let long_ok = self.short.norm() >= LONG_MIN_ANGLE && self.kinematics == Kinematics::Exact;
+        let long_ok = (self.short.norm() >= LONG_MIN_ANGLE || self.spin_axis().is_some())
+            && self.kinematics == Kinematics::Exact;
         let long: &[i32] = match self.ode {
             Ode::Geodesic(_) => &[-1],
             Ode::MinimumAcceleration(_) => &[-1, 1],

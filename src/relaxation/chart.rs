@@ -81,6 +81,34 @@ impl ChartedProblem {
         }
     }
 
+    /// Winding k ≠ 0 as k full turns about the unit `axis`, for ends whose
+    /// rotations nearly coincide (the relative rotation defines no axis):
+    /// s = 2πk·axis, centre R(0)exp(ŝ/2), τ(0) = −s/2, and τ(1) the equivalent
+    /// of log(R_cᵀR(1)) nearest s/2, so that R(1) is met exactly.
+    pub(crate) fn full_turn(
+        boundary: &BoundaryConditions,
+        axis: &Vector3<f64>,
+        winding: i32,
+        kinematics: Kinematics,
+    ) -> Self {
+        let s = axis * (2.0 * PI * f64::from(winding));
+        let centre = boundary.start.rotation * so3::exp(&(s * 0.5));
+        let tau1 = so3::nearest_equivalent(
+            &so3::log(&(centre.transpose() * boundary.end.rotation)),
+            &(s * 0.5),
+        );
+        ChartedProblem {
+            branch: branch_of(winding),
+            winding,
+            centre,
+            tau0: -s * 0.5,
+            tau1,
+            omega0: boundary.start.angular_velocity,
+            omega1: boundary.end.angular_velocity,
+            kinematics,
+        }
+    }
+
     /// ω = B(τ)⁻¹τ̇, or `fallback` where B is (numerically) singular.
     fn omega_of(
         &self,
