@@ -1,15 +1,28 @@
 // Browser entry (plain ESM or a bundler such as Vite): `await init()` once, then solve().
 import initWasm from './dist/se3_motion.js';
 import { markReady } from './api.js';
+import { Se3MotionError } from './error.js';
 
 export { Se3MotionError, solve, solveInto } from './api.js';
 
 let loading;
 
+/** What `input` was, for the message of a failed load. */
+function origin(input) {
+  if (typeof input === 'string') return input;
+  if (input instanceof URL) return input.href;
+  if (typeof Request !== 'undefined' && input instanceof Request) return input.url;
+  if (typeof Response !== 'undefined' && input instanceof Response) return `a Response from ${input.url || 'an unknown URL'} (status ${input.status})`;
+  return 'the given source';
+}
+
 /**
  * Loads the WebAssembly module; idempotent (later calls return the same promise).
  * `input` optionally overrides where the .wasm comes from: a URL, a Response,
  * bytes or a WebAssembly.Module. By default it is fetched next to this file.
+ * A failed load rejects with a Se3MotionError on field `init` (the browser's
+ * error is its `cause`: e.g. a CompileError when a server answers the .wasm
+ * URL with an HTML page), and may be retried.
  */
 export function init(input) {
   if (loading === undefined) {
@@ -17,8 +30,14 @@ export function init(input) {
     loading = initWasm({ module_or_path: source }).then(
       () => markReady(),
       (error) => {
-        loading = undefined; // a failed load (e.g. a network error) may be retried
-        throw error;
+        loading = undefined;
+        const reason = error instanceof Error ? error.message : String(error);
+        const failure = new Se3MotionError(
+          `init: could not load the WebAssembly module from ${origin(source)}: ${reason}`,
+          { field: 'init', code: 'not-initialized' },
+        );
+        failure.cause = error;
+        throw failure;
       },
     );
   }

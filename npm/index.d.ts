@@ -1,10 +1,23 @@
 // Types of the se3-motion npm package. Equation numbers refer to Belta & Kumar,
 // "On the Computation of Rigid Body Motion".
 
-/** Three numbers: a plain array or a typed array. */
-export type Vector3 = readonly [number, number, number] | Float64Array | Float32Array;
+/** Any typed array of numbers; read element by element, like a plain array. */
+export type NumberArray =
+  | Float64Array
+  | Float32Array
+  | Int32Array
+  | Uint32Array
+  | Int16Array
+  | Uint16Array
+  | Int8Array
+  | Uint8Array
+  | Uint8ClampedArray;
+/** Three numbers: a plain array or a typed array (of length 3, checked at run time). */
+export type Vector3 = readonly [number, number, number] | NumberArray;
 /** A quaternion [x, y, z, w]. */
-export type Quaternion = readonly [number, number, number, number] | Float64Array | Float32Array;
+export type Quaternion = readonly [number, number, number, number] | NumberArray;
+/** An optional field may also be given as `null` or `undefined`: both mean absent. */
+type Absent = null | undefined;
 
 /** The functional minimized: kinetic energy (11), or covariant acceleration (19). */
 export type Kind = 'geodesic' | 'minimum-acceleration';
@@ -32,32 +45,35 @@ export type Endpoint = (
 ) & {
   /** d, the centroid in the fixed frame. */
   position: Vector3;
-  /** ω in the body frame; required for minimum acceleration, ignored for geodesics. */
-  angularVelocity?: Vector3;
-  /** ḋ in the fixed frame; required for minimum acceleration, ignored for geodesics. */
-  velocity?: Vector3;
+  /** ω in the body frame; required for minimum acceleration; for geodesics validated but unused. */
+  angularVelocity?: Vector3 | Absent;
+  /** ḋ in the fixed frame; required for minimum acceleration; for geodesics validated but unused. */
+  velocity?: Vector3 | Absent;
 };
 
 /** A problem, in the same JSON format as the native CLI's. Unknown fields are rejected. */
 export interface Problem {
   kind: Kind;
-  method?: MethodOption;
+  method?: MethodOption | Absent;
   body: Body;
   start: Endpoint;
   end: Endpoint;
   /** Output samples at t_k = k/(samples − 1); an integer, 2 ≤ samples ≤ 100,000; default 101. */
-  samples?: number;
-  /** Relaxation: number of mesh points. */
-  mesh?: number;
+  samples?: number | Absent;
+  /** Relaxation: number of mesh points; default: chosen to meet 1e-6 rad at every sample. */
+  mesh?: number | Absent;
   /** Relaxation: Newton tolerance on the collocation residual. */
-  tolerance?: number;
-  /** Relaxation: most Newton iterations. */
-  maxIterations?: number;
+  tolerance?: number | Absent;
+  /**
+   * Relaxation: the most Newton iterations of each Newton solve (each mesh, branch and
+   * continuation step; a continuation step takes at most 12); default 50.
+   */
+  maxIterations?: number | Absent;
   /**
    * Relaxation: eq. (7) exactly (the default), or the paper's truncated series (25),
    * only to reproduce the paper's figures.
    */
-  kinematics?: 'exact' | 'truncated-series';
+  kinematics?: 'exact' | 'truncated-series' | Absent;
 }
 
 /** The scalar fields of a result (all that {@link solveInto} returns). */
@@ -67,7 +83,7 @@ export interface MotionSummary {
   samples: number;
   /** The minimized functional: E (11) for geodesics, L_a (19) for minimum acceleration. */
   energy: number;
-  /** Newton iterations (relaxation); 0 otherwise. */
+  /** Newton iterations in total over the relaxation's Newton solves (meshes, branches, continuation steps); 0 otherwise. */
   iterations: number;
   /** Final max-norm collocation residual (relaxation); 0 otherwise. */
   residual: number;
@@ -121,11 +137,30 @@ export function solve(problem: Problem): Motion;
  */
 export function solveInto(problem: Problem, poses: Float64Array): MotionSummary;
 
+/** The instance type of the global constructor `K` where the environment's types declare it, else `never`. */
+type GlobalInstance<K extends string> = typeof globalThis extends { [P in K]: { prototype: infer T } } ? T : never;
+/** `WebAssembly.Module` where the environment's types declare it (DOM or Node types), else `never`. */
+// `object &`: Module's interface has no members, so on its own it would admit any value.
+type WasmModule = typeof globalThis extends { WebAssembly: { Module: { prototype: infer T } } } ? object & T : never;
+
 /**
- * Loads the WebAssembly module. Required once in browsers before {@link solve}; idempotent;
- * a no-op in Node, where the module loads at import. `input` optionally gives the .wasm's
- * URL, a Response, its bytes or a compiled WebAssembly.Module.
+ * What {@link init} accepts: the .wasm's URL (a string or a `URL`), a `Request`, a `Response`
+ * or a promise of one, its bytes, or a compiled `WebAssembly.Module`. Typed without the DOM
+ * library, so that the package's types check in Node-only projects too.
  */
-export function init(
-  input?: string | URL | Request | Response | BufferSource | WebAssembly.Module | Promise<Response>,
-): Promise<void>;
+export type InitInput =
+  | string
+  | GlobalInstance<'URL'>
+  | GlobalInstance<'Request'>
+  | GlobalInstance<'Response'>
+  | PromiseLike<GlobalInstance<'Response'>>
+  | ArrayBuffer
+  | ArrayBufferView
+  | WasmModule;
+
+/**
+ * Loads the WebAssembly module. Required once in browsers before {@link solve}; idempotent
+ * (every call returns the same promise); a no-op in Node, where the module loads at import
+ * and `input` is not used. `input` optionally says where the .wasm is (see {@link InitInput}).
+ */
+export function init(input?: InitInput): Promise<void>;

@@ -9,5 +9,12 @@ markReady();
 
 export { Se3MotionError, solve, solveInto } from './api.js';
 
-/** Already done at import in Node; kept so that the same code runs everywhere. */
-export async function init() {}
+const loaded = Promise.resolve();
+
+/**
+ * Already done at import in Node; kept so that the same code runs everywhere.
+ * Returns the same resolved promise every time; `input` is not used.
+ */
+export function init() {
+  return loaded;
+}

@@ -96,9 +96,31 @@ impl BoundaryConditions {
         }
         Ok(relative)
     }
+
+    /// The projection's check: M(t) = R(0)((1 − t)I + tR(0)ᵀR(1)) has rank 1 at
+    /// t = ½ when R(0)ᵀR(1) is a half-turn, for any body. Only an isotropic
+    /// body's geodesic is then not unique (that is checked with the problem),
+    /// so this message says why the projection fails and what still works.
+    pub(crate) fn check_projectable(&self) -> Result<()> {
+        let theta = so3::angle(&(self.start.rotation.transpose() * self.end.rotation));
+        if theta > PI - HALF_TURN_TOLERANCE {
+            return Err(Error::invalid(
+                "end.rotation",
+                format!(
+                    "the rotation from start to end is a half-turn ({} rad, within \
+                     {tolerance} of π): the projection's M(t) is singular at t = 0.5; \
+                     use \"relaxation\", or move the end rotation off the half-turn",
+                    format_significant(theta, 10),
+                    tolerance = format_exponential(HALF_TURN_TOLERANCE),
+                ),
+            ));
+        }
+        Ok(())
+    }
 }
 
-/// The error for a half-turn between the ends, the same from every method.
+/// The error for a half-turn between the ends of an isotropic body's geodesic,
+/// the same from every method.
 pub(crate) fn half_turn_error(theta: f64) -> Error {
     Error::invalid(
         "end.rotation",

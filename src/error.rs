@@ -13,7 +13,7 @@ pub enum Error {
     InvalidInput {
         /// Dotted path of the field in the problem format, e.g. `start.quaternion`.
         field: String,
-        /// What is wrong, e.g. `expected 3 finite numbers, got 2`.
+        /// What is wrong, e.g. `expected 3 finite numbers, got an array of 2`.
         reason: String,
     },
     /// The requested method does not apply to this problem.
@@ -26,8 +26,9 @@ pub enum Error {
     },
     /// Newton iteration of the relaxation did not reach the tolerance.
     #[error(
-        "{field}: relaxation did not converge after {iterations} iterations \
+        "{field}: relaxation did not converge after {iterations} iteration{} \
          (residual {}); {hint}",
+        if *.iterations == 1 { "" } else { "s" },
         crate::value::format_significant(*.residual, 3)
     )]
     NotConverged {

@@ -172,7 +172,8 @@ pub struct Motion {
     /// The minimized functional of the motion: E (11) for geodesics,
     /// L_a (19) for minimum-acceleration motions.
     pub energy: f64,
-    /// Newton iterations (relaxation); 0 for the other methods.
+    /// Newton iterations in total, over every Newton solve of the relaxation
+    /// (continuation steps, meshes, branches); 0 for the other methods.
     pub iterations: usize,
     /// Final max-norm collocation residual (relaxation); 0 for the other methods.
     pub residual: f64,

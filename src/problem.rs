@@ -64,7 +64,7 @@
 //!     "body": {"inertia": [1, 1, 1], "mass": 1},
 //!     "start": {"rotation": [0, 0, 0], "position": [0, 0, 0]},
 //!     "end": {"rotation": [0, 0], "position": [1, 0, 0]}}"#).unwrap_err();
-//! assert_eq!(err.to_string(), "end.rotation: expected 3 finite numbers, got 2");
+//! assert_eq!(err.to_string(), "end.rotation: expected 3 finite numbers, got an array of 2");
 //! ```
 
 use crate::body::Body;
@@ -405,10 +405,11 @@ impl Problem {
             }
             _ => {}
         }
-        if self.kind == Kind::Geodesic
-            && (isotropic || matches!(method, Method::ClosedForm | Method::Projection))
-        {
+        if self.kind == Kind::Geodesic && isotropic {
             check_not_half_turn(&self.boundary)?;
+        }
+        if method == Method::Projection {
+            self.boundary.check_projectable()?;
         }
         Ok(())
     }
@@ -832,10 +833,14 @@ fn integer(field: &str, v: &Value, min: usize, max: usize) -> Result<usize> {
 fn numbers<const N: usize>(field: &str, v: &Value) -> Result<[f64; N]> {
     let items = match v {
         Value::Array(items) if items.len() == N => items,
-        Value::Array(items) => {
+        // "got 3" would read as a count: say what was given.
+        Value::Number(x) => {
             return Err(Error::invalid(
                 field,
-                format!("expected {N} finite numbers, got {}", items.len()),
+                format!(
+                    "expected {N} finite numbers, got the number {}",
+                    format_number(*x)
+                ),
             ))
         }
         other => {

@@ -946,7 +946,7 @@ impl Projection {
     /// and nowhere else.
     pub fn geodesic(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
         boundary.validate(true)?;
-        boundary.relative_rotation_off_half_turn()?;
+        boundary.check_projectable()?;
         let r0 = boundary.start.rotation;
         let r1 = boundary.end.rotation;
         let w = body.projection_weight();
@@ -973,7 +973,7 @@ impl Projection {
     /// not an error: [`Projection::min_singular_value`] reports it.
     pub fn minimum_acceleration(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
         boundary.validate(true)?;
-        boundary.relative_rotation_off_half_turn()?;
+        boundary.check_projectable()?;
         let (s, e) = (&boundary.start, &boundary.end);
         let (r0, r1) = (s.rotation, e.rotation);
         let v0 = r0 * so3::hat(&s.angular_velocity);

@@ -150,41 +150,35 @@ pub fn format_number(x: f64) -> String {
     }
 }
 
-/// `x` as Rust's `{:e}` writes it (`1e300`, `-1.5e-7`), built from the digits
-/// of `{}`: `{:e}` links a second set of float-printing routines into the wasm
-/// binary. `{}` writes the shortest round-trip digits, padded with zeros, so
-/// dropping the point and the outer zeros leaves exactly the digits `{:e}` uses.
+/// `x` as Rust's `{:e}` writes it (`1e300`, `-1.5e-7`, `-0e0`).
+#[cfg(not(target_arch = "wasm32"))]
 pub fn format_exponential(x: f64) -> String {
+    format!("{x:e}")
+}
+
+/// `x` as Rust's `{:e}` writes it (`1e300`, `-1.5e-7`, `-0e0`), from JS's
+/// `Number.prototype.toExponential()`, which writes the same shortest
+/// round-trip digits (as `1e+300`): `{:e}` would link a second set of Rust's
+/// float-printing routines into the wasm binary.
+#[cfg(target_arch = "wasm32")]
+pub fn format_exponential(x: f64) -> String {
+    use wasm_bindgen::{prelude::wasm_bindgen, JsCast, JsValue};
+    #[wasm_bindgen]
+    extern "C" {
+        /// A JS number, typed so that its own methods can be called.
+        type NumberValue;
+        // With no argument: as many digits as needed to tell x from its neighbours.
+        #[wasm_bindgen(method, js_name = toExponential)]
+        fn to_exponential_shortest(this: &NumberValue) -> js_sys::JsString;
+    }
     if !x.is_finite() {
         return format_plain(x);
     }
+    // The sign apart: JS writes -0 as 0e+0.
     let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
-    let mut digits = String::new();
-    let mut exponent: i32 = -1;
-    let mut fraction = false;
-    for c in format_plain(x.abs()).chars() {
-        if c == '.' {
-            fraction = true;
-        } else if digits.is_empty() && c == '0' {
-            exponent -= i32::from(fraction); // a leading zero of the fraction
-        } else {
-            exponent += i32::from(!fraction);
-            digits.push(c);
-        }
-    }
-    // No slicing by index: its panic path would link Debug string escaping.
-    let mut digits = digits.trim_end_matches('0').chars();
-    let Some(first) = digits.next() else {
-        out.push_str("0e0");
-        return out;
-    };
-    out.push(first);
-    if !digits.as_str().is_empty() {
-        out.push('.');
-        out.push_str(digits.as_str());
-    }
-    out.push('e');
-    out.push_str(&exponent.to_string());
+    let number: NumberValue = JsValue::from_f64(x.abs()).unchecked_into();
+    let digits = String::from(number.to_exponential_shortest());
+    out.extend(digits.chars().filter(|&c| c != '+'));
     out
 }
 

@@ -171,7 +171,7 @@ fn bad_input_is_status_2_and_one_line_naming_the_field() {
         (
             GOOD.replace("[0.1, 0.2, 0.3]", "[0.1, 0.2]"),
             "end.rotation",
-            "expected 3 finite numbers, got 2",
+            "expected 3 finite numbers, got an array of 2",
         ),
         (
             GOOD.replace("\"samples\": 5", "\"samples\": 1"),
@@ -268,4 +268,34 @@ fn boundary_velocities_too_large_to_converge() {
         .contains(&field),
         "{err}"
     );
+}
+
+/// The README's "Errors" examples are what the CLI prints for those inputs
+/// (regression: the closed-form example had drifted from the real message).
+#[test]
+fn readme_error_examples_are_the_real_messages() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README.md");
+    let section = readme
+        .split("\n## Errors\n")
+        .nth(1)
+        .and_then(|s| s.split("```").nth(1))
+        .expect("a code block under ## Errors");
+    let slab = std::fs::read_to_string(example("paper-fig3-slab.json")).expect("example");
+    let cases = [
+        slab.replace(
+            "[0.5235987755982988, 1.0471975511965976, 1.5707963267948966]",
+            "[1, 2]",
+        ),
+        slab.replace("[52, 4, 52]", "[1, 1, 3]"),
+        slab.replace("\"relaxation\"", "\"closed-form\""),
+    ];
+    let documented: Vec<&str> = section.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(documented.len(), cases.len(), "{section}");
+    for (case, line) in cases.iter().zip(documented) {
+        assert_ne!(case, &slab, "the case edits the example");
+        let o = run(&["-"], Some(case.as_bytes()));
+        assert_eq!(o.status.code(), Some(2));
+        assert_eq!(stderr(&o).trim_end(), line);
+    }
 }

@@ -143,7 +143,7 @@ fn the_example_message_of_the_issue() {
     let e = error(&with(base(), "end.rotation", json("[0, 0]")));
     assert_eq!(
         e.to_string(),
-        "end.rotation: expected 3 finite numbers, got 2"
+        "end.rotation: expected 3 finite numbers, got an array of 2"
     );
     assert_eq!(e.code(), "invalid-input");
 }
@@ -214,12 +214,12 @@ fn wrong_array_lengths() {
     assert_error(
         &with(base(), "start.position", json("[1, 2, 3, 4]")),
         "start.position",
-        &["expected 3 finite numbers, got 4"],
+        &["expected 3 finite numbers, got an array of 4"],
     );
     assert_error(
         &with(base(), "body.inertia", json("[]")),
         "body.inertia",
-        &["expected 3 finite numbers, got 0"],
+        &["expected 3 finite numbers, got an empty array"],
     );
     let q = with(
         without(base(), "start.rotation"),
@@ -229,7 +229,7 @@ fn wrong_array_lengths() {
     assert_error(
         &q,
         "start.quaternion",
-        &["expected 4 finite numbers, got 3"],
+        &["expected 4 finite numbers, got an array of 3"],
     );
 }
 
@@ -292,7 +292,7 @@ fn boundary_velocities_required_for_minimum_acceleration_only() {
     assert_error(
         &with(g, "end.velocity", json("[1, 2]")),
         "end.velocity",
-        &["expected 3 finite numbers, got 2"],
+        &["expected 3 finite numbers, got an array of 2"],
     );
 }
 
@@ -537,6 +537,12 @@ fn wrong_types_say_expected_and_got() {
         "body.inertia",
         &["expected 3 finite numbers, got an object"],
     );
+    // Regression: a lone number read "expected 3 finite numbers, got 3", like a count.
+    assert_error(
+        &with(base(), "end.position", json("3")),
+        "end.position",
+        &["expected 3 finite numbers, got the number 3"],
+    );
     assert_error(
         &with(base(), "start.position", "origin".into()),
         "start.position",
@@ -627,10 +633,28 @@ fn half_turns() {
             );
         }
     }
+    // An anisotropic body's geodesic is unique; only the projection cannot reach it.
     assert_error(
         &turn(PI, "[52, 4, 52]", "projection"),
         "end.rotation",
-        &["half-turn"],
+        &["half-turn", "M(t) is singular", "use \"relaxation\""],
+    );
+    let slab_min_acc = with(
+        with(
+            turn(PI, "[52, 4, 52]", "projection"),
+            "kind",
+            "minimum-acceleration".into(),
+        ),
+        "start.angularVelocity",
+        json("[0, 0, 0]"),
+    );
+    let slab_min_acc = with(slab_min_acc, "start.velocity", json("[0, 0, 0]"));
+    let slab_min_acc = with(slab_min_acc, "end.angularVelocity", json("[0, 0, 0]"));
+    let slab_min_acc = with(slab_min_acc, "end.velocity", json("[0, 0, 0]"));
+    assert_error(
+        &slab_min_acc,
+        "end.rotation",
+        &["half-turn", "M(t) is singular"],
     );
     // The relaxation of an anisotropic body compares the branches.
     accepted(&turn(PI, "[52, 4, 52]", "relaxation"));

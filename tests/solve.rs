@@ -240,6 +240,51 @@ fn a_relaxation_that_cannot_converge_is_an_error_not_a_motion() {
     }
 }
 
+/// Regression: a geodesic that did not converge was told to "reduce the
+/// boundary velocities", which geodesics do not use; and one iteration read
+/// "after 1 iterations".
+#[test]
+fn geodesic_failure_hints_do_not_mention_velocities() {
+    for max_iterations in [1, 2] {
+        let json = format!(
+            r#"{{ "kind": "geodesic", "method": "relaxation",
+              "body": {{ "inertia": [52, 4, 52], "mass": 12 }},
+              "start": {{ "rotation": [0, 0, 0], "position": [0, 0, 0] }},
+              "end": {{ "rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966],
+                       "position": [8, 10, 12] }},
+              "mesh": 40, "tolerance": 1e-14, "maxIterations": {max_iterations} }}"#
+        );
+        let p = Problem::from_json(&json).expect("valid problem");
+        match solve(&p) {
+            Err(e @ Error::NotConverged { .. }) => {
+                let text = e.to_string();
+                assert_eq!(e.field(), "maxIterations", "{text}");
+                assert!(!text.contains("velocit"), "{text}");
+                assert!(text.contains("raise maxIterations"), "{text}");
+                assert!(!text.contains(" 1 iterations"), "{text}");
+            }
+            other => panic!("expected NotConverged, got {other:?}"),
+        }
+    }
+    // A minimum-acceleration failure still suggests smaller velocities.
+    let json = r#"{ "kind": "minimum-acceleration", "method": "relaxation",
+      "body": { "inertia": [4, 4, 4], "mass": 12 },
+      "start": { "rotation": [0, 0, 0], "position": [0, 0, 0],
+                 "angularVelocity": [1, 2, 3], "velocity": [1, 1, 1] },
+      "end": { "rotation": [0.5, 1, 1.5], "position": [8, 10, 12],
+               "angularVelocity": [2, 1, 1], "velocity": [1, 5, 3] },
+      "mesh": 40, "tolerance": 1e-14, "maxIterations": 1 }"#;
+    match solve(&Problem::from_json(json).expect("valid problem")) {
+        Err(e @ Error::NotConverged { .. }) => {
+            assert!(
+                e.to_string().contains("reduce the boundary velocities"),
+                "{e}"
+            );
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+}
+
 #[test]
 fn problem_validation_reports_the_solvers_own_errors() {
     // Problem rejects requests a method cannot serve with the message the

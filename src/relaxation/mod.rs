@@ -285,34 +285,40 @@ fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure) -> Error {
         Branch::Short => "short",
         Branch::Long => "long",
     };
+    // Only a minimum-acceleration problem has boundary velocities to reduce.
+    let or_reduce = match kind {
+        Kind::Geodesic => "",
+        Kind::MinimumAcceleration => ", or reduce the boundary velocities",
+    };
     let (field, hint) = match failure.reason {
         BranchFailureReason::Newton(FailureReason::MaxIterations) => (
             "maxIterations",
             format!(
-                "the {which} branch needs more Newton iterations: raise maxIterations, \
-                 or reduce the boundary velocities"
+                "the {which} branch needs more Newton iterations: raise maxIterations \
+                 (the limit of each Newton solve){or_reduce}"
             ),
         ),
         BranchFailureReason::Newton(FailureReason::Stalled) => (
             velocity_field,
             format!(
-                "Newton's line search found no descent on the {which} branch; reduce the \
-                 boundary velocities, or use \"projection\""
+                "Newton's line search found no descent on the {which} branch; use \
+                 \"projection\"{or_reduce}"
             ),
         ),
-        BranchFailureReason::Newton(FailureReason::Chart) | BranchFailureReason::ChartBreakdown => (
-            velocity_field,
-            format!(
-                "the {which}-branch motion turns further than the exponential chart of (7) \
-                 reaches (‖τ‖ must stay below 2π − 0.3 ≈ 5.983); reduce the boundary \
-                 velocities, or use \"projection\""
-            ),
-        ),
+        BranchFailureReason::Newton(FailureReason::Chart) | BranchFailureReason::ChartBreakdown => {
+            (
+                velocity_field,
+                format!(
+                    "the {which}-branch motion turns further than the exponential chart of (7) \
+                 reaches (‖τ‖ must stay below 2π − 0.3 ≈ 5.983); use \"projection\"{or_reduce}"
+                ),
+            )
+        }
         BranchFailureReason::MeshLimit => (
             "mesh",
             format!(
                 "the automatic mesh reached {MAX_AUTO_MESH} points on the {which} branch without \
-                 meeting its accuracy target; set mesh explicitly, or reduce the boundary velocities"
+                 meeting its accuracy target; set mesh explicitly{or_reduce}"
             ),
         ),
     };

@@ -20,7 +20,8 @@ pub struct RelaxationOptions {
     /// Newton stops when the max-norm of the collocation residual and of the
     /// last correction are below this.
     pub tolerance: f64,
-    /// Newton iterations allowed per solve.
+    /// Newton iterations allowed in each Newton solve: each mesh, each branch and
+    /// each continuation step (continuation steps allow at most 12).
     pub max_iterations: usize,
     /// Exact kinematics (7), or the paper's series (25).
     pub kinematics: Kinematics,

@@ -95,9 +95,15 @@ impl<'a> PoseBuffer<'a> {
             return Err(Error::invalid(
                 "poses",
                 format!(
-                    "{}, got a Float64Array of length {}",
+                    "{}, got a Float64Array of length {}{}",
                     expected(),
-                    crate::value::Plain(actual)
+                    crate::value::Plain(actual),
+                    // A transferred (detached) buffer reads as length 0.
+                    if actual == 0.0 {
+                        " (is its buffer detached, e.g. transferred to a worker?)"
+                    } else {
+                        ""
+                    }
                 ),
             ));
         }

@@ -37,6 +37,8 @@ fn start() {
     }));
 }
 
+// Out of line, as problem_from_text: inlined, each export's shim carried its own copy.
+#[inline(never)]
 fn thrown(error: crate::Error) -> JsValue {
     error::to_js(&error)
 }
@@ -44,6 +46,7 @@ fn thrown(error: crate::Error) -> JsValue {
 /// Parses a problem encoded by npm/encode.js (JSON text with each number a
 /// `#` placeholder, the numbers in order in `numbers`; see
 /// [`crate::value::parse`]) and validates it with the core's messages.
+#[inline(never)]
 pub fn problem_from_text(text: &str, numbers: &[f64]) -> crate::Result<crate::Problem> {
     crate::Problem::from_value(&crate::value::parse(text, numbers)?)
 }

@@ -20,6 +20,7 @@ test('init() is idempotent and harmless in Node', async () => {
   const before = solve(slabProblem({ samples: 5 }));
   await init();
   await Promise.all([init(), init()]);
+  assert.equal(init(), init(), 'the same promise every time');
   assert.deepEqual(solve(slabProblem({ samples: 5 })), before);
 });
 
@@ -162,7 +163,7 @@ test('bad input throws a Se3MotionError naming the field, as the CLI does', () =
 
 test('the error message for a wrong array length is exactly the CLI one', () => {
   const problem = { ...slabProblem(), end: { ...slabProblem().end, rotation: [1, 2] } };
-  assert.throws(() => solve(problem), { message: 'end.rotation: expected 3 finite numbers, got 2' });
+  assert.throws(() => solve(problem), { message: 'end.rotation: expected 3 finite numbers, got an array of 2' });
 });
 
 test('undefined properties are absent, as in JSON.stringify', () => {

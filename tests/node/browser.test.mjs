@@ -21,7 +21,11 @@ const page = `<!doctype html>
   const out = {};
   try { solve(problem); out.beforeInit = 'no error'; }
   catch (e) { out.beforeInit = { isClass: e instanceof Se3MotionError, code: e.code, field: e.field, message: e.message }; }
-  await Promise.all([init(), init()]);
+  try { await init('/missing.wasm'); out.badInit = 'no error'; }
+  catch (e) { out.badInit = { isClass: e instanceof Se3MotionError, code: e.code, field: e.field, message: e.message, cause: e.cause instanceof Error }; }
+  const first = init();
+  out.samePromise = first === init();
+  await Promise.all([first, init()]);
   await init();
   const motion = solve(problem);
   out.poses = Array.from(motion.poses);
@@ -71,6 +75,13 @@ test('plain ESM in Chromium: init once, then solve and solveInto', async () => {
   assert.equal(result.beforeInit.isClass, true);
   assert.equal(result.beforeInit.code, 'not-initialized');
   assert.match(result.beforeInit.message, /await init\(\)/);
+  // A failed load says where from and why, and init() may be retried.
+  assert.equal(result.badInit.isClass, true);
+  assert.equal(result.badInit.field, 'init');
+  assert.equal(result.badInit.code, 'not-initialized');
+  assert.equal(result.badInit.cause, true);
+  assert.match(result.badInit.message, /^init: could not load the WebAssembly module from \/missing\.wasm: /);
+  assert.equal(result.samePromise, true);
   assert.equal(result.isFloat64, true);
   assert.equal(result.poses.length, 16 * 11);
   assert.equal(result.same, true);

@@ -69,3 +69,14 @@ test('a wrong buffer throws a Se3MotionError on field poses and writes nothing',
   assert.throws(() => solveInto({ ...problem, samples: 0 }, untouched), { field: 'samples' });
   assert.ok(untouched.every((x) => x === 5));
 });
+
+test('a detached buffer (transferred to a worker) is reported as possibly detached', () => {
+  const poses = new Float64Array(16 * 5);
+  structuredClone(poses.buffer, { transfer: [poses.buffer] });
+  assert.equal(poses.length, 0);
+  assert.throws(() => solveInto(slabProblem({ samples: 5 }), poses), {
+    name: 'Se3MotionError',
+    field: 'poses',
+    message: /got a Float64Array of length 0 \(is its buffer detached/,
+  });
+});

@@ -1,7 +1,7 @@
 // Type-checked against the installed package by types.test.mjs (tsc --noEmit, strict).
 // Each @ts-expect-error line must be an error, or tsc fails: the types are not too loose.
 import { init, solve, solveInto, Se3MotionError } from 'se3-motion';
-import type { Motion, MotionSummary, Problem, Method, Kind, Branch, ErrorCode } from 'se3-motion';
+import type { InitInput, Motion, MotionSummary, Problem, Method, Kind, Branch, ErrorCode } from 'se3-motion';
 
 await init();
 
@@ -47,9 +47,20 @@ const both: Problem = { ...problem, start: { rotation: [0, 0, 0], quaternion: [0
 const twoBodies: Problem = { ...problem, body: { inertia: [1, 1, 1], box: [1, 1, 1], mass: 1 } };
 // @ts-expect-error: three numbers
 const shortVector: Problem = { ...problem, start: { rotation: [0, 0], position: [0, 0, 0] } };
+// With the DOM library, init() takes what wasm-bindgen's loader does.
+const sources: InitInput[] = [
+  'se3_motion_bg.wasm',
+  new URL('https://example.com/se3_motion_bg.wasm'),
+  new Request('https://example.com/se3_motion_bg.wasm'),
+  fetch('se3_motion_bg.wasm'),
+  new Uint8Array(8).buffer,
+  new WebAssembly.Module(new Uint8Array(8)),
+];
+// @ts-expect-error: not a source of wasm
+init(42);
 // @ts-expect-error: solveInto takes a Float64Array
 solveInto(problem, new Array<number>(1616));
 // @ts-expect-error: the summary has no buffers
 summary.poses;
 
-console.log(poses, method, kind, branch, sigma, energy, badKind, badMethod, both, twoBodies, shortVector);
+console.log(sources, poses, method, kind, branch, sigma, energy, badKind, badMethod, both, twoBodies, shortVector);
