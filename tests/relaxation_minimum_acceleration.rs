@@ -151,8 +151,8 @@ fn random_rotations_match_shooting() {
 
 /// Spinning at −5 rad/s about z at both ends, asked to end 2.5 rad further
 /// about +z: the long way round (−(2π − 2.5) about z) goes with the spin.
-fn spinning_boundary() -> BoundaryConditions {
-    let spin = Vector3::new(0.0, 0.0, -5.0);
+/// From the identity to `end`, at rest in translation, spinning at `spin` at both ends.
+fn spin_between(spin: Vector3<f64>, end: Matrix3<f64>) -> BoundaryConditions {
     BoundaryConditions {
         start: Endpoint {
             rotation: Matrix3::identity(),
@@ -161,12 +161,19 @@ fn spinning_boundary() -> BoundaryConditions {
             velocity: Vector3::zeros(),
         },
         end: Endpoint {
-            rotation: rodrigues(&Vector3::new(0.0, 0.0, 2.5)),
+            rotation: end,
             position: Vector3::zeros(),
             angular_velocity: spin,
             velocity: Vector3::zeros(),
         },
     }
+}
+
+fn spinning_boundary() -> BoundaryConditions {
+    spin_between(
+        Vector3::new(0.0, 0.0, -5.0),
+        rodrigues(&Vector3::new(0.0, 0.0, 2.5)),
+    )
 }
 
 #[test]
@@ -220,20 +227,7 @@ fn long_branch_is_detected_and_cheaper() {
 fn equal_end_rotations_with_spin_turn_about_the_spin_axis() {
     let spin = Vector3::new(0.0, 0.0, 4.0);
     let unit = Body::from_inertia([1.0, 1.0, 1.0], 1.0).unwrap();
-    let boundary = |end: Matrix3<f64>| BoundaryConditions {
-        start: Endpoint {
-            rotation: Matrix3::identity(),
-            position: Vector3::zeros(),
-            angular_velocity: spin,
-            velocity: Vector3::zeros(),
-        },
-        end: Endpoint {
-            rotation: end,
-            position: Vector3::zeros(),
-            angular_velocity: spin,
-            velocity: Vector3::zeros(),
-        },
-    };
+    let boundary = |end: Matrix3<f64>| spin_between(spin, end);
     let exact = 12.0 * (2.0 * PI - 4.0).powi(2);
     let same = boundary(Matrix3::identity());
     let mut turned = solve(&unit, &same);
