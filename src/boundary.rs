@@ -90,11 +90,10 @@ impl BoundaryConditions {
     /// [`HALF_TURN_TOLERANCE`] of a half-turn.
     pub fn relative_rotation_off_half_turn(&self) -> Result<Matrix3<f64>> {
         let relative = self.start.rotation.transpose() * self.end.rotation;
-        let theta = so3::angle(&relative);
-        if theta > PI - HALF_TURN_TOLERANCE {
-            return Err(half_turn_error(theta));
+        match half_turn_angle(&relative) {
+            Some(theta) => Err(half_turn_error(theta)),
+            None => Ok(relative),
         }
-        Ok(relative)
     }
 
     /// The projection's check: M(t) = R(0)((1 − t)I + tR(0)ᵀR(1)) has rank 1 at
@@ -102,32 +101,35 @@ impl BoundaryConditions {
     /// body's geodesic is then not unique (that is checked with the problem),
     /// so this message says why the projection fails and what still works.
     pub(crate) fn check_projectable(&self) -> Result<()> {
-        let theta = so3::angle(&(self.start.rotation.transpose() * self.end.rotation));
-        if theta > PI - HALF_TURN_TOLERANCE {
-            return Err(Error::invalid(
-                "end.rotation",
-                format!(
-                    "the rotation from start to end is a half-turn ({} rad, within \
-                     {tolerance} of π): the projection's M(t) is singular at t = 0.5; \
-                     use \"relaxation\", or move the end rotation off the half-turn",
-                    format_significant(theta, 10),
-                    tolerance = format_exponential(HALF_TURN_TOLERANCE),
-                ),
-            ));
+        match half_turn_angle(&(self.start.rotation.transpose() * self.end.rotation)) {
+            Some(theta) => Err(half_turn(
+                theta,
+                "the projection's M(t) is singular at t = 0.5; use \"relaxation\", or",
+            )),
+            None => Ok(()),
         }
-        Ok(())
     }
+}
+
+/// The angle of `relative` if it is within [`HALF_TURN_TOLERANCE`] of π.
+fn half_turn_angle(relative: &Matrix3<f64>) -> Option<f64> {
+    let theta = so3::angle(relative);
+    (theta > PI - HALF_TURN_TOLERANCE).then_some(theta)
 }
 
 /// The error for a half-turn between the ends of an isotropic body's geodesic,
 /// the same from every method.
 pub(crate) fn half_turn_error(theta: f64) -> Error {
+    half_turn(theta, "the geodesic is not unique;")
+}
+
+/// `end.rotation`: a half-turn of angle `theta`, then `consequence`, then the way out.
+fn half_turn(theta: f64, consequence: &str) -> Error {
     Error::invalid(
         "end.rotation",
         format!(
             "the rotation from start to end is a half-turn ({} rad, within \
-             {tolerance} of π): the geodesic is not unique; \
-             move the end rotation off the half-turn",
+             {tolerance} of π): {consequence} move the end rotation off the half-turn",
             format_significant(theta, 10),
             tolerance = format_exponential(HALF_TURN_TOLERANCE),
         ),

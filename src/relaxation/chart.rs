@@ -69,16 +69,7 @@ impl ChartedProblem {
             Kinematics::Exact => (r0 * so3::exp(&(s * 0.5)), -s * 0.5, s * 0.5),
             Kinematics::TruncatedSeries => (r0, Vector3::zeros(), s),
         };
-        ChartedProblem {
-            branch: branch_of(winding),
-            winding,
-            centre,
-            tau0,
-            tau1,
-            omega0: boundary.start.angular_velocity,
-            omega1: boundary.end.angular_velocity,
-            kinematics,
-        }
+        Self::in_chart(boundary, winding, centre, [tau0, tau1], kinematics)
     }
 
     /// Winding k ≠ 0 as k full turns about the unit `axis`, for ends whose
@@ -97,11 +88,22 @@ impl ChartedProblem {
             &so3::log(&(centre.transpose() * boundary.end.rotation)),
             &(s * 0.5),
         );
+        Self::in_chart(boundary, winding, centre, [-s * 0.5, tau1], kinematics)
+    }
+
+    /// Winding k in the chart centred at `centre`, with τ(0), τ(1) = `tau`.
+    fn in_chart(
+        boundary: &BoundaryConditions,
+        winding: i32,
+        centre: Matrix3<f64>,
+        [tau0, tau1]: [Vector3<f64>; 2],
+        kinematics: Kinematics,
+    ) -> Self {
         ChartedProblem {
             branch: branch_of(winding),
             winding,
             centre,
-            tau0: -s * 0.5,
+            tau0,
             tau1,
             omega0: boundary.start.angular_velocity,
             omega1: boundary.end.angular_velocity,
