@@ -205,10 +205,10 @@ impl BlockBandedSolver {
 
     fn finish_n<const N: usize, const P: usize>(&mut self, dy: &mut [f64]) -> bool {
         let (n, p, m) = (N, P, self.m);
-        if self.singular || m < 2 || self.store.len() != (m - 1) * n * stride_of(n) {
+        let stride = stride_of(n);
+        if self.singular || m < 2 || self.store.len() != (m - 1) * n * stride {
             return false;
         }
-        let stride = stride_of(n);
         // Last node: p × p system in the free components of Δy_{M−1}.
         let last = m - 1;
         let wl = width(n, p, m, last);
