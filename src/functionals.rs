@@ -198,20 +198,32 @@ fn kronrod_panel(f: &mut impl FnMut(f64) -> f64, a: f64, b: f64) -> (f64, f64, f
 }
 
 /// ∫₀¹ f(t) dt to a relative accuracy of about `tolerance` (of ∫|f|), by
-/// adaptive Gauss–Kronrod 7–15: 8 panels first, then bisection of every panel
-/// whose error estimate exceeds its share of the tolerance. Integrands with
-/// sharp peaks (a projection passing near a singular M(t)W) are resolved;
-/// smooth ones cost 120 evaluations. `f` is evaluated panel by panel with
-/// increasing t in each, in two left-to-right sweeps (the second over the
+/// adaptive Gauss–Kronrod 7–15: 4 panels first, then bisection
+/// of every panel whose error estimate exceeds its share of the tolerance.
+/// Integrands with sharp peaks (a projection passing near a singular M(t)W) are
+/// resolved; smooth ones cost 60 evaluations. `f` is evaluated panel by panel
+/// with increasing t in each, in two left-to-right sweeps (the second over the
 /// panels being refined).
-pub fn integrate_adaptive(mut f: impl FnMut(f64) -> f64, tolerance: f64) -> f64 {
+pub fn integrate_adaptive(f: impl FnMut(f64) -> f64, tolerance: f64) -> f64 {
     let h = 1.0 / KRONROD_PANELS as f64;
-    let panel = |p: usize| (p as f64 * h, (p + 1) as f64 * h);
-    let mut first = [(0.0, 0.0, 0.0); KRONROD_PANELS];
-    for (p, slot) in first.iter_mut().enumerate() {
-        let (a, b) = panel(p);
-        *slot = kronrod_panel(&mut f, a, b);
-    }
+    let breakpoints: [f64; KRONROD_PANELS + 1] = std::array::from_fn(|p| p as f64 * h);
+    integrate_adaptive_on(f, &breakpoints, tolerance)
+}
+
+/// [`integrate_adaptive`] with the first panels between consecutive
+/// `breakpoints` (increasing; the integral runs from the first to the last).
+/// Panels graded towards a point resolve a peak there that is far narrower
+/// than any uniform first panel would see.
+pub fn integrate_adaptive_on(
+    mut f: impl FnMut(f64) -> f64,
+    breakpoints: &[f64],
+    tolerance: f64,
+) -> f64 {
+    let panels: Vec<(f64, f64)> = breakpoints.windows(2).map(|w| (w[0], w[1])).collect();
+    let first: Vec<(f64, f64, f64)> = panels
+        .iter()
+        .map(|&(a, b)| kronrod_panel(&mut f, a, b))
+        .collect();
     let scale: f64 = first.iter().map(|x| x.2).sum();
     let tolerance = Tolerance {
         relative: tolerance.abs(),
@@ -219,8 +231,7 @@ pub fn integrate_adaptive(mut f: impl FnMut(f64) -> f64, tolerance: f64) -> f64 
     };
     let mut budget = MAX_REFINEMENTS;
     let mut total = 0.0;
-    for (p, &(value, error, _)) in first.iter().enumerate() {
-        let (a, b) = panel(p);
+    for (&(a, b), &(value, error, _)) in panels.iter().zip(&first) {
         total += if tolerance.accepts(value, error, b - a) {
             value
         } else {

@@ -388,6 +388,62 @@ fn near_half_turn_geodesic_reports_its_near_singularity() {
     }
 }
 
+/// ∫ ωᵀGω dt of the projection's rotation, computed here: R(t) by the SVD
+/// polar of the paper's M(t)W, ω from the relative rotation of neighbouring
+/// points (ω̂ ≈ log(R_iᵀR_(i+1))/Δt), midpoint rule on a grid graded
+/// geometrically (400 points a decade) towards t = ½ down to 1e-12 from it.
+fn rotational_energy_by_svd(body: &Body, bc: &BoundaryConditions) -> f64 {
+    let w = body.projection_weight();
+    let g = body.inertia_matrix();
+    let mut grid = vec![0.0, 0.5, 1.0];
+    for k in 0..=(400 * 12) {
+        let d = 0.5 * 10f64.powf(-(k as f64) / 400.0);
+        grid.extend([0.5 - d, 0.5 + d]);
+    }
+    grid.sort_by(f64::total_cmp);
+    grid.dedup();
+    let rotation = |t: f64| svd_polar(&(paper_m(Kind::Geodesic, bc, t) * w)).0;
+    let mut total = 0.0;
+    let mut previous = rotation(grid[0]);
+    for pair in grid.windows(2) {
+        let next = rotation(pair[1]);
+        let omega = so3::log(&(previous.transpose() * next)) / (pair[1] - pair[0]);
+        total += omega.dot(&(g * omega)) * (pair[1] - pair[0]);
+        previous = next;
+    }
+    total
+}
+
+/// Regression: within about 1e-5 rad of a half-turn R(t) turns through π near
+/// t = ½ in a time of the order of π − θ, far less than the gap between the
+/// Clenshaw–Curtis nodes. When translation dominated the energy, both
+/// quadrature levels agreed without that peak and it was dropped: E = 100
+/// instead of 104.19 for the first case, and the rotational 2.3e6 lost from
+/// 1e12 in the second.
+#[test]
+fn energy_resolves_the_peak_near_a_half_turn() {
+    let axis = Vector3::new(0.0, 1.0, 0.0);
+    for (inertia, mass, off) in [
+        ([1e-6, 1e-6, 1e-6], 1.0, 2.5e-6),
+        ([4.0, 4.0, 4.0], 1e10, 1e-5),
+        ([52.0, 4.0, 52.0], 12.0, 1e-4),
+    ] {
+        let body = Body::from_inertia(inertia, mass).unwrap();
+        let bc = BoundaryConditions {
+            start: Endpoint::at_rest(Matrix3::identity(), Vector3::zeros()),
+            end: Endpoint::at_rest(so3::exp(&(axis * (PI - off))), Vector3::new(10.0, 0.0, 0.0)),
+        };
+        let translation = mass * 100.0;
+        let rotational = rotational_energy_by_svd(&body, &bc);
+        let e = Projection::geodesic(&body, &bc).unwrap().energy();
+        assert!(
+            ((e - translation) - rotational).abs() < 1e-4 * rotational,
+            "G {inertia:?} m {mass}: E − translation = {} vs {rotational}",
+            e - translation
+        );
+    }
+}
+
 /// Every state of `sample_uniform` (or of `sample_poses_uniform`), by index,
 /// checking that each index comes exactly once with its time.
 fn uniform_states(p: &mut Projection, samples: usize, poses_only: bool) -> Vec<se3_motion::State> {
