@@ -51,6 +51,14 @@ impl Solved {
         })
     }
 
+    /// The projection's smallest singular value of M(t)W over the times evaluated so far.
+    fn min_singular_value(&self) -> Option<f64> {
+        match self {
+            Solved::Projection(p) => Some(p.min_singular_value()),
+            _ => None,
+        }
+    }
+
     /// The scalar figures. Call after sampling: the projection's smallest
     /// singular value covers the times evaluated so far.
     fn summary(&self, kind: Kind) -> MotionSummary {
@@ -62,7 +70,7 @@ impl Solved {
             },
             Solved::Projection(p) => MotionSummary {
                 energy: p.energy(),
-                min_singular_value: Some(p.min_singular_value()),
+                min_singular_value: self.min_singular_value(),
                 ..MotionSummary::new(kind, Method::Projection)
             },
             Solved::Relaxation(r) => MotionSummary {
@@ -125,7 +133,8 @@ pub fn solve(problem: &Problem) -> Result<Motion> {
     let kind = problem.kind();
     let summary = solved.summary(kind);
     let mut motion = Motion::sample(&mut solved, problem.samples(), summary)?;
-    motion.min_singular_value = solved.summary(kind).min_singular_value;
+    // Over the samples just taken; only this figure depends on them (not the energy's quadrature).
+    motion.min_singular_value = solved.min_singular_value();
     Ok(motion)
 }
 
