@@ -219,10 +219,9 @@ pub fn integrate_adaptive_on(
     breakpoints: &[f64],
     tolerance: f64,
 ) -> f64 {
-    let panels: Vec<(f64, f64)> = breakpoints.windows(2).map(|w| (w[0], w[1])).collect();
-    let first: Vec<(f64, f64, f64)> = panels
-        .iter()
-        .map(|&(a, b)| kronrod_panel(&mut f, a, b))
+    let first: Vec<(f64, f64, f64)> = breakpoints
+        .windows(2)
+        .map(|w| kronrod_panel(&mut f, w[0], w[1]))
         .collect();
     let scale: f64 = first.iter().map(|x| x.2).sum();
     let tolerance = Tolerance {
@@ -231,7 +230,8 @@ pub fn integrate_adaptive_on(
     };
     let mut budget = MAX_REFINEMENTS;
     let mut total = 0.0;
-    for (&(a, b), &(value, error, _)) in panels.iter().zip(&first) {
+    for (w, &(value, error, _)) in breakpoints.windows(2).zip(&first) {
+        let (a, b) = (w[0], w[1]);
         total += if tolerance.accepts(value, error, b - a) {
             value
         } else {

@@ -95,6 +95,24 @@ pub fn format_plain(x: f64) -> String {
     x.to_string()
 }
 
+#[cfg(target_arch = "wasm32")]
+#[wasm_bindgen::prelude::wasm_bindgen]
+extern "C" {
+    /// A JS number, typed so that its own methods can be called.
+    type NumberValue;
+    // Both with no argument: the shortest digits that read back as the number.
+    #[wasm_bindgen(method, js_name = toString)]
+    fn to_string_shortest(this: &NumberValue) -> js_sys::JsString;
+    #[wasm_bindgen(method, js_name = toExponential)]
+    fn to_exponential_shortest(this: &NumberValue) -> js_sys::JsString;
+}
+
+#[cfg(target_arch = "wasm32")]
+fn js_number(x: f64) -> NumberValue {
+    use wasm_bindgen::JsCast;
+    wasm_bindgen::JsValue::from_f64(x).unchecked_into()
+}
+
 /// [`Plain`] as a `String`.
 #[cfg(target_arch = "wasm32")]
 pub fn format_plain(x: f64) -> String {
@@ -106,17 +124,23 @@ pub fn format_plain(x: f64) -> String {
         out.push_str("inf");
         return out;
     }
-    let js = js_sys::Number::from(x.abs())
-        .to_string_with_radix(10)
-        .ok()
-        .and_then(|s| s.as_string())
-        .unwrap_or_default();
+    let js = String::from(js_number(x.abs()).to_string_shortest());
     // JS writes 1e+21 and 1.5e-7 in exponent form, with one digit before the point.
     let Some((mantissa, exponent)) = js.split_once('e') else {
         out.push_str(&js);
         return out;
     };
-    let point = exponent.parse::<i32>().unwrap_or(0) + 1; // digits before the point
+    // JS writes the exponent as e+21 or e-7; read by hand (str::parse links a
+    // generic integer parser for this one use).
+    let magnitude = exponent
+        .bytes()
+        .filter(u8::is_ascii_digit)
+        .fold(0i32, |n, d| n * 10 + i32::from(d - b'0'));
+    let point = if exponent.starts_with('-') {
+        -magnitude
+    } else {
+        magnitude
+    } + 1; // digits before the point
     let digits = mantissa.chars().filter(|c| *c != '.');
     if point <= 0 {
         out.push_str("0.");
@@ -162,22 +186,12 @@ pub fn format_exponential(x: f64) -> String {
 /// float-printing routines into the wasm binary.
 #[cfg(target_arch = "wasm32")]
 pub fn format_exponential(x: f64) -> String {
-    use wasm_bindgen::{prelude::wasm_bindgen, JsCast, JsValue};
-    #[wasm_bindgen]
-    extern "C" {
-        /// A JS number, typed so that its own methods can be called.
-        type NumberValue;
-        // With no argument: as many digits as needed to tell x from its neighbours.
-        #[wasm_bindgen(method, js_name = toExponential)]
-        fn to_exponential_shortest(this: &NumberValue) -> js_sys::JsString;
-    }
     if !x.is_finite() {
         return format_plain(x);
     }
     // The sign apart: JS writes -0 as 0e+0.
     let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
-    let number: NumberValue = JsValue::from_f64(x.abs()).unchecked_into();
-    let digits = String::from(number.to_exponential_shortest());
+    let digits = String::from(js_number(x.abs()).to_exponential_shortest());
     out.extend(digits.chars().filter(|&c| c != '+'));
     out
 }
