@@ -118,9 +118,31 @@ impl Body {
         g.max() - g.min() <= ISOTROPY_TOLERANCE * g.max()
     }
 
+    /// Euler's coefficients of the torque-free equation (12), see [`euler_coefficients`].
+    pub(crate) fn euler_coefficients(&self) -> Vector3<f64> {
+        euler_coefficients(&self.inertia)
+    }
+
     /// W = ½tr(G)I − G, the weight of the projection method (section 4.2).
     pub fn projection_weight(&self) -> Matrix3<f64> {
         let half_trace = 0.5 * self.inertia.sum();
         Matrix3::from_diagonal(&self.inertia.map(|g| half_trace - g))
     }
+}
+
+/// k = ((G₂ − G₃)/G₁, (G₃ − G₁)/G₂, (G₁ − G₂)/G₃), so that Euler's equation (12),
+/// ω̇ = −G⁻¹(ω × Gω), reads ω̇ᵢ = kᵢ ωⱼ ωₗ (i, j, l cyclic); see [`euler_rate`].
+///
+/// Written with the differences of G rather than as the cross product: for a
+/// thin rod (G₃ ≪ G₁ ≈ G₂) the product's z component cancels to rounding noise
+/// of size ε·G₁/G₃·‖ω‖², 1e-9 and more for a 1e-8 ratio, which no Newton
+/// iteration can push below; the difference G₁ − G₂ is exact when they are close.
+pub(crate) fn euler_coefficients(g: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new((g.y - g.z) / g.x, (g.z - g.x) / g.y, (g.x - g.y) / g.z)
+}
+
+/// −G⁻¹(ω × Gω) from the coefficients of [`euler_coefficients`]: ω̇ of (12).
+#[inline]
+pub(crate) fn euler_rate(k: &Vector3<f64>, w: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(k.x * w.y * w.z, k.y * w.z * w.x, k.z * w.x * w.y)
 }

@@ -33,8 +33,7 @@ pub fn energy_density(
 /// coordinates. Zero along a geodesic, eq. (12).
 #[inline]
 pub fn covariant_acceleration(body: &Body, w: &Vector3<f64>, w_dot: &Vector3<f64>) -> Vector3<f64> {
-    let g = body.inertia();
-    w_dot + w.cross(&w.component_mul(&g)).component_div(&g)
+    w_dot - crate::body::euler_rate(&body.euler_coefficients(), w)
 }
 
 /// aᵀGa + m‖d̈‖², the integrand of (19).

@@ -399,3 +399,44 @@ proptest! {
         }
     }
 }
+
+/// Regression (session 6): for a thin rod, Euler's equation written as
+/// G⁻¹(ω × Gω) cancelled to rounding noise of ε·G_max/G_min, so the collocation
+/// residual stalled near 1e-9, above the default tolerance, and the solve
+/// failed ("line search found no descent"); how far depended on the scale of G.
+#[test]
+fn thin_rod_geodesics_converge_at_the_default_tolerance() {
+    let ends = [
+        Vector3::new(0.2, 0.3, 0.1),
+        Vector3::new(-1.03, 0.98, -0.68),
+        Vector3::new(0.8, -1.0, -0.63),
+    ];
+    for size in [[1e-4, 1e-4, 1.0], [1e-4, 2.5e-4, 1.0], [3e-5, 3e-5, 2.0]] {
+        for end in &ends {
+            let boundary = boundary_between(Matrix3::identity(), rodrigues(end));
+            let mut reference: Option<relaxation::RelaxedMotion> = None;
+            // The rotation of a geodesic depends on G only up to a factor.
+            for mass in [1e-6, 1.0, 1e6] {
+                let body = Body::from_box(size, mass).unwrap();
+                let mut motion = solve(&body, &boundary);
+                assert!(
+                    motion.residual <= 1e-10,
+                    "{size:?} {mass}: {}",
+                    motion.residual
+                );
+                assert_matches_shooting(&body, &boundary, 11, 1e-7);
+                match &mut reference {
+                    None => reference = Some(motion),
+                    Some(r) => {
+                        for k in 0..=10 {
+                            let t = k as f64 / 10.0;
+                            let gap =
+                                angle_between(&r.state(t).rotation, &motion.state(t).rotation);
+                            assert!(gap < 1e-9, "{size:?}, mass {mass}: {gap:e} rad at t = {t}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+}

@@ -36,10 +36,7 @@ fn deform(
             let mean = inertia.sum() / 3.0;
             let blended = Vector3::repeat(mean) * (1.0 - lambda) + inertia * lambda;
             (
-                Ode::Geodesic(GeodesicOde {
-                    inertia: blended,
-                    kinematics: g.kinematics,
-                }),
+                Ode::Geodesic(GeodesicOde::new(&blended, g.kinematics)),
                 blended,
                 *problem,
             )

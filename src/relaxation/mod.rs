@@ -342,10 +342,7 @@ fn solve_with(
     boundary.validate(kind == Kind::MinimumAcceleration)?;
     let inertia = body.inertia();
     let ode = match kind {
-        Kind::Geodesic => Ode::Geodesic(GeodesicOde {
-            inertia,
-            kinematics: options.kinematics,
-        }),
+        Kind::Geodesic => Ode::Geodesic(GeodesicOde::new(&inertia, options.kinematics)),
         Kind::MinimumAcceleration => {
             if !body.is_isotropic() {
                 return Err(anisotropic_minimum_acceleration(body));
