@@ -6,13 +6,24 @@ import { encode } from './encode.js';
 export { Se3MotionError };
 
 let ready = false;
+let unavailable; // Node: why the import could not load the module (a Se3MotionError)
 
 /** Called by an entry point once the wasm module is instantiated. */
 export function markReady() {
   ready = true;
+  unavailable = undefined;
 }
 
-function notReady() {
+/** Called by the Node entry when its import could not load the module. */
+export function markUnavailable(failure) {
+  unavailable = failure;
+}
+
+/** The error of a call before the module is loaded (a fresh one each time). */
+export function notReady() {
+  if (unavailable !== undefined) {
+    return new Se3MotionError(unavailable.message, { field: 'init', code: 'not-initialized', cause: unavailable.cause });
+  }
   return new Se3MotionError(
     'init: the WebAssembly module is not loaded yet; call `await init()` once before solve() or solveInto()',
     { field: 'init', code: 'not-initialized' },
@@ -21,9 +32,12 @@ function notReady() {
 
 // The bindings throw plain Errors named Se3MotionError with field/code properties;
 // rethrow them as the exported class so that `instanceof Se3MotionError` works.
-function rethrow(error) {
+// `emptyViews`: fields that were empty typed arrays over empty buffers (encode.js).
+function rethrow(error, emptyViews) {
   if (error instanceof Error && error.name === 'Se3MotionError' && !(error instanceof Se3MotionError)) {
-    throw new Se3MotionError(error.message, error);
+    const detached = emptyViews !== undefined && emptyViews.includes(error.field);
+    const message = detached ? `${error.message} (is its buffer detached, e.g. transferred to a worker?)` : error.message;
+    throw new Se3MotionError(message, error);
   }
   throw error;
 }
@@ -90,12 +104,12 @@ function motion(h) {
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
 export function solve(problem) {
   if (!ready) throw notReady();
-  const { text, numbers } = encode(problem); // a single crossing into wasm
+  const { text, numbers, emptyViews } = encode(problem); // a single crossing into wasm
   let header;
   try {
     header = wasm.solveText(text, numbers);
   } catch (error) {
-    return rethrow(error);
+    return rethrow(error, emptyViews);
   }
   return motion(header);
 }
@@ -106,12 +120,12 @@ export function solve(problem) {
  */
 export function solveInto(problem, poses) {
   if (!ready) throw notReady();
-  const { text, numbers } = encode(problem);
+  const { text, numbers, emptyViews } = encode(problem);
   let header;
   try {
     header = wasm.solveIntoText(text, numbers, poses);
   } catch (error) {
-    return rethrow(error);
+    return rethrow(error, emptyViews);
   }
   return scalars(header);
 }

@@ -1,20 +1,11 @@
 // Browser entry (plain ESM or a bundler such as Vite): `await init()` once, then solve().
 import initWasm from './dist/se3_motion.js';
 import { markReady } from './api.js';
-import { Se3MotionError } from './error.js';
+import { loadFailure } from './error.js';
 
 export { Se3MotionError, solve, solveInto } from './api.js';
 
 let loading;
-
-/** What `input` was, for the message of a failed load. */
-function origin(input) {
-  if (typeof input === 'string') return input;
-  if (input instanceof URL) return input.href;
-  if (typeof Request !== 'undefined' && input instanceof Request) return input.url;
-  if (typeof Response !== 'undefined' && input instanceof Response) return `a Response from ${input.url || 'an unknown URL'} (status ${input.status})`;
-  return 'the given source';
-}
 
 /**
  * Loads the WebAssembly module; idempotent (later calls return the same promise).
@@ -31,13 +22,7 @@ export function init(input) {
       () => markReady(),
       (error) => {
         loading = undefined;
-        const reason = error instanceof Error ? error.message : String(error);
-        const failure = new Se3MotionError(
-          `init: could not load the WebAssembly module from ${origin(source)}: ${reason}`,
-          { field: 'init', code: 'not-initialized' },
-        );
-        failure.cause = error;
-        throw failure;
+        throw loadFailure(source, error);
       },
     );
   }

@@ -9,7 +9,7 @@
 // strings into wasm does).
 //
 // This is the package's only reader of JS values (tests/node/encode.test.mjs):
-// `undefined` properties are left out, `undefined` elsewhere becomes null,
+// `undefined` properties are left out, `undefined` elsewhere is an error,
 // typed arrays read as arrays, and getters that throw, Proxy traps, BigInts,
 // symbols, functions, cycles and oversized values are errors naming the field
 // (`field: reason`, as the core's messages). All user code (getters, Proxy
@@ -108,8 +108,9 @@ class Encoder {
         this.out += value ? 'true' : 'false';
         return;
       case 'undefined':
-        this.out += 'null';
-        return;
+        // An undefined property is left out (absent) before it gets here; the
+        // problem itself or an array element undefined is an error as it is.
+        throw this.fail(this.path.length === 0 ? 'expected an object, got undefined' : 'expected a finite number, got undefined');
       case 'bigint':
         throw this.fail('expected a number, got a BigInt');
       case 'symbol':
@@ -132,11 +133,11 @@ class Encoder {
     } catch (exception) {
       throw this.unreadable(exception);
     }
-    if (array || (ArrayBuffer.isView(value) && !(value instanceof DataView))) this.array(value, depth);
+    if (array || (ArrayBuffer.isView(value) && !(value instanceof DataView))) this.array(value, depth, array);
     else this.object(value, depth);
   }
 
-  array(value, depth) {
+  array(value, depth, array) {
     let length;
     try {
       length = value.length;
@@ -147,6 +148,9 @@ class Encoder {
       throw this.fail('array has no valid length');
     }
     if (length > MAX_NODES) throw this.fail(`too long: ${length} elements`);
+    // A typed array whose buffer was transferred (e.g. to a worker) reads as empty;
+    // an error at this field then says so.
+    if (length === 0 && !array && value.buffer.byteLength === 0) (this.emptyViews ??= []).push(this.field());
     this.out += '[';
     const path = this.path;
     for (let i = 0; i < length; i++) {
@@ -198,7 +202,8 @@ class Encoder {
 /**
  * `value` as the `{ text, numbers }` that `solveText` parses (see the top of
  * this file); `numbers` is a view of a reused array, valid until the next
- * call. Throws the bindings' error (field path, reason) for anything that is
+ * call. `emptyViews` lists the fields that were empty typed arrays over an
+ * empty (likely detached) buffer, if any. Throws the bindings' error (field path, reason) for anything that is
  * not plain data.
  */
 export function encode(value) {
@@ -213,5 +218,5 @@ export function encode(value) {
   } finally {
     spare = encoder.numbers;
   }
-  return { text: encoder.out, numbers: encoder.numbers.subarray(0, encoder.count) };
+  return { text: encoder.out, numbers: encoder.numbers.subarray(0, encoder.count), emptyViews: encoder.emptyViews };
 }

@@ -12,10 +12,13 @@ export type NumberArray =
   | Int8Array
   | Uint8Array
   | Uint8ClampedArray;
-/** Three numbers: a plain array or a typed array (of length 3, checked at run time). */
-export type Vector3 = readonly [number, number, number] | NumberArray;
-/** A quaternion [x, y, z, w]. */
-export type Quaternion = readonly [number, number, number, number] | NumberArray;
+/**
+ * Three numbers: a plain array (a tuple or any `number[]`) or a typed array; the length is
+ * checked at run time, so that computed arrays need no cast.
+ */
+export type Vector3 = readonly [number, number, number] | readonly number[] | NumberArray;
+/** A quaternion [x, y, z, w] (four numbers, as {@link Vector3}). */
+export type Quaternion = readonly [number, number, number, number] | readonly number[] | NumberArray;
 /** An optional field may also be given as `null` or `undefined`: both mean absent. */
 type Absent = null | undefined;
 
@@ -35,13 +38,13 @@ export type ErrorCode = 'invalid-input' | 'unsupported' | 'not-converged' | 'not
  * a × b × c and its mass (physical moments m(b² + c²)/12, …).
  */
 export type Body =
-  | { inertia: Vector3; mass: number; box?: never }
-  | { box: Vector3; mass: number; inertia?: never };
+  | { inertia: Vector3; mass: number; box?: Absent }
+  | { box: Vector3; mass: number; inertia?: Absent };
 
 /** One end of the motion. The rotation is a rotation vector σ (R = exp(σ̂)) or a quaternion, not both. */
 export type Endpoint = (
-  | { rotation: Vector3; quaternion?: never }
-  | { quaternion: Quaternion; rotation?: never }
+  | { rotation: Vector3; quaternion?: Absent }
+  | { quaternion: Quaternion; rotation?: Absent }
 ) & {
   /** d, the centroid in the fixed frame. */
   position: Vector3;
@@ -116,8 +119,19 @@ export interface Motion extends MotionSummary {
   velocities: Float64Array;
 }
 
+/** What {@link Se3MotionError}'s constructor takes besides the message. */
+export interface Se3MotionErrorOptions {
+  field: string;
+  code: ErrorCode;
+  iterations?: number;
+  residual?: number;
+  /** The underlying error (a failed `init`'s load error). */
+  cause?: unknown;
+}
+
 /** Every error the package throws. `message` is `field: reason`, as the CLI prints it. */
 export class Se3MotionError extends Error {
+  constructor(message: string, options: Se3MotionErrorOptions);
   readonly name: 'Se3MotionError';
   /** Dotted path of the offending field, e.g. `end.rotation` (`poses` for solveInto's buffer, `init` before init). */
   readonly field: string;
@@ -160,7 +174,9 @@ export type InitInput =
 
 /**
  * Loads the WebAssembly module. Required once in browsers before {@link solve}; idempotent
- * (every call returns the same promise); a no-op in Node, where the module loads at import
- * and `input` is not used. `input` optionally says where the .wasm is (see {@link InitInput}).
+ * (every call returns the same promise). `input` optionally says where the .wasm is (see
+ * {@link InitInput}). In Node the module loads at import and `init` is a no-op, unless the
+ * import could not find the .wasm (se3-motion bundled into another file): then
+ * `init(input)` loads it, also from a file path.
  */
 export function init(input?: InitInput): Promise<void>;

@@ -33,6 +33,12 @@ test('the installed package ships only what users need, with its types and licen
   for (const file of ['LICENSE-MIT', 'LICENSE-APACHE', 'npm/dist/se3_motion_bg.wasm']) {
     assert.ok(existsSync(join(installed, file)), file);
   }
+  // The README's relative links and images resolve on the npm page (regression: the
+  // screenshot and BENCHMARKS.md were not in the tarball).
+  const readme = readFileSync(join(installed, 'README.md'), 'utf8');
+  const targets = [...readme.matchAll(/\]\(([^)#\s]+)(#[^)]*)?\)/g)].map((m) => m[1]).filter((to) => !/^[a-z]+:/.test(to));
+  assert.ok(targets.length >= 2, `relative links found: ${targets}`);
+  for (const to of targets) assert.ok(existsSync(join(installed, to)), `README links ${to}, which the package lacks`);
   assert.ok(!existsSync(join(installed, 'src')), 'no Rust sources in the package');
   assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
   const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;

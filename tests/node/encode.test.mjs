@@ -120,7 +120,7 @@ test('strings and keys: lone surrogates, escapes, non-ASCII, __proto__', () => {
   );
 });
 
-test('undefined, typed arrays and holes read as JSON.stringify reads them', () => {
+test('undefined properties are absent; typed arrays read as arrays; undefined elements and holes are errors', () => {
   const holes = [0, 0, 0];
   delete holes[1];
   assertSameAs(slab({ mesh: undefined, tolerance: undefined }), slab(), 'undefined properties are absent');
@@ -136,9 +136,23 @@ test('undefined, typed arrays and holes read as JSON.stringify reads them', () =
     'Uint8Array',
   );
   assertRejected(withEnd({ position: new BigInt64Array(3) }), 'end.position[0]: expected a number, got a BigInt');
-  assertRejected(withEnd({ position: [8, undefined, 12] }), 'end.position[1]: expected a finite number, got null');
-  assertRejected(withEnd({ position: holes }), 'end.position[1]: expected a finite number, got null');
+  assertRejected(withEnd({ position: [8, undefined, 12] }), 'end.position[1]: expected a finite number, got undefined');
+  assertRejected(withEnd({ position: holes }), 'end.position[1]: expected a finite number, got undefined');
+  assertRejected(withEnd({ position: [8, null, 12] }), 'end.position[1]: expected a finite number, got null');
+  assertRejected(undefined, 'problem: expected an object, got undefined');
+  assertRejected(null, 'problem: expected an object, got null');
   assertRejected(withEnd({ position: new DataView(new ArrayBuffer(24)) }), 'end.position: expected 3 finite numbers, got an object');
+});
+
+test('a typed array whose buffer was transferred away is reported as possibly detached', () => {
+  const position = new Float64Array([8, 10, 12]);
+  structuredClone(position.buffer, { transfer: [position.buffer] });
+  assertRejected(
+    withEnd({ position }),
+    'end.position: expected 3 finite numbers, got an empty array (is its buffer detached, e.g. transferred to a worker?)',
+  );
+  // A plain empty array gets no such hint.
+  assertRejected(withEnd({ position: [] }), 'end.position: expected 3 finite numbers, got an empty array');
 });
 
 test('getters that throw, proxies, cycles, depth and size: errors naming the field', () => {

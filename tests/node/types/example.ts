@@ -45,8 +45,21 @@ const badMethod: Method = 'auto';
 const both: Problem = { ...problem, start: { rotation: [0, 0, 0], quaternion: [0, 0, 0, 1], position: [0, 0, 0] } };
 // @ts-expect-error: a body is inertia or box, not both
 const twoBodies: Problem = { ...problem, body: { inertia: [1, 1, 1], box: [1, 1, 1], mass: 1 } };
-// @ts-expect-error: three numbers
-const shortVector: Problem = { ...problem, start: { rotation: [0, 0], position: [0, 0, 0] } };
+// @ts-expect-error: numbers, not strings
+const shortVector: Problem = { ...problem, start: { rotation: ['0', '0', '0'], position: [0, 0, 0] } };
+// Computed arrays need no cast (their length is checked at run time), and the unused
+// alternative may be given as null.
+const computed: number[] = [8, 10, 12].map((x) => 2 * x);
+const loose = {
+  kind: 'geodesic' as const,
+  body: { inertia: [52, 4, 52], mass: 12, box: null },
+  start: { rotation: computed, quaternion: null, position: new Float32Array(3) },
+  end: { quaternion: [0, 0, 0, 1], rotation: undefined, position: computed, velocity: null },
+};
+solve(loose);
+const own = new Se3MotionError('samples: expected an integer', { field: 'samples', code: 'invalid-input', cause: 1 });
+// @ts-expect-error: an error code is one of ErrorCode
+new Se3MotionError('x', { field: 'samples', code: 'bad' });
 // With the DOM library, init() takes what wasm-bindgen's loader does.
 const sources: InitInput[] = [
   'se3_motion_bg.wasm',
@@ -63,4 +76,4 @@ solveInto(problem, new Array<number>(1616));
 // @ts-expect-error: the summary has no buffers
 summary.poses;
 
-console.log(sources, poses, method, kind, branch, sigma, energy, badKind, badMethod, both, twoBodies, shortVector);
+console.log(sources, poses, method, kind, branch, sigma, energy, badKind, badMethod, both, twoBodies, shortVector, own);
