@@ -10,10 +10,9 @@
 //! to the same maximizer.
 
 use super::lanes::{SpdInverse2, Sym3, M3, V3, X2};
-use super::{
-    Chain, Curve, Exactness, Sink, CUBIC_STEP_TOLERANCE, DEFINITENESS_TOLERANCE,
-    NEWTON_STEP_TOLERANCE, REORTHONORMALIZE_EVERY,
-};
+use super::polar::{CUBIC_STEP_TOLERANCE, DEFINITENESS_TOLERANCE, NEWTON_STEP_TOLERANCE};
+use super::warm_start::REORTHONORMALIZE_EVERY;
+use super::{Chain, Curve, Exactness, Sink};
 use crate::motion::State;
 
 /// The rotation matrix of the quaternion (x, y, z, w) scaled by s = 2/|q|².

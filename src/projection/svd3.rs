@@ -79,7 +79,7 @@ pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matr
         _ => {
             let first = known.first().map(|&i| u.column(i).into_owned());
             let e = first.unwrap_or_else(Vector3::x);
-            let [f, g] = super::orthonormal_complement(&e);
+            let [f, g] = super::smallest_eigenpair::orthonormal_complement(&e);
             let mut rest = [e, f, g].into_iter().skip(usize::from(first.is_some()));
             for i in 0..3 {
                 if !known.contains(&i) {
