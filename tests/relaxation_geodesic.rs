@@ -440,3 +440,54 @@ fn thin_rod_geodesics_converge_at_the_default_tolerance() {
         }
     }
 }
+
+/// Regression (session 6): near a half-turn an anisotropic body's boundary-value
+/// problem has several geodesics per class, and Newton converged to ones that
+/// are not minimizers: E = 946.4 (short) and 944.96 (long, returned), where the
+/// bi-invariant curve R(0)exp(t·log(R(0)ᵀR(1))), a feasible curve, costs 914.9.
+/// The result must be an extremal (shooting from its ω(0) lands on R(1)) and cost
+/// no more than that curve, for relative angles from 2.9 to 3.14 about one axis.
+#[test]
+fn near_half_turn_geodesic_costs_no_more_than_the_bi_invariant_curve() {
+    let body = Body::from_inertia(
+        [93.49772380139134, 0.1331810611299479, 93.59460825112023],
+        0.013027453762819186,
+    )
+    .unwrap();
+    let r0 = rodrigues(&Vector3::new(
+        -0.8234800871147687,
+        0.12620386492920774,
+        -0.31971971537928345,
+    ));
+    let r1 = rodrigues(&Vector3::new(
+        1.711155609388911,
+        -1.072082933476231,
+        -1.9530391385132768,
+    ));
+    let relative = log(&(r0.transpose() * r1));
+    let axis = relative.normalize();
+    let (d0, d1) = (
+        Vector3::new(
+            -0.08032647499591145,
+            -0.18928835722896975,
+            -0.8306791870163397,
+        ),
+        Vector3::new(0.40235649697613907, -0.2475780005075383, 0.605884539149004),
+    );
+    for angle in [relative.norm(), 2.9, 3.1, 3.135, 3.14] {
+        let sigma = axis * angle;
+        let boundary = BoundaryConditions {
+            start: Endpoint::at_rest(r0, d0),
+            end: Endpoint::at_rest(r0 * rodrigues(&sigma), d1),
+        };
+        let motion = solve(&body, &boundary);
+        let bi_invariant = sigma.component_mul(&body.inertia()).dot(&sigma)
+            + body.mass() * (d1 - d0).norm_squared();
+        assert!(
+            motion.energy <= bi_invariant * (1.0 + 1e-9),
+            "angle {angle}: E = {} above the bi-invariant curve's {bi_invariant}",
+            motion.energy
+        );
+        assert_matches_shooting(&body, &boundary, 11, 1e-6);
+    }
+}

@@ -19,6 +19,11 @@
 //!   A long-class curve needs ∫‖w‖ ≥ 2π − θ, and ∫‖w‖ ≤ ∫‖w_lin‖ + ∫‖u‖, so
 //!   (19) ≥ α(‖w(1) − w(0)‖² + π² max(0, 2π − θ − ∫‖w_lin‖)²).
 //!
+//! A geodesic that costs more than one of the bi-invariant curves R(0)exp(t·s_k)
+//! (feasible, so the minimizer costs no more) is another extremal, which Newton can
+//! reach near a half-turn: then every candidate is solved again by continuation
+//! from G = mean·I, where those curves are the geodesics, and the cheapest kept.
+//!
 //! Every candidate is first solved on the initial mesh; a further candidate
 //! is carried to the final mesh (the requested one, or the automatic
 //! refinement) only when its energy there is within [`SCREEN_MARGIN`] of the
@@ -137,6 +142,23 @@ impl BranchRequest<'_> {
                 self.inertia.min() * ((w1 - w0).norm_squared() + PI * PI * deficit * deficit)
             }
         }
+    }
+
+    /// For geodesics, the least rotational energy (11) of the bi-invariant curves
+    /// R(0)exp(t·s_k), ω = s_k constant, over the windings considered: feasible
+    /// curves, so the minimizer costs no more. `None` for minimum acceleration
+    /// (they miss the boundary velocities) and without a relative axis.
+    fn bi_invariant_bound(&self, windings: &[i32]) -> Option<f64> {
+        let theta = self.short.norm();
+        if !matches!(self.ode, Ode::Geodesic(_)) || theta < LONG_MIN_ANGLE {
+            return None;
+        }
+        let n = self.short / theta;
+        let g_n = n.component_mul(self.inertia).dot(&n);
+        windings
+            .iter()
+            .map(|&k| (theta + 2.0 * PI * f64::from(k)).powi(2) * g_n)
+            .reduce(f64::min)
     }
 
     /// A candidate on the given or initial mesh, Newton from the guess.
@@ -264,6 +286,35 @@ impl BranchRequest<'_> {
                         }
                     }
                     Err(e) => failures.push((branch, e)),
+                }
+            }
+        }
+        // Newton can converge to a geodesic of the class that is not its minimizer
+        // (the boundary-value problem has several solutions for an anisotropic body
+        // near a half-turn). One costing more than a bi-invariant curve certainly is
+        // not: then each candidate is solved again by continuation from G = mean·I,
+        // where that curve is the geodesic, and the cheaper kept.
+        // Regression: the relaxation returned E = 944.96 (long branch) where the
+        // short branch's minimizer has 903.23 and the bi-invariant curve 914.89.
+        if let (Some(b), Some(feasible)) = (&best, self.bi_invariant_bound(&windings)) {
+            if b.rotational > feasible {
+                let unknown = BranchFailure {
+                    reason: super::mesh::BranchFailureReason::Newton(
+                        super::newton::FailureReason::Stalled,
+                    ),
+                    iterations: 0,
+                    residual: f64::INFINITY,
+                };
+                for &winding in &windings {
+                    let Ok(coarse) = self.coarse_by_continuation(winding, unknown) else {
+                        continue;
+                    };
+                    if let Ok(s) = self.finish(coarse) {
+                        converged[class_index(branch_of(winding))] = true;
+                        if best.as_ref().is_none_or(|b| s.rotational < b.rotational) {
+                            best = Some(s);
+                        }
+                    }
                 }
             }
         }
