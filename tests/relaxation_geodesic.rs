@@ -446,7 +446,7 @@ fn thin_rod_geodesics_converge_at_the_default_tolerance() {
 /// are not minimizers: E = 946.4 (short) and 944.96 (long, returned), where the
 /// bi-invariant curve R(0)exp(t·log(R(0)ᵀR(1))), a feasible curve, costs 914.9.
 /// The result must be an extremal (shooting from its ω(0) lands on R(1)) and cost
-/// no more than that curve, for relative angles from 2.9 to 3.14 about one axis.
+/// no more than that curve, for relative angles from 2.9 to π − 1.6e-3 about one axis.
 #[test]
 fn near_half_turn_geodesic_costs_no_more_than_the_bi_invariant_curve() {
     let body = Body::from_inertia(
@@ -474,7 +474,7 @@ fn near_half_turn_geodesic_costs_no_more_than_the_bi_invariant_curve() {
         ),
         Vector3::new(0.40235649697613907, -0.2475780005075383, 0.605884539149004),
     );
-    for angle in [relative.norm(), 2.9, 3.1, 3.135, 3.14] {
+    for angle in [relative.norm(), 2.9, 3.1, 3.135, PI - 1.6e-3] {
         let sigma = axis * angle;
         let boundary = BoundaryConditions {
             start: Endpoint::at_rest(r0, d0),
