@@ -256,6 +256,66 @@ fn equal_end_rotations_with_spin_turn_about_the_spin_axis() {
     }
 }
 
+/// Regression (session 6): with end rotations 1e-6 to 1e-4 rad apart and a
+/// boundary spin about another axis, both long-class candidates (turns about the
+/// tiny relative rotation's axis) left the chart and the solve failed, although
+/// the short branch is the minimizer; equal ends and 1e-3 rad apart worked. The
+/// long class is now also tried as a turn about the spin axis. Each solve must
+/// meet its boundary conditions, match shooting, and L_a be continuous in ε.
+#[test]
+fn nearly_equal_end_rotations_with_spin_are_solved() {
+    let body = Body::from_inertia([1.1849337843271637; 3], 0.01756523923758444).unwrap();
+    let r0 = rodrigues(&Vector3::new(
+        -0.16410376987983347,
+        0.28023838510785476,
+        0.23902950939317,
+    ));
+    let r1 = rodrigues(&Vector3::new(
+        -0.16410447861754116,
+        0.28024440159231456,
+        0.23904686173480627,
+    ));
+    let relative = log(&(r0.transpose() * r1));
+    let boundary = |epsilon: f64| BoundaryConditions {
+        start: Endpoint {
+            rotation: r0,
+            position: Vector3::new(1.5156350108956544, -1.6955165561987913, 0.4848982329631039),
+            angular_velocity: Vector3::new(
+                -2.1523711693705656,
+                2.9334440790222875,
+                -1.2229727890954551,
+            ),
+            velocity: Vector3::new(-3.3919951069227903, -0.07251043228875137, 2.270938641568012),
+        },
+        end: Endpoint {
+            rotation: r0 * rodrigues(&(relative.normalize() * epsilon)),
+            position: Vector3::new(1.6395380071343677, -1.2954630823226267, -0.4699377462582708),
+            angular_velocity: Vector3::new(
+                5.479677002720854,
+                1.2995942589318439,
+                -0.036153256684840505,
+            ),
+            velocity: Vector3::new(-8.045704714001342, 4.81055915413101, 0.442543783377497),
+        },
+    };
+    let mut energies = Vec::new();
+    for epsilon in [0.0, 1e-7, 1e-6, 1e-5, relative.norm(), 1e-4, 1e-3] {
+        let problem = boundary(epsilon);
+        let mut motion = solve(&body, &problem);
+        assert_boundary_met(&mut motion, &problem);
+        assert_matches_shooting(&mut motion, &problem, 101);
+        energies.push((epsilon, motion.energy));
+    }
+    let at_zero = energies[0].1;
+    for &(epsilon, energy) in &energies {
+        // L_a moves by O(ε·L_a) as the end rotation moves by ε.
+        assert!(
+            (energy - at_zero).abs() <= (1e-9 + 10.0 * epsilon) * at_zero,
+            "{energies:?}"
+        );
+    }
+}
+
 #[test]
 fn near_half_turn_relative_rotations_work() {
     let mut rng = Rng(5);

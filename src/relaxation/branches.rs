@@ -5,8 +5,11 @@
 //! k = 0 is the short branch (θ), k = −1 the long branch (−(2π − θ)n, turning
 //! the other way), and for minimum acceleration also k = +1 (turning on
 //! through θ + 2π, the long class again: the cheaper long-class motion when
-//! the body already spins along n). Each candidate is solved and the cheapest
-//! returned, its class reported as [`Branch`].
+//! the body already spins along n). Where the ends' rotations nearly coincide
+//! (θ < [`SPIN_TURN_ANGLE`]) a minimum-acceleration motion's long class is also
+//! tried as k = ±1 full turns about the boundary spin's axis, and below
+//! [`LONG_MIN_ANGLE`], where n is undefined, only so. Each candidate is solved
+//! and the cheapest returned, its class reported as [`Branch`].
 //!
 //! A candidate is skipped when a lower bound for its whole class exceeds the
 //! best energy found:
@@ -55,6 +58,33 @@ pub(crate) const SCREEN_MARGIN: f64 = 1e-2;
 /// minimum-acceleration motion turns about its boundary spin's axis.
 pub(crate) const LONG_MIN_ANGLE: f64 = 1e-6;
 
+/// Below this relative angle a minimum-acceleration motion's long class is also
+/// tried as a full turn about the boundary spin's axis: about the nearly
+/// arbitrary axis of a tiny relative rotation, Newton can fail (leaving the chart)
+/// where the turn about the spin converges.
+pub(crate) const SPIN_TURN_ANGLE: f64 = 1e-2;
+
+/// A candidate of the branch search: winding k about the relative rotation's
+/// axis, or k full turns about the boundary spin's axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Candidate {
+    winding: i32,
+    about_spin: bool,
+}
+
+impl Candidate {
+    fn about_relative_axis(winding: i32) -> Self {
+        Candidate {
+            winding,
+            about_spin: false,
+        }
+    }
+
+    fn branch(&self) -> Branch {
+        branch_of(self.winding)
+    }
+}
+
 /// What to solve.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct BranchRequest<'a> {
@@ -69,25 +99,27 @@ pub(crate) struct BranchRequest<'a> {
 }
 
 impl BranchRequest<'_> {
-    fn problem(&self, winding: i32) -> ChartedProblem {
+    fn problem(&self, c: Candidate) -> ChartedProblem {
         match self.spin_axis() {
-            Some(axis) if winding != 0 => {
-                ChartedProblem::full_turn(self.boundary, &axis, winding, self.kinematics)
+            Some(axis) if c.about_spin => {
+                ChartedProblem::full_turn(self.boundary, &axis, c.winding, self.kinematics)
             }
-            _ => ChartedProblem::new(self.boundary, &self.short, winding, self.kinematics),
+            _ => ChartedProblem::new(self.boundary, &self.short, c.winding, self.kinematics),
         }
     }
 
-    /// Where the ends' rotations (nearly) coincide, θ < [`LONG_MIN_ANGLE`], a
-    /// minimum-acceleration motion's long class turns once about the axis of the
-    /// boundary spin ω(0) + ω(1) (the ends' body frames coincide), or of ω(0)
-    /// or ω(1) alone when they cancel. `None` otherwise, and when nothing spins.
+    /// Where the ends' rotations nearly coincide, θ < [`SPIN_TURN_ANGLE`], a
+    /// minimum-acceleration motion's long class may turn once about the axis of
+    /// the boundary spin ω(0) + ω(1) (the ends' body frames nearly coincide), or of
+    /// ω(0) or ω(1) alone when they cancel. `None` otherwise, and when nothing spins.
     ///
-    /// Regression: without it a body spinning at 4 rad/s with equal end
-    /// rotations was wound back (L_a = 192) instead of turned on (62.6), while a
-    /// 1e-5 rad change of the end rotation gave the turn.
+    /// Regressions: without it a body spinning at 4 rad/s with equal end
+    /// rotations was wound back (L_a = 192) instead of turned on (62.6); and
+    /// with end rotations 1e-6 to 1e-4 rad apart, where only the turns about the
+    /// relative axis were tried, both failed and so did the solve.
     fn spin_axis(&self) -> Option<Vector3<f64>> {
-        if self.short.norm() >= LONG_MIN_ANGLE || !matches!(self.ode, Ode::MinimumAcceleration(_)) {
+        if self.short.norm() >= SPIN_TURN_ANGLE || !matches!(self.ode, Ode::MinimumAcceleration(_))
+        {
             return None;
         }
         let (w0, w1) = (
@@ -100,22 +132,30 @@ impl BranchRequest<'_> {
             .map(|w| w.normalize())
     }
 
-    /// The windings to consider for a class (`None`: both classes).
-    fn windings(&self, class: Option<Branch>) -> Vec<i32> {
+    /// The candidates to consider for a class (`None`: both classes).
+    fn candidates(&self, class: Option<Branch>) -> Vec<Candidate> {
+        let mut out = Vec::new();
+        if class != Some(Branch::Long) {
+            out.push(Candidate::about_relative_axis(0));
+        }
         // The paper's truncated series (25) is kept only to reproduce the
         // paper, which solved the short branch alone.
-        let long_ok = (self.short.norm() >= LONG_MIN_ANGLE || self.spin_axis().is_some())
-            && self.kinematics == Kinematics::Exact;
+        if class == Some(Branch::Short) || self.kinematics != Kinematics::Exact {
+            return out;
+        }
         let long: &[i32] = match self.ode {
             Ode::Geodesic(_) => &[-1],
             Ode::MinimumAcceleration(_) => &[-1, 1],
         };
-        let mut out = Vec::new();
-        if class != Some(Branch::Long) {
-            out.push(0);
+        // Below LONG_MIN_ANGLE the relative rotation has no axis.
+        if self.short.norm() >= LONG_MIN_ANGLE {
+            out.extend(long.iter().map(|&k| Candidate::about_relative_axis(k)));
         }
-        if class != Some(Branch::Short) && long_ok {
-            out.extend_from_slice(long);
+        if self.spin_axis().is_some() {
+            out.extend(long.iter().map(|&winding| Candidate {
+                winding,
+                about_spin: true,
+            }));
         }
         out
     }
@@ -148,26 +188,26 @@ impl BranchRequest<'_> {
     /// R(0)exp(t·s_k), ω = s_k constant, over the windings considered: feasible
     /// curves, so the minimizer costs no more. `None` for minimum acceleration
     /// (they miss the boundary velocities) and without a relative axis.
-    fn bi_invariant_bound(&self, windings: &[i32]) -> Option<f64> {
+    fn bi_invariant_bound(&self, candidates: &[Candidate]) -> Option<f64> {
         let theta = self.short.norm();
         if !matches!(self.ode, Ode::Geodesic(_)) || theta < LONG_MIN_ANGLE {
             return None;
         }
         let n = self.short / theta;
         let g_n = n.component_mul(self.inertia).dot(&n);
-        windings
+        candidates
             .iter()
-            .map(|&k| (theta + 2.0 * PI * f64::from(k)).powi(2) * g_n)
+            .map(|c| (theta + 2.0 * PI * f64::from(c.winding)).powi(2) * g_n)
             .reduce(f64::min)
     }
 
     /// A candidate on the given or initial mesh, Newton from the guess.
-    fn coarse(&self, winding: i32) -> Result<BranchSolution, BranchFailure> {
+    fn coarse(&self, candidate: Candidate) -> Result<BranchSolution, BranchFailure> {
         let m = self.coarse_mesh();
         solve_fixed(
             self.ode,
             self.inertia,
-            &self.problem(winding),
+            &self.problem(candidate),
             m,
             &self.settings,
         )
@@ -176,14 +216,14 @@ impl BranchRequest<'_> {
     /// The same by continuation, after Newton from the guess failed with `failure`.
     fn coarse_by_continuation(
         &self,
-        winding: i32,
+        candidate: Candidate,
         failure: BranchFailure,
     ) -> Result<BranchSolution, BranchFailure> {
         let m = self.coarse_mesh();
         solve_by_continuation(
             self.ode,
             self.inertia,
-            &self.problem(winding),
+            &self.problem(candidate),
             m,
             &self.settings,
             failure,
@@ -220,15 +260,15 @@ impl BranchRequest<'_> {
         let mut converged = [false; 2];
         let mut failures: Vec<(Branch, BranchFailure)> = Vec::new();
         let class_index = |b: Branch| usize::from(b == Branch::Long);
-        let mut pending: Vec<(i32, BranchFailure)> = Vec::new();
-        let windings = self.windings(class);
+        let mut pending: Vec<(Candidate, BranchFailure)> = Vec::new();
+        let candidates = self.candidates(class);
         for pass in 0..3 {
-            let todo: Vec<(i32, Option<BranchFailure>)> = match pass {
-                0 => windings.iter().map(|&w| (w, None)).collect(),
+            let todo: Vec<(Candidate, Option<BranchFailure>)> = match pass {
+                0 => candidates.iter().map(|&c| (c, None)).collect(),
                 1 => std::mem::take(&mut pending)
                     .into_iter()
-                    .filter(|(w, _)| !converged[class_index(branch_of(*w))])
-                    .map(|(w, f)| (w, Some(f)))
+                    .filter(|(c, _)| !converged[class_index(c.branch())])
+                    .map(|(c, f)| (c, Some(f)))
                     .collect(),
                 // Last resort for the short class: turning on the other way
                 // through 4π − θ (k = −2), where the chart has room for it.
@@ -239,16 +279,16 @@ impl BranchRequest<'_> {
                     if fits
                         && wanted
                         && matches!(self.ode, Ode::MinimumAcceleration(_))
-                        && windings.contains(&-1)
+                        && candidates.contains(&Candidate::about_relative_axis(-1))
                     {
-                        vec![(-2, None)]
+                        vec![(Candidate::about_relative_axis(-2), None)]
                     } else {
                         Vec::new()
                     }
                 }
             };
-            for (winding, earlier) in todo {
-                let branch = branch_of(winding);
+            for (candidate, earlier) in todo {
+                let branch = candidate.branch();
                 if let (Some(b), Branch::Long) = (&best, branch) {
                     if self.long_class_bound() > b.rotational {
                         continue;
@@ -256,16 +296,16 @@ impl BranchRequest<'_> {
                 }
                 let attempt = match (earlier, pass) {
                     (None, 2) => self
-                        .coarse(winding)
-                        .or_else(|f| self.coarse_by_continuation(winding, f)),
-                    (None, _) => self.coarse(winding),
-                    (Some(f), _) => self.coarse_by_continuation(winding, f),
+                        .coarse(candidate)
+                        .or_else(|f| self.coarse_by_continuation(candidate, f)),
+                    (None, _) => self.coarse(candidate),
+                    (Some(f), _) => self.coarse_by_continuation(candidate, f),
                 };
                 let coarse = match attempt {
                     Ok(c) => c,
                     Err(e) => {
                         if pass == 0 {
-                            pending.push((winding, e));
+                            pending.push((candidate, e));
                         } else {
                             failures.push((branch, e));
                         }
@@ -296,7 +336,7 @@ impl BranchRequest<'_> {
         // where that curve is the geodesic, and the cheaper kept.
         // Regression: the relaxation returned E = 944.96 (long branch) where the
         // short branch's minimizer has 903.23 and the bi-invariant curve 914.89.
-        if let (Some(b), Some(feasible)) = (&best, self.bi_invariant_bound(&windings)) {
+        if let (Some(b), Some(feasible)) = (&best, self.bi_invariant_bound(&candidates)) {
             if b.rotational > feasible {
                 let unknown = BranchFailure {
                     reason: super::mesh::BranchFailureReason::Newton(
@@ -305,12 +345,12 @@ impl BranchRequest<'_> {
                     iterations: 0,
                     residual: f64::INFINITY,
                 };
-                for &winding in &windings {
-                    let Ok(coarse) = self.coarse_by_continuation(winding, unknown) else {
+                for &candidate in &candidates {
+                    let Ok(coarse) = self.coarse_by_continuation(candidate, unknown) else {
                         continue;
                     };
                     if let Ok(s) = self.finish(coarse) {
-                        converged[class_index(branch_of(winding))] = true;
+                        converged[class_index(candidate.branch())] = true;
                         if best.as_ref().is_none_or(|b| s.rotational < b.rotational) {
                             best = Some(s);
                         }

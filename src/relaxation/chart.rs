@@ -73,7 +73,8 @@ impl ChartedProblem {
     }
 
     /// Winding k ≠ 0 as k full turns about the unit `axis`, for ends whose
-    /// rotations nearly coincide (the relative rotation defines no axis):
+    /// rotations nearly coincide (the relative rotation defines no axis, or one
+    /// that has nothing to do with the motion):
     /// s = 2πk·axis, centre R(0)exp(ŝ/2), τ(0) = −s/2, and τ(1) the equivalent
     /// of log(R_cᵀR(1)) nearest s/2, so that R(1) is met exactly.
     pub(crate) fn full_turn(
