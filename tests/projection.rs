@@ -785,3 +785,74 @@ fn clenshaw_curtis_energy_agrees_with_adaptive_gauss_kronrod_on_random_geodesics
     }
     assert!(checked > 300, "{checked}");
 }
+
+/// Regression (session 6): a thin rod (G = [5.255, 3.3e-4, 5.2548], so W is
+/// nearly of rank one) 1.3e-6 rad outside the half-turn tolerance. At t = ½
+/// λ_min(tr(P)I − P) is 1.5e-11 of its trace: the least-norm fallback dropped
+/// the direction of the fast turn, so ω(½) came out as (1.45, 1.4e-5, 0.25)
+/// instead of about (28, −3.0e6, 17), and the energy as 133.2 instead of
+/// 1579.0 (a 40-digit computation gives 1578.97681). Checked here against the
+/// SVD quadrature on a grid graded to 1e-12 from t = ½, and ω(½) against ω from
+/// the SVD, Ω̂ = V·[(UᵀȦV)ᵢⱼ − (UᵀȦV)ⱼᵢ]/(σᵢ + σⱼ)·Vᵀ (signed σ₃), written here.
+#[test]
+fn energy_and_omega_of_a_thin_rod_near_a_half_turn() {
+    let body = Body::from_inertia(
+        [5.25501721242706, 0.000333286092759112, 5.254812669106601],
+        1.0,
+    )
+    .unwrap();
+    let bc = BoundaryConditions {
+        start: Endpoint::at_rest(
+            so3::exp(&Vector3::new(
+                0.17662629529152313,
+                -0.0428240405601945,
+                0.24133004888979828,
+            )),
+            Vector3::zeros(),
+        ),
+        end: Endpoint::at_rest(
+            so3::exp(&Vector3::new(
+                -2.0206444536279236,
+                2.192580936138979,
+                -0.08334336703319553,
+            )),
+            Vector3::new(1.0, 0.0, 0.0),
+        ),
+    };
+    let projection = Projection::geodesic(&body, &bc).unwrap();
+    let rotational = rotational_energy_by_svd(&body, &bc);
+    let e = projection.energy() - body.mass();
+    assert!(
+        (e - rotational).abs() < 1e-4 * rotational,
+        "E − translation = {e} vs {rotational}"
+    );
+
+    let w = body.projection_weight();
+    let a = paper_m(Kind::Geodesic, &bc, 0.5) * w;
+    let a_dot = (bc.end.rotation - bc.start.rotation) * w;
+    let svd = SVD::new(a, true, true);
+    let (mut u, v) = (svd.u.unwrap(), svd.v_t.unwrap().transpose());
+    let mut sigma = svd.singular_values;
+    if u.determinant() * v.determinant() < 0.0 {
+        let i = sigma.imin();
+        u.column_mut(i).neg_mut();
+        sigma[i] = -sigma[i];
+    }
+    let x = u.transpose() * a_dot * v;
+    let mut omega_hat = Matrix3::zeros();
+    for i in 0..3 {
+        for j in 0..3 {
+            if i != j {
+                omega_hat[(i, j)] = (x[(i, j)] - x[(j, i)]) / (sigma[i] + sigma[j]);
+            }
+        }
+    }
+    let expected = so3::vee(&(v * omega_hat * v.transpose()));
+    let mut sampled = Projection::geodesic(&body, &bc).unwrap();
+    let states = uniform_states(&mut sampled, 101, false);
+    let omega = states[50].angular_velocity;
+    assert!(
+        (omega - expected).norm() < 1e-3 * expected.norm(),
+        "ω(½) = {omega:?}, from the SVD {expected:?}"
+    );
+}

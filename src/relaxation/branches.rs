@@ -64,6 +64,13 @@ pub(crate) const LONG_MIN_ANGLE: f64 = 1e-6;
 /// where the turn about the spin converges.
 pub(crate) const SPIN_TURN_ANGLE: f64 = 1e-2;
 
+/// The failure of a candidate that was not solved (no iterate, no residual).
+const UNSOLVED: BranchFailure = BranchFailure {
+    reason: super::mesh::BranchFailureReason::Newton(super::newton::FailureReason::Stalled),
+    iterations: 0,
+    residual: f64::INFINITY,
+};
+
 /// A candidate of the branch search: winding k about the relative rotation's
 /// axis, or k full turns about the boundary spin's axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -185,7 +192,7 @@ impl BranchRequest<'_> {
     }
 
     /// For geodesics, the least rotational energy (11) of the bi-invariant curves
-    /// R(0)exp(t·s_k), ω = s_k constant, over the windings considered: feasible
+    /// R(0)exp(t·s_k), ω = s_k constant, over the candidates' windings: feasible
     /// curves, so the minimizer costs no more. `None` for minimum acceleration
     /// (they miss the boundary velocities) and without a relative axis.
     fn bi_invariant_bound(&self, candidates: &[Candidate]) -> Option<f64> {
@@ -194,11 +201,12 @@ impl BranchRequest<'_> {
             return None;
         }
         let n = self.short / theta;
-        let g_n = n.component_mul(self.inertia).dot(&n);
-        candidates
-            .iter()
-            .map(|c| (theta + 2.0 * PI * f64::from(c.winding)).powi(2) * g_n)
-            .reduce(f64::min)
+        // The first candidate's curve is the cheapest: k = 0 (θ ≤ π) unless only
+        // the long class is asked for.
+        candidates.first().map(|c| {
+            let s = theta + 2.0 * PI * f64::from(c.winding);
+            s * s * n.component_mul(self.inertia).dot(&n)
+        })
     }
 
     /// A candidate on the given or initial mesh, Newton from the guess.
@@ -338,15 +346,8 @@ impl BranchRequest<'_> {
         // short branch's minimizer has 903.23 and the bi-invariant curve 914.89.
         if let (Some(b), Some(feasible)) = (&best, self.bi_invariant_bound(&candidates)) {
             if b.rotational > feasible {
-                let unknown = BranchFailure {
-                    reason: super::mesh::BranchFailureReason::Newton(
-                        super::newton::FailureReason::Stalled,
-                    ),
-                    iterations: 0,
-                    residual: f64::INFINITY,
-                };
                 for &candidate in &candidates {
-                    let Ok(coarse) = self.coarse_by_continuation(candidate, unknown) else {
+                    let Ok(coarse) = self.coarse_by_continuation(candidate, UNSOLVED) else {
                         continue;
                     };
                     if let Ok(s) = self.finish(coarse) {
@@ -368,15 +369,6 @@ impl BranchRequest<'_> {
                 return Err((branch, failure));
             }
         }
-        best.ok_or((
-            class.unwrap_or(Branch::Short),
-            BranchFailure {
-                reason: super::mesh::BranchFailureReason::Newton(
-                    super::newton::FailureReason::Stalled,
-                ),
-                iterations: 0,
-                residual: f64::INFINITY,
-            },
-        ))
+        best.ok_or((class.unwrap_or(Branch::Short), UNSOLVED))
     }
 }
