@@ -1,6 +1,6 @@
 // The installed package in headless Chromium, as plain ES modules with no bundler
 // (solve() before init() throws a clear error, init() is idempotent, then solve works),
-// and bundled by Vite the way a web app would use it.
+// and bundled by Vite and by esbuild the way a web app would use it.
 import assert from 'node:assert/strict';
 import { mkdir, readFile, writeFile } from 'node:fs/promises';
 import { createServer } from 'node:http';
@@ -115,4 +115,37 @@ test('bundled by Vite (production build): the .wasm is emitted as an asset and l
   assert.deepEqual(errors, []);
   const { solve } = await import('se3-motion');
   assert.deepEqual(result.poses, Array.from(solve(slabProblem({ samples: 11 })).poses));
+});
+
+test('bundled by esbuild: the .wasm imported as a file and passed to init()', async () => {
+  // esbuild, unlike Vite, leaves `new URL(…, import.meta.url)` alone: the README's recipe.
+  const esbuild = await import(pathToFileURL(join(repo, 'node_modules', 'esbuild', 'lib', 'main.js')).href);
+  const problem = slabProblem({ samples: 11 });
+  const app = join(project, 'esbuild-app');
+  await mkdir(app, { recursive: true });
+  await writeFile(join(app, 'index.html'), '<!doctype html><script type="module" src="./out/main.js"></script>');
+  await writeFile(
+    join(app, 'main.js'),
+    `import { init, solve } from 'se3-motion';
+     import wasmUrl from 'se3-motion/se3_motion_bg.wasm';
+     await init(new URL(wasmUrl, import.meta.url));
+     window.result = { poses: Array.from(solve(${JSON.stringify(problem)}).poses) };`,
+  );
+  await esbuild.build({
+    entryPoints: [join(app, 'main.js')],
+    bundle: true,
+    platform: 'browser',
+    format: 'esm',
+    outdir: join(app, 'out'),
+    loader: { '.wasm': 'file' },
+    logLevel: 'silent',
+  });
+  const tab = await browser.newPage();
+  const errors = [];
+  tab.on('pageerror', (error) => errors.push(error.message));
+  await tab.goto(`http://127.0.0.1:${server.address().port}/esbuild-app/index.html`);
+  await tab.waitForFunction(() => window.result !== undefined, null, { timeout: 30_000 });
+  assert.deepEqual(errors, []);
+  const { solve } = await import('se3-motion');
+  assert.deepEqual((await tab.evaluate(() => window.result)).poses, Array.from(solve(problem).poses));
 });

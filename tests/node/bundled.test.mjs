@@ -1,14 +1,11 @@
-// The installed package bundled by esbuild, the way apps ship it:
-// - for Node, into one file that no longer sits beside the package's .wasm: the
-//   import still succeeds, solve() says what to do, and init(path) loads the .wasm
-//   (ESM and CommonJS bundles); kept external, it needs nothing;
-// - for the browser, with the .wasm imported as a file asset and passed to init()
-//   (esbuild, unlike Vite, leaves `new URL(…, import.meta.url)` alone).
+// The installed package bundled by esbuild for Node, the way apps ship it: into one
+// file that no longer sits beside the package's .wasm, the import still succeeds,
+// solve() says what to do, and init(path) loads the .wasm (ESM and CommonJS bundles);
+// kept external, it needs nothing. (esbuild for the browser: browser.test.mjs.)
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { mkdir, readFile, writeFile } from 'node:fs/promises';
-import { createServer } from 'node:http';
-import { extname, join, normalize } from 'node:path';
+import { mkdir, writeFile } from 'node:fs/promises';
+import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { test } from 'node:test';
 import { repo, slabProblem } from './helpers.mjs';
@@ -83,50 +80,4 @@ test('bundled for Node with se3-motion external: ready at import', async () => {
   assert.equal(out.bare, 'no error');
   assert.equal(out.wrong, 'no error', 'once loaded, init ignores its input');
   assert.deepEqual(out.poses, expected);
-});
-
-test('bundled by esbuild for the browser: the .wasm imported as a file and passed to init()', async (t) => {
-  const dir = join(project, 'esbuild-browser');
-  await mkdir(dir, { recursive: true });
-  await writeFile(join(dir, 'index.html'), '<!doctype html><script type="module" src="./out/main.js"></script>');
-  await writeFile(
-    join(dir, 'main.js'),
-    `import { init, solve } from 'se3-motion';
-     import wasmUrl from 'se3-motion/se3_motion_bg.wasm';
-     await init(new URL(wasmUrl, import.meta.url));
-     window.result = { poses: Array.from(solve(${JSON.stringify(problem)}).poses) };`,
-  );
-  await esbuild.build({
-    entryPoints: [join(dir, 'main.js')],
-    bundle: true,
-    platform: 'browser',
-    format: 'esm',
-    outdir: join(dir, 'out'),
-    loader: { '.wasm': 'file' },
-    logLevel: 'silent',
-  });
-  const server = createServer(async (request, response) => {
-    try {
-      const file = join(dir, normalize(new URL(request.url, 'http://x').pathname));
-      response.setHeader('content-type', { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm' }[extname(file)] ?? 'application/octet-stream');
-      response.end(await readFile(file));
-    } catch {
-      response.statusCode = 404;
-      response.end();
-    }
-  });
-  await new Promise((resolve) => server.listen(0, '127.0.0.1', resolve));
-  const { chromium } = await import(pathToFileURL(join(repo, 'node_modules', 'playwright-core', 'index.mjs')).href);
-  const browser = await chromium.launch({ executablePath: process.env.SE3_MOTION_CHROMIUM ?? '/usr/bin/chromium', args: ['--no-sandbox'] });
-  t.after(async () => {
-    await browser.close();
-    server.close();
-  });
-  const tab = await browser.newPage();
-  const errors = [];
-  tab.on('pageerror', (error) => errors.push(error.message));
-  await tab.goto(`http://127.0.0.1:${server.address().port}/index.html`);
-  await tab.waitForFunction(() => window.result !== undefined || document.readyState === 'never', null, { timeout: 30_000 });
-  assert.deepEqual(errors, []);
-  assert.deepEqual((await tab.evaluate(() => window.result)).poses, expected);
 });
