@@ -35,7 +35,7 @@
 //!
 //! Rules:
 //! - Unknown fields are rejected at every level, and so are duplicate fields.
-//! - An optional field given as `null` counts as absent (a JS `undefined` arrives as `null`);
+//! - An optional field given as `null` counts as absent (from JS, so does an `undefined` one);
 //!   a required field given as `null` is a type error.
 //! - Every number must be finite and at most [`MAX_MAGNITUDE`] in magnitude, which keeps
 //!   every energy and every product in the solvers finite.
