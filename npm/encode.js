@@ -110,7 +110,7 @@ class Encoder {
       case 'undefined':
         // An undefined property is left out (absent) before it gets here; the
         // problem itself or an array element undefined is an error as it is.
-        throw this.fail(this.path.length === 0 ? 'expected an object, got undefined' : 'expected a finite number, got undefined');
+        throw this.fail(this.path.length === 0 ? 'expected an object, got undefined' : 'got undefined (use null, or leave the field out)');
       case 'bigint':
         throw this.fail('expected a number, got a BigInt');
       case 'symbol':
@@ -149,8 +149,17 @@ class Encoder {
     }
     if (length > MAX_NODES) throw this.fail(`too long: ${length} elements`);
     // A typed array whose buffer was transferred (e.g. to a worker) reads as empty;
-    // an error at this field then says so.
-    if (length === 0 && !array && value.buffer.byteLength === 0) (this.emptyViews ??= []).push(this.field());
+    // an error at this field then says so. (Node 20 has no ArrayBuffer#detached, so
+    // an empty array over an empty buffer gets the hint too.)
+    if (length === 0 && !array) {
+      let bytes;
+      try {
+        bytes = value.buffer.byteLength;
+      } catch (exception) {
+        throw this.unreadable(exception);
+      }
+      if (bytes === 0) (this.emptyViews ??= []).push(this.field());
+    }
     this.out += '[';
     const path = this.path;
     for (let i = 0; i < length; i++) {

@@ -28,7 +28,7 @@ try {
 function fileOf(input) {
   if (input instanceof URL) return input.protocol === 'file:' ? input : undefined;
   if (typeof input !== 'string') return undefined;
-  if (input.startsWith('file:')) return new URL(input);
+  if (/^file:/i.test(input)) return new URL(input);
   // A URL scheme (http:, data:, …) but not a Windows drive letter (C:\…).
   return /^[a-z][a-z0-9+.-]+:/i.test(input) ? undefined : input;
 }
@@ -44,11 +44,11 @@ export function init(input) {
     if (input === undefined || input === null) {
       loaded = Promise.reject(notReady());
     } else {
-      const file = fileOf(input);
-      const loading =
-        file === undefined
-          ? initWasm({ module_or_path: input })
-          : Promise.resolve().then(() => initSync({ module: readFileSync(file) }));
+      // In the promise, so that a malformed file: URL rejects like any failed load.
+      const loading = Promise.resolve().then(() => {
+        const file = fileOf(input);
+        return file === undefined ? initWasm({ module_or_path: input }) : initSync({ module: readFileSync(file) });
+      });
       loaded = loading.then(() => markReady(), (error) => Promise.reject(loadFailure(input, error)));
     }
     // A failed load may be retried.

@@ -577,7 +577,13 @@ fn rank_one_interior_pose_is_survived_and_reported() {
         for t in times(11) {
             let s = p.state(t);
             assert!(s.rotation.iter().all(|x| x.is_finite()));
-            assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
+            // |ω| ≤ 4 along this motion; at the rank-one pose the least-norm
+            // solution must stay of that size, not 1/rounding.
+            assert!(
+                s.angular_velocity.norm() <= 10.0,
+                "|ω({t})| = {}",
+                s.angular_velocity.norm()
+            );
             assert!((s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-12);
         }
         assert!(p.min_singular_value() < 1e-12, "{}", p.min_singular_value());
@@ -586,7 +592,11 @@ fn rank_one_interior_pose_is_survived_and_reported() {
             let mut q = Projection::minimum_acceleration(&body, &bc).unwrap();
             for s in uniform_states(&mut q, samples, false) {
                 assert!(s.rotation.iter().all(|x| x.is_finite()));
-                assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
+                assert!(
+                    s.angular_velocity.norm() <= 10.0,
+                    "|ω| = {}",
+                    s.angular_velocity.norm()
+                );
                 assert!((s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-12);
             }
             assert!(q.min_singular_value() < 1e-12, "{}", q.min_singular_value());

@@ -332,12 +332,13 @@ pub(super) fn least_norm_solve(h: &Matrix3<f64>, b: &Vector3<f64>) -> Vector3<f6
     let scale = h.abs().max().max(f64::MIN_POSITIVE);
     svd3::svd3(h)
         .map(|(u, sv, v)| {
-            // x = V Σ⁺ Uᵀ b, dropping only singular values at the rounding level of
-            // the scale: a small but resolved one carries the fast turn near a
-            // half-turn (ω of 3e6 rad/s where λ_min(H) is 1.5e-11 of tr(H)).
+            // x = V Σ⁺ Uᵀ b, dropping singular values near the rounding level of
+            // the scale (a true zero comes out at a few ε): a small but resolved one
+            // carries the fast turn near a half-turn (ω of 3e6 rad/s where λ_min(H)
+            // is 1.5e-11 of tr(H)).
             let c = u.tr_mul(b);
             let inverted = Vector3::from_fn(|i, _| {
-                if sv[i] > 64.0 * f64::EPSILON * scale {
+                if sv[i] > 1e-13 * scale {
                     c[i] / sv[i]
                 } else {
                     0.0

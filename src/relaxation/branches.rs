@@ -345,7 +345,9 @@ impl BranchRequest<'_> {
         // Regression: the relaxation returned E = 944.96 (long branch) where the
         // short branch's minimizer has 903.23 and the bi-invariant curve 914.89.
         if let (Some(b), Some(feasible)) = (&best, self.bi_invariant_bound(&candidates)) {
-            if b.rotational > feasible {
+            // The margin keeps rounding from re-solving where the bi-invariant
+            // curve is the geodesic (rotation about a principal axis, G = αI).
+            if b.rotational > feasible * (1.0 + 1e-6) {
                 for &candidate in &candidates {
                     let Ok(coarse) = self.coarse_by_continuation(candidate, UNSOLVED) else {
                         continue;

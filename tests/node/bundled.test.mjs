@@ -26,6 +26,9 @@ try { solve(problem); out.before = 'no error'; }
 catch (e) { out.before = { isClass: e instanceof Se3MotionError, field: e.field, code: e.code, message: e.message, cause: e.cause instanceof Error }; }
 await init().then(() => { out.bare = 'no error'; }, (e) => { out.bare = e.message; });
 await init('/no/such/se3_motion_bg.wasm').then(() => { out.wrong = 'no error'; }, (e) => { out.wrong = e.message; });
+try {
+  await init('file://[/x').then(() => { out.malformed = 'no error'; }, (e) => { out.malformed = e instanceof Se3MotionError ? e.field : 'not an Se3MotionError'; });
+} catch (e) { out.malformed = 'threw ' + e.name; }
 const loading = init(${JSON.stringify(wasm)});
 out.same = loading === init();
 await loading;
@@ -69,6 +72,7 @@ for (const format of ['esm', 'cjs']) {
     assert.match(out.before.message, /keep it external \(esbuild --external:se3-motion\) or pass the \.wasm/);
     assert.equal(out.bare, out.before.message, 'init() without input rejects with the same advice');
     assert.match(out.wrong, /^init: could not load the WebAssembly module from \/no\/such\/se3_motion_bg\.wasm: ENOENT/);
+    assert.equal(out.malformed, 'init', 'a malformed file: URL rejects with a Se3MotionError, never throws');
     assert.equal(out.same, true, 'init returns one promise while loading');
     assert.deepEqual(out.poses, expected);
   });
@@ -79,5 +83,6 @@ test('bundled for Node with se3-motion external: ready at import', async () => {
   assert.equal(out.before, 'no error');
   assert.equal(out.bare, 'no error');
   assert.equal(out.wrong, 'no error', 'once loaded, init ignores its input');
+  assert.equal(out.malformed, 'no error');
   assert.deepEqual(out.poses, expected);
 });

@@ -136,8 +136,9 @@ test('undefined properties are absent; typed arrays read as arrays; undefined el
     'Uint8Array',
   );
   assertRejected(withEnd({ position: new BigInt64Array(3) }), 'end.position[0]: expected a number, got a BigInt');
-  assertRejected(withEnd({ position: [8, undefined, 12] }), 'end.position[1]: expected a finite number, got undefined');
-  assertRejected(withEnd({ position: holes }), 'end.position[1]: expected a finite number, got undefined');
+  assertRejected(withEnd({ position: [8, undefined, 12] }), 'end.position[1]: got undefined (use null, or leave the field out)');
+  assertRejected(withEnd({ position: holes }), 'end.position[1]: got undefined (use null, or leave the field out)');
+  assertRejected(slab({ body: [undefined] }), 'body[0]: got undefined (use null, or leave the field out)');
   assertRejected(withEnd({ position: [8, null, 12] }), 'end.position[1]: expected a finite number, got null');
   assertRejected(undefined, 'problem: expected an object, got undefined');
   assertRejected(null, 'problem: expected an object, got null');
@@ -168,6 +169,7 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
     [{ ...slab(), get end() { throw Object.create(Error.prototype); } }, 'end: cannot be read (it threw: an Error)'],
     [{ ...slab(), get end() { throw 17; } }, 'end: cannot be read (it threw: a non-Error value)'],
     [withEnd({ position: new Proxy([1, 2, 3], { get() { throw new RangeError('trap'); } }) }), 'end.position: cannot be read (it threw: trap)'],
+    [withEnd({ position: Object.defineProperty(new Float64Array(0), 'buffer', { get() { throw new Error('no buffer'); } }) }), 'end.position: cannot be read (it threw: no buffer)'],
     [withEnd({ position: revocable.proxy }), "end.position: cannot be read (it threw: Cannot perform 'IsArray' on a proxy that has been revoked)"],
     [new Proxy(slab(), { ownKeys() { throw new Error('keys'); } }), 'problem: cannot be read (it threw: keys)'],
     [cyclic, 'body.self.body.self.body.self.body.inertia: nested more than 8 levels deep (a cycle?)'],
