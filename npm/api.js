@@ -42,7 +42,7 @@ function rethrow(error, emptyViews) {
   throw error;
 }
 
-// The header that solveText / solveIntoText return (src/wasm/packed.rs): a
+// The header that solveTape / solveIntoTape return (src/wasm/packed.rs): a
 // Float64Array view of wasm memory, valid until the next call into wasm, so it
 // is read at once. Indices as the H_* constants there.
 const H_SAMPLES = 0;
@@ -58,10 +58,21 @@ const H_HAS_MIN_SINGULAR_VALUE = 9;
 const H_ARRAYS = 10;
 
 let names; // [kinds, methods, branches], the core's names of the header's indices
+let words; // the tape's vocabulary: Map word → index (src/value/tape.rs)
+
+function readNames() {
+  const [kinds, methods, branches, vocabulary] = wasm.resultNames().split(';').map((group) => group.split(','));
+  names = [kinds, methods, branches];
+  words = new Map(vocabulary.map((word, index) => [word, index]));
+}
+
+function encodeProblem(problem) {
+  if (words === undefined) readNames();
+  return encode(problem, words);
+}
 
 /** The scalar fields, in the order and with the presence rules of the raw bindings. */
 function scalars(h) {
-  if (names === undefined) names = wasm.resultNames().split(';').map((group) => group.split(','));
   const out = {
     kind: names[0][h[H_KIND]],
     method: names[1][h[H_METHOD]],
@@ -86,7 +97,7 @@ function copyOut(memory, offset, length) {
   return new Float64Array(new Float64Array(memory, offset, length)); // the copy constructor: fastest in V8
 }
 
-/** The whole motion from a solveText header: scalars, then the seven arrays, each copied once. */
+/** The whole motion from a solveTape header: scalars, then the seven arrays, each copied once. */
 function motion(h) {
   const out = scalars(h);
   const n = h[H_SAMPLES];
@@ -104,10 +115,10 @@ function motion(h) {
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
 export function solve(problem) {
   if (!ready) throw notReady();
-  const { text, numbers, emptyViews } = encode(problem); // a single crossing into wasm
+  const { tape, emptyViews } = encodeProblem(problem); // a single crossing into wasm
   let header;
   try {
-    header = wasm.solveText(text, numbers);
+    header = wasm.solveTape(tape);
   } catch (error) {
     return rethrow(error, emptyViews);
   }
@@ -120,10 +131,10 @@ export function solve(problem) {
  */
 export function solveInto(problem, poses) {
   if (!ready) throw notReady();
-  const { text, numbers, emptyViews } = encode(problem);
+  const { tape, emptyViews } = encodeProblem(problem);
   let header;
   try {
-    header = wasm.solveIntoText(text, numbers, poses);
+    header = wasm.solveIntoTape(tape, poses);
   } catch (error) {
     return rethrow(error, emptyViews);
   }

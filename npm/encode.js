@@ -1,12 +1,11 @@
-// Encodes a user's problem for the wasm module (its `solveText`) as one string
-// and one Float64Array: the string is JSON, except that every number is the
-// placeholder `#`, and the numbers go, in order, into the array
-// (src/value/parser.rs reads them back). No decimal conversion on either
-// side, and NaN, ±Infinity and -0 cross as themselves (JSON.stringify would
-// write null for the first three and 0 for -0, changing the error messages).
-// Strings and keys go through JSON.stringify, which escapes a lone surrogate
-// (the parser turns it into U+FFFD, as the TextEncoder that carries other JS
-// strings into wasm does).
+// Encodes a user's problem for the wasm module (its `solveTape`) as one
+// Float64Array, the tape: each value is a token and its payload (the format is
+// in src/value/tape.rs). A number crosses as itself (no decimal conversion;
+// NaN, ±Infinity and -0 stay what they are, so the messages can name them),
+// every key and enumerated value of the problem format as an index into the
+// module's vocabulary, and any other string as its UTF-16 code units (the
+// core turns a lone surrogate into U+FFFD, as the TextEncoder that carries
+// other JS strings into wasm does). Nothing is concatenated or parsed.
 //
 // This is the package's only reader of JS values (tests/node/encode.test.mjs):
 // `undefined` properties are left out, `undefined` elsewhere is an error,
@@ -20,20 +19,17 @@ import { Se3MotionError } from './error.js';
 
 const MAX_DEPTH = 8;
 const MAX_NODES = 1 << 16;
+const MAX_TAPE = 1 << 22; // entries (32 MiB): bounds long strings, which count as one value each
 
-// JSON.stringify of the keys and short strings seen so far: a problem repeats
-// the same few dozen names call after call. Bounded, so hostile input cannot grow it.
-const quoted = new Map();
-const MAX_QUOTED = 256;
-
-function quote(text) {
-  let out = quoted.get(text);
-  if (out === undefined) {
-    out = JSON.stringify(text);
-    if (quoted.size < MAX_QUOTED && text.length <= 32) quoted.set(text, out);
-  }
-  return out;
-}
+// Tokens (src/value/tape.rs).
+const NULL = 0;
+const FALSE = 1;
+const TRUE = 2;
+const NUMBER = 3;
+const ARRAY = 4;
+const OBJECT = 5;
+const WORD = 6;
+const TEXT = 7;
 
 class Failure {
   constructor(field, reason) {
@@ -55,21 +51,51 @@ function describe(exception) {
   return 'a non-Error value';
 }
 
-// The numbers array, reused between calls (grown as needed). A getter in a
-// problem may call solve() itself; that inner encode then finds it taken
-// (null) and uses a fresh array, so the outer problem's numbers stay intact.
-let spare = new Float64Array(64);
+// The tape, reused between calls (grown as needed). A getter in a problem may
+// call solve() itself; that inner encode then finds it taken (null) and uses a
+// fresh array, so the outer problem's tape stays intact.
+let spare = new Float64Array(256);
 
 class Encoder {
-  constructor() {
-    this.out = '';
-    this.numbers = spare ?? new Float64Array(64);
+  constructor(words) {
+    this.words = words; // Map: vocabulary word → index
+    this.tape = spare ?? new Float64Array(256);
     spare = null;
-    this.count = 0; // numbers written
+    this.count = 0; // entries written
     this.nodes = 0;
     // The path to the value being encoded, as keys (strings) and indices
     // (numbers); spelled out only for an error, e.g. `end.rotation[1]`.
     this.path = [];
+  }
+
+  /** Room for `n` more entries. */
+  reserve(n) {
+    if (this.count + n <= this.tape.length) return;
+    const size = Math.max(2 * this.tape.length, this.count + n);
+    if (size > MAX_TAPE) throw new Failure('problem', `too large: more than ${MAX_TAPE} entries encoded`);
+    const grown = new Float64Array(size);
+    grown.set(this.tape.subarray(0, this.count));
+    this.tape = grown;
+  }
+
+  /** A token and its payload. */
+  pair(token, payload) {
+    this.reserve(2);
+    this.tape[this.count++] = token;
+    this.tape[this.count++] = payload;
+  }
+
+  string(text) {
+    const index = this.words.get(text);
+    if (index !== undefined) {
+      this.pair(WORD, index);
+      return;
+    }
+    const n = text.length;
+    this.pair(TEXT, n);
+    this.reserve(n);
+    const tape = this.tape;
+    for (let i = 0; i < n; i++) tape[this.count++] = text.charCodeAt(i);
   }
 
   field() {
@@ -93,19 +119,14 @@ class Encoder {
     if (++this.nodes > MAX_NODES) throw new Failure('problem', `too large: more than ${MAX_NODES} values`);
     switch (typeof value) {
       case 'number':
-        if (this.count === this.numbers.length) {
-          const grown = new Float64Array(2 * this.count);
-          grown.set(this.numbers);
-          this.numbers = grown;
-        }
-        this.numbers[this.count++] = value;
-        this.out += '#';
+        this.pair(NUMBER, value);
         return;
       case 'string':
-        this.out += quote(value);
+        this.string(value);
         return;
       case 'boolean':
-        this.out += value ? 'true' : 'false';
+        this.reserve(1);
+        this.tape[this.count++] = value ? TRUE : FALSE;
         return;
       case 'undefined':
         // An undefined property is left out (absent) before it gets here; the
@@ -123,7 +144,8 @@ class Encoder {
         throw this.fail('expected plain data (object, array, number, string, boolean or null)');
     }
     if (value === null) {
-      this.out += 'null';
+      this.reserve(1);
+      this.tape[this.count++] = NULL;
       return;
     }
     if (depth >= MAX_DEPTH) throw this.fail(`nested more than ${MAX_DEPTH} levels deep (a cycle?)`);
@@ -160,10 +182,9 @@ class Encoder {
       }
       if (bytes === 0) (this.emptyViews ??= []).push(this.field());
     }
-    this.out += '[';
+    this.pair(ARRAY, length);
     const path = this.path;
     for (let i = 0; i < length; i++) {
-      if (i > 0) this.out += ',';
       path.push(i);
       let element;
       try {
@@ -174,7 +195,6 @@ class Encoder {
       this.value(element, depth + 1);
       path.pop();
     }
-    this.out += ']';
   }
 
   object(value, depth) {
@@ -184,9 +204,10 @@ class Encoder {
     } catch (exception) {
       throw this.unreadable(exception);
     }
-    this.out += '{';
+    this.pair(OBJECT, 0);
+    const at = this.count - 1; // the entry count, known at the end
+    let entries = 0;
     const path = this.path;
-    let first = true;
     for (const key of keys) {
       if (typeof key !== 'string') continue;
       path.push(key);
@@ -197,26 +218,26 @@ class Encoder {
         throw this.unreadable(exception);
       }
       if (element !== undefined) {
-        this.out += first ? quote(key) : `,${quote(key)}`;
-        this.out += ':';
-        first = false;
+        this.string(key);
         this.value(element, depth + 1);
+        entries++;
       }
       path.pop();
     }
-    this.out += '}';
+    this.tape[at] = entries;
   }
 }
 
 /**
- * `value` as the `{ text, numbers }` that `solveText` parses (see the top of
- * this file); `numbers` is a view of a reused array, valid until the next
- * call. `emptyViews` lists the fields that were empty typed arrays over an
- * empty (likely detached) buffer, if any. Throws the bindings' error (field path, reason) for anything that is
- * not plain data.
+ * `value` as the `{ tape, emptyViews }` that `solveTape` reads (see the top of
+ * this file), with `words` the vocabulary (word → index); `tape` is a view of
+ * a reused array, valid until the next call. `emptyViews` lists the fields that
+ * were empty typed arrays over an empty (likely detached) buffer, if any.
+ * Throws the bindings' error (field path, reason) for anything that is not
+ * plain data.
  */
-export function encode(value) {
-  const encoder = new Encoder();
+export function encode(value, words) {
+  const encoder = new Encoder(words);
   try {
     encoder.value(value, 0);
   } catch (failure) {
@@ -225,7 +246,7 @@ export function encode(value) {
     }
     throw failure;
   } finally {
-    spare = encoder.numbers;
+    spare = encoder.tape;
   }
-  return { text: encoder.out, numbers: encoder.numbers.subarray(0, encoder.count), emptyViews: encoder.emptyViews };
+  return { tape: encoder.tape.subarray(0, encoder.count), emptyViews: encoder.emptyViews };
 }

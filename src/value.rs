@@ -20,9 +20,9 @@
 use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 
-mod parser;
+mod tape;
 
-pub use parser::{encode, parse, PLACEHOLDER};
+pub use tape::{decode, encode, VOCABULARY};
 
 /// A JSON value, with numbers as `f64` (NaN and ±∞ allowed) and objects as
 /// ordered key–value lists (duplicates kept).

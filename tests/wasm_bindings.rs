@@ -1,7 +1,7 @@
 //! The JS bindings, headless under Node (`cargo test --target wasm32-unknown-unknown`):
-//! the `solveText` / `solveIntoText` exports that npm/api.js calls, fed the
+//! the `solveTape` / `solveIntoTape` exports that npm/api.js calls, fed the
 //! encoding of npm/encode.js (built here by `value::encode`): every core error
-//! message, non-finite numbers, the buffer layouts, `solveIntoText`'s checks of
+//! message, non-finite numbers, the buffer layouts, `solveIntoTape`'s checks of
 //! a hostile pose buffer, and that the module survives any number of bad
 //! calls. (What only a JS value can be, getters, Proxies, BigInts, cycles, is
 //! npm/encode.js's to reject; tests/node/encode.test.mjs checks it.)
@@ -324,7 +324,7 @@ fn the_module_keeps_working_after_many_bad_calls() {
     ];
     for round in 0..2000 {
         let _ = thrown(solve_value(&bad[round % bad.len()]));
-        let _ = thrown(se3_motion::wasm::solve_text("{\"samples\": #", &[21.0]));
+        let _ = thrown(se3_motion::wasm::solve_tape(&[5.0, 1.0, 6.0, 5.0, 3.0]));
     }
     let after = unpack(&solve_json(SLAB).expect("solves"), true);
     for key in ["poses", "quaternions", "angularVelocities"] {

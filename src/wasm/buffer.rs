@@ -7,7 +7,7 @@
 //! leaving the shadow stack pointer moved.
 
 use crate::error::{Error, Result};
-use js_sys::{ArrayBuffer, Float64Array, Reflect};
+use js_sys::{ArrayBuffer, Float64Array};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
@@ -20,6 +20,11 @@ extern "C" {
     /// `Array.isArray`, which throws on a revoked Proxy.
     #[wasm_bindgen(catch, js_namespace = Array, js_name = isArray)]
     fn is_array(value: &JsValue) -> core::result::Result<bool, JsValue>;
+
+    /// `target.length`, catching whatever a shadowing getter throws (a
+    /// property read, not `Reflect.get` with a key string made per call).
+    #[wasm_bindgen(method, catch, getter = length)]
+    fn length_catching(this: &Target) -> core::result::Result<JsValue, JsValue>;
 
     /// `target.set(source, offset)`, catching whatever a shadowing `set` throws.
     #[wasm_bindgen(method, catch, js_name = set)]
@@ -82,7 +87,9 @@ impl<'a> PoseBuffer<'a> {
                 ))
             }
         };
-        let actual = Reflect::get(array, &"length".into())
+        let actual = array
+            .unchecked_ref::<Target>()
+            .length_catching()
             .ok()
             .and_then(|n| n.as_f64())
             .ok_or_else(|| {

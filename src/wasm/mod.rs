@@ -3,9 +3,8 @@
 //!
 //! npm/encode.js walks the user's JS value (running any getters and Proxy
 //! traps there, in JS, with the field paths and limits of the messages) into
-//! one JSON-like string whose numbers are `#` placeholders plus one
-//! `Float64Array` of the numbers in order. Here: text and numbers →
-//! [`crate::value::Value`] ([`crate::value::parse`]) →
+//! one `Float64Array` tape ([`crate::value::decode`] has the format). Here:
+//! tape → [`crate::value::Value`] →
 //! [`crate::problem::Problem`] → [`crate::solve`] → a [`packed`] header that
 //! api.js turns into the result object. One boundary crossing per call
 //! instead of one per value read, and no decimal conversion of numbers.
@@ -37,61 +36,58 @@ fn start() {
     }));
 }
 
-// Out of line, as problem_from_text: inlined, each export's shim carried its own copy.
+// Out of line, as problem_from_tape: inlined, each export's shim carried its own copy.
 #[inline(never)]
 fn thrown(error: crate::Error) -> JsValue {
     error::to_js(&error)
 }
 
-/// Parses a problem encoded by npm/encode.js (JSON text with each number a
-/// `#` placeholder, the numbers in order in `numbers`; see
-/// [`crate::value::parse`]) and validates it with the core's messages.
+/// Reads a problem encoded by npm/encode.js (see [`crate::value::decode`])
+/// and validates it with the core's messages.
 #[inline(never)]
-pub fn problem_from_text(text: &str, numbers: &[f64]) -> crate::Result<crate::Problem> {
-    crate::Problem::from_value(&crate::value::parse(text, numbers)?)
+pub fn problem_from_tape(tape: &[f64]) -> crate::Result<crate::Problem> {
+    crate::Problem::from_value(&crate::value::decode(tape)?)
 }
 
-/// `solveText(text, numbers)`: solves a problem encoded by npm/encode.js
-/// (see [`problem_from_text`]), returning the motion as a [`packed`] header
+/// `solveTape(tape)`: solves a problem encoded by npm/encode.js
+/// (see [`problem_from_tape`]), returning the motion as a [`packed`] header
 /// that npm/api.js turns into `{ kind, method, samples, times, poses,
 /// positions, quaternions, rotationVectors, angularVelocities, velocities,
 /// energy, iterations, residual, mesh?, branch?, minSingularValue? }`.
-/// Internal to the npm package; any text and numbers are safe (a malformed
-/// text is an error on field `problem`).
+/// Internal to the npm package; any tape is safe (a malformed one is an
+/// error on field `problem`).
 #[doc(hidden)]
-#[wasm_bindgen(js_name = solveText)]
-pub fn solve_text(text: &str, numbers: &[f64]) -> Result<Float64Array, JsValue> {
+#[wasm_bindgen(js_name = solveTape)]
+pub fn solve_tape(tape: &[f64]) -> Result<Float64Array, JsValue> {
     packed::release();
-    let problem = problem_from_text(text, numbers).map_err(thrown)?;
+    let problem = problem_from_tape(tape).map_err(thrown)?;
     let motion = crate::solve(&problem).map_err(thrown)?;
     Ok(packed::motion(motion))
 }
 
-/// `solveIntoText(text, numbers, poses)`: writes the poses (16 per sample,
-/// column-major) of an encoded problem (see [`solve_text`]) into `poses`, a
+/// `solveIntoTape(tape, poses)`: writes the poses (16 per sample,
+/// column-major) of an encoded problem (see [`solve_tape`]) into `poses`, a
 /// `Float64Array` of length 16·samples, and returns the scalars as a
 /// [`packed`] header. The problem is checked first, then the buffer (in full:
 /// it is never copied on the JS side), before any solving. Internal to the
 /// npm package; safe for any `poses` value.
 #[doc(hidden)]
-#[wasm_bindgen(js_name = solveIntoText)]
-pub fn solve_into_text(
-    text: &str,
-    numbers: &[f64],
-    poses: JsValue,
-) -> Result<Float64Array, JsValue> {
+#[wasm_bindgen(js_name = solveIntoTape)]
+pub fn solve_into_tape(tape: &[f64], poses: JsValue) -> Result<Float64Array, JsValue> {
     packed::release();
-    let problem = problem_from_text(text, numbers).map_err(thrown)?;
+    let problem = problem_from_tape(tape).map_err(thrown)?;
     let (summary, samples) = into(&problem, &poses)?;
     Ok(packed::summary(&summary, samples))
 }
 
 /// `resultNames()`: the names of the [`packed`] header's kind, method and
-/// branch indices (see [`packed::NAMES`]). Internal to the npm package.
+/// branch indices (see [`packed::NAMES`]), then after another `;` the tape's
+/// [`crate::value::VOCABULARY`], `,`-separated. Internal to the npm package.
 #[doc(hidden)]
 #[wasm_bindgen(js_name = resultNames)]
 pub fn result_names() -> JsValue {
-    JsValue::from_str(packed::NAMES)
+    let vocabulary = crate::value::VOCABULARY.join(",");
+    JsValue::from_str(&format!("{};{vocabulary}", packed::NAMES))
 }
 
 fn into(

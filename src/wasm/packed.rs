@@ -1,4 +1,4 @@
-//! The result of `solveText` / `solveIntoText`, for the npm entry points: one
+//! The result of `solveTape` / `solveIntoTape`, for the npm entry points: one
 //! small `Float64Array` view of wasm memory (the header) instead of a JS
 //! object built by about thirty wasm→JS calls.
 //!
@@ -42,7 +42,7 @@ pub const H_MIN_SINGULAR_VALUE: usize = 8;
 pub const H_HAS_MIN_SINGULAR_VALUE: usize = 9;
 /// Byte offsets in wasm memory of times, poses, positions, quaternions,
 /// rotationVectors, angularVelocities and velocities (7 entries); 0 for
-/// `solveIntoText`, which returns no arrays.
+/// `solveIntoTape`, which returns no arrays.
 pub const H_ARRAYS: usize = 10;
 /// Header length.
 pub const HEADER_LEN: usize = H_ARRAYS + 7;
@@ -78,7 +78,7 @@ fn branch_index(branch: Branch) -> f64 {
 
 /// The names of the header's kind, method and branch indices, in index order:
 /// kinds, methods and branches separated by `;`, names by `,` (npm/api.js
-/// splits it once). tests/wasm_text.rs checks it against the core's `as_str`.
+/// splits it once). tests/wasm_tape.rs checks it against the core's `as_str`.
 pub const NAMES: &str =
     "geodesic,minimum-acceleration;closed-form,projection,relaxation;short,long";
 
@@ -159,7 +159,7 @@ pub fn motion(motion: Motion) -> Float64Array {
     write(&summary, samples, arrays)
 }
 
-/// The header of `solveIntoText`: the scalars only.
+/// The header of `solveIntoTape`: the scalars only.
 pub fn summary(summary: &MotionSummary, samples: usize) -> Float64Array {
     write(summary, samples, [0; 7])
 }

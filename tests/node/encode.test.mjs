@@ -1,8 +1,8 @@
 // npm/encode.js, the package's only reader of JS values: it walks the problem
-// (running getters and Proxy traps in JS, before wasm is entered) into JSON
-// text with `#` number placeholders and a Float64Array of the numbers, which
-// solveText parses. Every case where a reading could go wrong, each with the
-// literal message it must give or the plain-data problem it must equal:
+// (running getters and Proxy traps in JS, before wasm is entered) into one
+// Float64Array tape, which solveTape decodes (src/value/tape.rs). Every case
+// where a reading could go wrong, each with the literal message it must give
+// or the plain-data problem it must equal:
 // non-finite numbers, -0, the extremes of the double range, lone surrogates,
 // __proto__ keys, typed arrays, undefined, holes, getters, proxies, cycles,
 // BigInts, symbols, functions and boxed primitives.
@@ -176,6 +176,8 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
     [slab({ deep }), 'deep[0][0][0][0][0][0][0]: nested more than 8 levels deep (a cycle?)'],
     [slab({ big: new Array(70000).fill(0) }), 'big: too long: 70000 elements'],
     [slab({ many: Array.from({ length: 300 }, () => new Array(300).fill(0)) }), 'problem: too large: more than 65536 values'],
+    // A string crosses as its code units, one tape entry each: the tape's bound applies.
+    [slab({ kind: 'x'.repeat(5_000_000) }), 'problem: too large: more than 4194304 entries encoded'],
     [slab({ samples: 10n }), 'samples: expected a number, got a BigInt'],
     [slab({ samples: Symbol('s') }), 'samples: expected plain data, got a symbol'],
     [slab({ samples: () => 9 }), 'samples: expected plain data, got a function'],

@@ -1,6 +1,6 @@
 //! Shared by the wasm test suites: the npm package's encoding built in Rust
-//! (`value::encode`, the format of npm/encode.js), calls of the `solveText` /
-//! `solveIntoText` exports, and the packed result header read back into the
+//! (`value::encode`, the tape of npm/encode.js), calls of the `solveTape` /
+//! `solveIntoTape` exports, and the packed result header read back into the
 //! fields npm/api.js builds from it.
 #![allow(dead_code)] // each suite uses a part
 
@@ -14,21 +14,19 @@ pub fn value(json: &str) -> Value {
     serde_json::from_str(json).unwrap_or_else(|e| panic!("test JSON: {e}: {json}"))
 }
 
-/// `solveText` of a value tree, encoded as npm/encode.js encodes it.
+/// `solveTape` of a value tree, encoded as npm/encode.js encodes it.
 pub fn solve_value(value: &Value) -> Result<Float64Array, JsValue> {
-    let (text, numbers) = se3_motion::value::encode(value);
-    wasm::solve_text(&text, &numbers)
+    wasm::solve_tape(&se3_motion::value::encode(value))
 }
 
-/// `solveText` of a JSON problem.
+/// `solveTape` of a JSON problem.
 pub fn solve_json(json: &str) -> Result<Float64Array, JsValue> {
     solve_value(&value(json))
 }
 
-/// `solveIntoText` of a value tree.
+/// `solveIntoTape` of a value tree.
 pub fn solve_into_value(value: &Value, poses: &JsValue) -> Result<Float64Array, JsValue> {
-    let (text, numbers) = se3_motion::value::encode(value);
-    wasm::solve_into_text(&text, &numbers, poses.clone())
+    wasm::solve_into_tape(&se3_motion::value::encode(value), poses.clone())
 }
 
 /// A JS value built by JS code.
@@ -68,7 +66,7 @@ pub fn with(json: &str, replace: &str, by: &str) -> String {
 }
 
 /// A result header read back: the scalar fields as `solve()` names them
-/// (absent ones `None`), and the seven arrays (empty for `solveIntoText`).
+/// (absent ones `None`), and the seven arrays (empty for `solveIntoTape`).
 pub struct Unpacked {
     pub kind: String,
     pub method: String,
@@ -93,7 +91,7 @@ impl Unpacked {
     }
 }
 
-/// Reads a header as npm/api.js does; `with_arrays` for `solveText`'s.
+/// Reads a header as npm/api.js does; `with_arrays` for `solveTape`'s.
 pub fn unpack(header: &Float64Array, with_arrays: bool) -> Unpacked {
     let h = header.to_vec();
     assert_eq!(h.len(), packed::HEADER_LEN);
@@ -183,7 +181,7 @@ pub fn assert_is_motion(u: &Unpacked, motion: &se3_motion::Motion, label: &str) 
     }
 }
 
-/// The object npm/api.js builds from a `solveText` header (same keys, absent
+/// The object npm/api.js builds from a `solveTape` header (same keys, absent
 /// optional fields left out).
 pub fn to_object(u: &Unpacked) -> JsValue {
     let object = js_sys::Object::new();
