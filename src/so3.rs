@@ -162,47 +162,47 @@ pub fn nearest_equivalent(sigma: &Vector3<f64>, reference: &Vector3<f64>) -> Vec
 
 /// Unit quaternion `[x, y, z, w]` of R (Shepperd's method), with w ≥ 0.
 pub fn to_quaternion(r: &Matrix3<f64>) -> [f64; 4] {
-    let t = r.trace();
-    let q = if t > r[(0, 0)] && t > r[(1, 1)] && t > r[(2, 2)] {
-        let s = (1.0 + t).sqrt() * 2.0; // 4w
-        let inv = 1.0 / s; // one division, not three
-        [
-            (r[(2, 1)] - r[(1, 2)]) * inv,
-            (r[(0, 2)] - r[(2, 0)]) * inv,
-            (r[(1, 0)] - r[(0, 1)]) * inv,
-            0.25 * s,
-        ]
-    } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
-        let s = (1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]).sqrt() * 2.0; // 4x
-        let inv = 1.0 / s; // one division, not three
-        [
-            0.25 * s,
-            (r[(0, 1)] + r[(1, 0)]) * inv,
-            (r[(0, 2)] + r[(2, 0)]) * inv,
-            (r[(2, 1)] - r[(1, 2)]) * inv,
-        ]
-    } else if r[(1, 1)] >= r[(2, 2)] {
-        let s = (1.0 + r[(1, 1)] - r[(0, 0)] - r[(2, 2)]).sqrt() * 2.0; // 4y
-        let inv = 1.0 / s; // one division, not three
-        [
-            (r[(0, 1)] + r[(1, 0)]) * inv,
-            0.25 * s,
-            (r[(1, 2)] + r[(2, 1)]) * inv,
-            (r[(0, 2)] - r[(2, 0)]) * inv,
-        ]
-    } else {
-        let s = (1.0 + r[(2, 2)] - r[(0, 0)] - r[(1, 1)]).sqrt() * 2.0; // 4z
-        let inv = 1.0 / s; // one division, not three
-        [
-            (r[(0, 2)] + r[(2, 0)]) * inv,
-            (r[(1, 2)] + r[(2, 1)]) * inv,
-            0.25 * s,
-            (r[(1, 0)] - r[(0, 1)]) * inv,
-        ]
-    };
+    let q = quaternion_multiple(r);
     let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
     let sign = if q[3] < 0.0 { -1.0 / n } else { 1.0 / n };
     [q[0] * sign, q[1] * sign, q[2] * sign, q[3] * sign]
+}
+
+/// 4|c|·q for the unit quaternion q of R, c its largest component (Shepperd's
+/// choice): no square root or division, as normalising removes the factor.
+/// Either sign of q.
+#[inline]
+pub(crate) fn quaternion_multiple(r: &Matrix3<f64>) -> [f64; 4] {
+    let t = r.trace();
+    if t > r[(0, 0)] && t > r[(1, 1)] && t > r[(2, 2)] {
+        [
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+            1.0 + t, // 4w²
+        ]
+    } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
+        [
+            1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)], // 4x²
+            r[(0, 1)] + r[(1, 0)],
+            r[(0, 2)] + r[(2, 0)],
+            r[(2, 1)] - r[(1, 2)],
+        ]
+    } else if r[(1, 1)] >= r[(2, 2)] {
+        [
+            r[(0, 1)] + r[(1, 0)],
+            1.0 + r[(1, 1)] - r[(0, 0)] - r[(2, 2)], // 4y²
+            r[(1, 2)] + r[(2, 1)],
+            r[(0, 2)] - r[(2, 0)],
+        ]
+    } else {
+        [
+            r[(0, 2)] + r[(2, 0)],
+            r[(1, 2)] + r[(2, 1)],
+            1.0 + r[(2, 2)] - r[(0, 0)] - r[(1, 1)], // 4z²
+            r[(1, 0)] - r[(0, 1)],
+        ]
+    }
 }
 
 /// R of a unit quaternion `[x, y, z, w]`. The caller normalises; see

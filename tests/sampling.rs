@@ -249,6 +249,57 @@ fn first_rotation_vector_is_the_principal_log() {
     assert!(m.quaternions[3].abs() < 1e-15 && m.quaternions[3] >= 0.0);
 }
 
+/// A trajectory that stays at one rotation.
+struct Still(Matrix3<f64>);
+
+impl Trajectory for Still {
+    fn state(&mut self, _t: f64) -> State {
+        State {
+            rotation: self.0,
+            angular_velocity: Vector3::zeros(),
+            position: Vector3::zeros(),
+            velocity: Vector3::zeros(),
+        }
+    }
+}
+
+#[test]
+fn later_samples_match_log_and_to_quaternion_near_zero_and_pi() {
+    // Samples after the first take σ and q from a shared quaternion, not from
+    // so3::log and so3::to_quaternion (which the first uses): they must agree
+    // to rounding, relative to ‖σ‖ near 0, also within 1e-9 of π and at π.
+    for axis in [
+        Vector3::x(),
+        Vector3::new(1.0, 2.0, -2.0).normalize(),
+        Vector3::new(-0.3, 0.1, 0.95).normalize(),
+    ] {
+        for angle in [1e-12, 1e-9, 1e-4, 1.0, 3.0, PI - 1e-5, PI - 1e-9, PI] {
+            let r = so3::exp(&(axis * angle));
+            let m = Motion::sample(&mut Still(r), 3, summary()).expect("valid samples");
+            let (sigma, q) = (so3::log(&r), so3::to_quaternion(&r));
+            for k in 1..3 {
+                let error = (vec3(&m.rotation_vectors, k) - sigma).norm();
+                assert!(
+                    error <= 4e-16 * angle.max(1.0),
+                    "{angle}: σ off by {error:e}"
+                );
+                let qk = &m.quaternions[4 * k..4 * k + 4];
+                let sign = if qk.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() < 0.0 {
+                    -1.0
+                } else {
+                    1.0
+                };
+                for i in 0..4 {
+                    assert!(
+                        (qk[i] - sign * q[i]).abs() <= 4e-16,
+                        "{angle}: q = {qk:?}, {q:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn invalid_sample_counts() {
     for n in [0, 1, se3_motion::problem::MAX_SAMPLES + 1] {

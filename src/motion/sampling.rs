@@ -85,10 +85,14 @@ fn put3(out: &mut [f64], k: usize, v: &Vector3<f64>) {
 }
 
 /// Whether every number of the state is finite. Adding them is cheap, and a
-/// NaN or an infinity anywhere makes the sum non-finite (∞ − ∞ is NaN).
+/// NaN or an infinity anywhere makes the sum non-finite (∞ − ∞ is NaN). Added
+/// as a tree, not one by one: a chain of 18 additions held up each sample.
 #[inline]
 fn is_finite(s: &State) -> bool {
-    (s.rotation.sum() + s.position.sum() + s.angular_velocity.sum() + s.velocity.sum()).is_finite()
+    let r = s.rotation;
+    let columns = r.column(0) + r.column(1) + r.column(2);
+    let vectors = s.position + s.angular_velocity + s.velocity;
+    (columns + vectors).sum().is_finite()
 }
 
 fn not_finite(summary: &MotionSummary, t: f64) -> Error {
@@ -106,8 +110,8 @@ fn not_finite(summary: &MotionSummary, t: f64) -> Error {
 /// distinct equivalents of one rotation are 2π apart (away from the 2π shell).
 const CONTINUITY_STEP: f64 = 0.5 * std::f64::consts::PI;
 
-/// The exponential coordinates of the sign-continuous quaternion `q` nearest to
-/// `previous`.
+/// The exponential coordinates of the sign-continuous quaternion q = p/‖p‖,
+/// `norm` = ‖p‖, nearest to `previous`. Half-angle and axis need no unit p.
 ///
 /// 2·atan2(‖v‖, w) with the sign of w kept is already continuous through angle π
 /// (where the principal logarithm flips the axis), so along most motions it is
@@ -115,19 +119,19 @@ const CONTINUITY_STEP: f64 = 0.5 * std::f64::consts::PI;
 /// search runs when the step is large (beyond 2π, or after a branch choice at
 /// exactly π) or when ‖v‖ vanishes with w < 0 (angle 2π, axis undefined).
 #[inline]
-fn continuous_rotation_vector(q: &[f64; 4], previous: &Vector3<f64>) -> Vector3<f64> {
-    let v = Vector3::new(q[0], q[1], q[2]);
+fn continuous_rotation_vector(p: &[f64; 4], norm: f64, previous: &Vector3<f64>) -> Vector3<f64> {
+    let v = Vector3::new(p[0], p[1], p[2]);
     let s = v.norm();
-    let w = q[3];
+    let w = p[3];
     // As so3::quaternion_to_rotation_vector (the principal value, ‖σ‖ ≤ π)
     // where w > 0 or ‖v‖ vanishes, with its one norm and its one atan2 shared.
-    let (v, w) = if w < 0.0 && s < 1e-6 {
+    let (v, w) = if w < 0.0 && s < 1e-6 * norm {
         (-v, -w)
     } else {
         (v, w)
     };
-    let candidate = if s < 1e-12 {
-        v * 2.0
+    let candidate = if s < 1e-12 * norm {
+        v * (2.0 / norm)
     } else {
         v * (2.0 * so3::half_angle(s, w) / s)
     };
@@ -256,15 +260,23 @@ impl Motion {
             let rotation = Matrix3::from_column_slice(&[
                 pose[0], pose[1], pose[2], pose[4], pose[5], pose[6], pose[8], pose[9], pose[10],
             ]);
-            let mut q = so3::to_quaternion(&rotation);
-            let sigma = if k == 0 {
-                so3::log(&rotation)
+            let (q, sigma) = if k == 0 {
+                (so3::to_quaternion(&rotation), so3::log(&rotation))
             } else {
-                let dot: f64 = q.iter().zip(&previous_q).map(|(a, b)| a * b).sum();
-                if dot < 0.0 {
-                    q = q.map(|x| -x);
+                // A multiple of q: its norm and σ's half-angle run side by side.
+                let mut p = so3::quaternion_multiple(&rotation);
+                // The signs of to_quaternion (w ≥ 0), then of continuity.
+                if p[3] < 0.0 {
+                    p = p.map(|x| -x);
                 }
-                continuous_rotation_vector(&q, &previous_sigma)
+                let dot: f64 = p.iter().zip(&previous_q).map(|(a, b)| a * b).sum();
+                if dot < 0.0 {
+                    p = p.map(|x| -x);
+                }
+                let norm = p.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let sigma = continuous_rotation_vector(&p, norm, &previous_sigma);
+                let inverse = 1.0 / norm; // one division, not four
+                (p.map(|x| x * inverse), sigma)
             };
             previous_q = q;
             previous_sigma = sigma;
