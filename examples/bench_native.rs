@@ -1,8 +1,9 @@
 //! Native companion of `npm run bench` (scripts/bench.mjs): reads the same
 //! benchmark cases as JSON on stdin, `[{ "name": …, "problem": {…} }, …]`, and
 //! prints the median time of `solve` and `solve_poses_into` for each, and of
-//! parsing the problem's JSON text and solving it (what the wasm `solve` does
-//! from a JS object), as JSON; over three interleaved rounds, as the Node side.
+//! parsing the problem's JSON text and solving it (the native counterpart of
+//! the wasm `solve`, which reads a JS object), as JSON; over three interleaved
+//! rounds, as the Node side.
 //!
 //!     cargo run --release --example bench_native < cases.json
 

@@ -5,7 +5,10 @@
 // every key and enumerated value of the problem format as an index into the
 // module's vocabulary, and any other string as its UTF-16 code units (the
 // core turns a lone surrogate into U+FFFD, as the TextEncoder that carries
-// other JS strings into wasm does). Nothing is concatenated or parsed.
+// other JS strings into wasm does), at most the first 256 of them: no string of
+// the format is that long, and a message quotes at most 40 characters of one,
+// so a longer string is rejected with the same message whatever its length.
+// Nothing is concatenated or parsed.
 //
 // This is the package's only reader of JS values (tests/node/encode.test.mjs):
 // `undefined` properties are left out, `undefined` elsewhere is an error,
@@ -19,7 +22,9 @@ import { Se3MotionError } from './error.js';
 
 const MAX_DEPTH = 8;
 const MAX_NODES = 1 << 16;
-const MAX_TAPE = 1 << 22; // entries (32 MiB): bounds long strings, which count as one value each
+const MAX_TAPE = 1 << 22; // entries (32 MiB)
+const MAX_STRING = 256; // UTF-16 code units of a string that cross (see the top)
+const MAX_SPARE = 1 << 16; // entries of a tape kept for the next call (512 KiB)
 
 // Tokens (src/value/tape.rs).
 const NULL = 0;
@@ -70,10 +75,10 @@ class Encoder {
 
   /** Room for `n` more entries. */
   reserve(n) {
-    if (this.count + n <= this.tape.length) return;
-    const size = Math.max(2 * this.tape.length, this.count + n);
-    if (size > MAX_TAPE) throw new Failure('problem', `too large: more than ${MAX_TAPE} entries encoded`);
-    const grown = new Float64Array(size);
+    const needed = this.count + n;
+    if (needed <= this.tape.length) return;
+    if (needed > MAX_TAPE) throw new Failure('problem', `too large: more than ${MAX_TAPE} entries encoded`);
+    const grown = new Float64Array(Math.min(Math.max(2 * this.tape.length, needed), MAX_TAPE));
     grown.set(this.tape.subarray(0, this.count));
     this.tape = grown;
   }
@@ -91,7 +96,7 @@ class Encoder {
       this.pair(WORD, index);
       return;
     }
-    const n = text.length;
+    const n = Math.min(text.length, MAX_STRING);
     this.pair(TEXT, n);
     this.reserve(n);
     const tape = this.tape;
@@ -246,7 +251,8 @@ export function encode(value, words) {
     }
     throw failure;
   } finally {
-    spare = encoder.tape;
+    // Not a huge one: one huge call must not pin its memory for good.
+    spare = encoder.tape.length <= MAX_SPARE ? encoder.tape : null;
   }
   return { tape: encoder.tape.subarray(0, encoder.count), emptyViews: encoder.emptyViews };
 }

@@ -18,6 +18,8 @@ run('cargo', ['fmt', '--all', '--check']);
 
 step('cargo clippy');
 run('cargo', ['clippy', '--all-targets', '--', '-D', 'warnings']);
+// The bindings and the wasm test suites exist only for wasm32 (criterion's benches do not build there).
+run('cargo', ['clippy', '--target', 'wasm32-unknown-unknown', '--lib', '--tests', '--', '-D', 'warnings']);
 
 step('native Rust tests (cargo test)');
 run('cargo', ['test']);

@@ -168,7 +168,7 @@ fn non_finite_and_negative_zero_numbers_reach_the_core_as_themselves() {
             let problem = set(slab.clone(), path, index, x);
             let label = format!("{field} = {x}");
             if x == 0.0 && field == "end.position[1]" {
-                // A valid −0 (the parser's tests check that it arrives with its sign).
+                // A valid −0 (the tape's tests check that it arrives with its sign).
                 let u = unpack(&solve_value(&problem).expect("solves"), true);
                 assert_eq!(u.array("positions")[3 * 20 + 1], 0.0);
                 continue;

@@ -12,6 +12,7 @@ use js_sys::Float64Array;
 use se3_motion::value::{encode, VOCABULARY};
 use se3_motion::wasm::{self, packed};
 use se3_motion::{Problem, Value};
+use wasm_bindgen::JsCast;
 use wasm_bindgen_test::wasm_bindgen_test;
 use wasm_support::{assert_is_motion, error_of, solve_value, thrown, unpack, value, with};
 
@@ -344,4 +345,37 @@ fn malformed_tapes_are_a_clean_error_and_the_module_keeps_working() {
     // The header of a later call is the same motion again.
     let after = wasm::solve_tape(&slab).expect("solves").to_vec();
     assert_eq!(before[..packed::H_ARRAYS], after[..packed::H_ARRAYS]);
+}
+
+/// Regression (review of the tape, session 7): each array of a nested chain
+/// reserved its declared length, bounded only by the rest of the tape, so 128
+/// levels of a 4M-entry tape asked for more than wasm's 4 GiB and trapped.
+#[wasm_bindgen_test]
+fn nested_lengths_do_not_reserve_the_tape_once_per_level() {
+    let entries = 1 << 22;
+    let mut tape = vec![0.0; entries];
+    for depth in 0..128 {
+        tape[2 * depth] = 4.0;
+        tape[2 * depth + 1] = (entries - 2 * (depth + 1)) as f64;
+    }
+    let memory = || {
+        wasm_bindgen::memory()
+            .unchecked_into::<js_sys::WebAssembly::Memory>()
+            .buffer()
+            .unchecked_into::<js_sys::ArrayBuffer>()
+            .byte_length() as f64
+    };
+    let before = memory();
+    let (message, field, _) = thrown(wasm::solve_tape(&tape));
+    assert_eq!(field, "problem");
+    assert!(message.contains("invalid encoding"), "{message}");
+    // The innermost array's four million nulls are decoded before the outer
+    // lengths run out (16 bytes a Value, doubled while growing): a few times the
+    // tape's 32 MiB, not gigabytes.
+    let grown = memory() - before;
+    assert!(
+        grown <= 256.0 * 1024.0 * 1024.0,
+        "wasm memory grew by {grown} bytes"
+    );
+    assert!(wasm::solve_tape(&encode(&value(SLAB))).is_ok());
 }

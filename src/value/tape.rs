@@ -70,6 +70,12 @@ pub const VOCABULARY: [&str; 26] = [
 /// tape must not exhaust the stack.
 const MAX_DEPTH: usize = 128;
 
+/// Most items reserved ahead of a length; beyond it the vector grows as the
+/// items arrive. A length is bounded by the rest of the tape only, so that
+/// nested lengths reserving it up front would claim the tape's size once per
+/// level (128 levels of a 30 MiB tape are more than wasm's 4 GiB).
+const PRESIZED: usize = 16;
+
 /// Decodes one value that spans the whole of `tape`.
 ///
 /// ```
@@ -165,8 +171,8 @@ impl Reader<'_> {
         }
     }
 
-    /// A length of items that each take at least `width` entries, so that a
-    /// hostile length cannot make the decoder reserve more than the tape holds.
+    /// A length of items that each take at least `width` entries: no longer
+    /// than what is left of the tape.
     fn length(&mut self, width: usize) -> Result<usize> {
         let left = self.tape.len() - self.at;
         self.integer(left / width)
@@ -177,7 +183,7 @@ impl Reader<'_> {
             WORD => Ok(VOCABULARY[self.integer(VOCABULARY.len() - 1)?].to_owned()),
             TEXT => {
                 let n = self.length(1)?;
-                let mut units = Vec::with_capacity(n);
+                let mut units = Vec::with_capacity(n.min(PRESIZED));
                 for _ in 0..n {
                     units.push(self.integer(0xFFFF)? as u16);
                 }
@@ -204,7 +210,7 @@ impl Reader<'_> {
             NUMBER => Value::Number(self.next()?),
             ARRAY => {
                 let n = self.length(1)?;
-                let mut items = Vec::with_capacity(n);
+                let mut items = Vec::with_capacity(n.min(PRESIZED));
                 for _ in 0..n {
                     items.push(self.value(depth + 1)?);
                 }
@@ -212,7 +218,7 @@ impl Reader<'_> {
             }
             OBJECT => {
                 let n = self.length(3)?;
-                let mut entries = Vec::with_capacity(n);
+                let mut entries = Vec::with_capacity(n.min(PRESIZED));
                 for _ in 0..n {
                     let key_token = self.integer(TEXT)?;
                     let key = self.string(key_token)?;

@@ -176,8 +176,8 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
     [slab({ deep }), 'deep[0][0][0][0][0][0][0]: nested more than 8 levels deep (a cycle?)'],
     [slab({ big: new Array(70000).fill(0) }), 'big: too long: 70000 elements'],
     [slab({ many: Array.from({ length: 300 }, () => new Array(300).fill(0)) }), 'problem: too large: more than 65536 values'],
-    // A string crosses as its code units, one tape entry each: the tape's bound applies.
-    [slab({ kind: 'x'.repeat(5_000_000) }), 'problem: too large: more than 4194304 entries encoded'],
+    // 20,000 strings of 256 code units or more: more tape entries than the bound.
+    [slab({ many: new Array(20_000).fill('y'.repeat(300)) }), 'problem: too large: more than 4194304 entries encoded'],
     [slab({ samples: 10n }), 'samples: expected a number, got a BigInt'],
     [slab({ samples: Symbol('s') }), 'samples: expected plain data, got a symbol'],
     [slab({ samples: () => 9 }), 'samples: expected plain data, got a function'],
@@ -191,6 +191,24 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
   for (const [problem, message] of cases) assertRejected(problem, message);
   // A transparent Proxy is read like its target.
   assertSameAs(new Proxy(slab(), {}), slab(), 'Proxy');
+});
+
+// Regression (review of the tape, session 7): a string of 2.1 million characters
+// or more hit the tape's bound and lost its field ("problem: too large"); a string
+// crosses as at most its first 256 code units, and the message quotes at most
+// 40 characters, so every long string gets the message a short long one gets.
+test('very long strings and keys are rejected at their field, whatever their length', () => {
+  const message = (problem) => outcome(() => solve(problem)).error?.message;
+  for (const length of [300, 2_100_000, 5_000_000]) {
+    const kind = message(slab({ kind: 'x'.repeat(length) }));
+    assert.equal(kind, 'kind: expected one of "geodesic", "minimum-acceleration", got the string "xxxxxxxxxxxxxxxxxxxxxxxx"…', `${length}`);
+    const key = message(withEnd({ ['k'.repeat(length)]: 1 }));
+    assert.equal(key, message(withEnd({ ['k'.repeat(300)]: 1 })), `${length}`);
+    assert.match(key, /^end\."k{40}"…: unknown field; expected one of /);
+  }
+  // A cut through a surrogate pair past the quoted part changes nothing either.
+  const emoji = '😀'.repeat(200); // 400 code units
+  assert.equal(message(slab({ kind: emoji })), `kind: expected one of "geodesic", "minimum-acceleration", got the string "${'😀'.repeat(24)}"…`);
 });
 
 test('a getter that calls solve() itself does not disturb the outer problem', () => {
