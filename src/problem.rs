@@ -154,10 +154,10 @@ impl std::fmt::Display for MethodChoice {
     }
 }
 
-const KINDS: [&str; 2] = ["geodesic", "minimum-acceleration"];
-const METHODS: [&str; 4] = ["auto", "closed-form", "projection", "relaxation"];
-const KINEMATICS: [&str; 2] = ["exact", "truncated-series"];
-const TOP_FIELDS: [&str; 10] = [
+/// Every key and enumerated value of the format, in the groups below; also the
+/// npm crossing's vocabulary ([`crate::value::VOCABULARY`]).
+pub(crate) const NAMES: [&str; 26] = [
+    // The problem's fields.
     "kind",
     "method",
     "body",
@@ -168,15 +168,38 @@ const TOP_FIELDS: [&str; 10] = [
     "tolerance",
     "maxIterations",
     "kinematics",
-];
-const BODY_FIELDS: [&str; 3] = ["inertia", "box", "mass"];
-const END_FIELDS: [&str; 5] = [
+    // The body's.
+    "inertia",
+    "box",
+    "mass",
+    // An end's.
     "rotation",
     "quaternion",
     "position",
     "angularVelocity",
     "velocity",
+    // The values of kind, method and kinematics.
+    "geodesic",
+    "minimum-acceleration",
+    "auto",
+    "closed-form",
+    "projection",
+    "relaxation",
+    "exact",
+    "truncated-series",
 ];
+
+/// `NAMES[from..to]`, in a constant.
+const fn names(from: usize, to: usize) -> &'static [&'static str] {
+    NAMES.split_at(to).0.split_at(from).1
+}
+
+const TOP_FIELDS: &[&str] = names(0, 10);
+const BODY_FIELDS: &[&str] = names(10, 13);
+const END_FIELDS: &[&str] = names(13, 18);
+const KINDS: &[&str] = names(18, 20);
+const METHODS: &[&str] = names(20, 24);
+const KINEMATICS: &[&str] = names(24, 26);
 
 /// A validated problem: everything a solver needs, checked.
 ///
@@ -272,18 +295,18 @@ impl Problem {
 
     /// Validates a problem given as a [`Value`] tree (from JSON or from a JS object).
     pub fn from_value(value: &Value) -> Result<Problem> {
-        let top = Fields::new("", "problem", value, &TOP_FIELDS)?;
+        let top = Fields::new("", "problem", value, TOP_FIELDS)?;
 
         let kind = match top.required("kind") {
-            None => return Err(missing("kind", &one_of(&KINDS))),
-            Some(v) => match choice("kind", v, &KINDS)? {
+            None => return Err(missing("kind", &one_of(KINDS))),
+            Some(v) => match choice("kind", v, KINDS)? {
                 0 => Kind::Geodesic,
                 _ => Kind::MinimumAcceleration,
             },
         };
         let method = match top.get("method") {
             None => MethodChoice::Auto,
-            Some(v) => match choice("method", v, &METHODS)? {
+            Some(v) => match choice("method", v, METHODS)? {
                 0 => MethodChoice::Auto,
                 1 => MethodChoice::ClosedForm,
                 2 => MethodChoice::Projection,
@@ -325,7 +348,7 @@ impl Problem {
             },
             kinematics: match top.get("kinematics") {
                 None => defaults.kinematics,
-                Some(v) => match choice("kinematics", v, &KINEMATICS)? {
+                Some(v) => match choice("kinematics", v, KINEMATICS)? {
                     0 => Kinematics::Exact,
                     _ => Kinematics::TruncatedSeries,
                 },
@@ -445,18 +468,18 @@ mod tests {
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("", "abc"), 3);
         assert_eq!(
-            suggestion("angularVelocty", &END_FIELDS),
+            suggestion("angularVelocty", END_FIELDS),
             Some("angularVelocity")
         );
         assert_eq!(
-            suggestion("max_iterations", &TOP_FIELDS),
+            suggestion("max_iterations", TOP_FIELDS),
             Some("maxIterations")
         );
         assert_eq!(
-            suggestion("maxiterations", &TOP_FIELDS),
+            suggestion("maxiterations", TOP_FIELDS),
             Some("maxIterations")
         );
-        assert_eq!(suggestion("zzz", &TOP_FIELDS), None);
+        assert_eq!(suggestion("zzz", TOP_FIELDS), None);
     }
 
     #[test]

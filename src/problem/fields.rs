@@ -230,7 +230,7 @@ pub(super) fn vector3(field: &str, v: &Value) -> Result<Vector3<f64>> {
 }
 
 pub(super) fn parse_body(v: &Value) -> Result<Body> {
-    let fields = Fields::new("body", "body", v, &BODY_FIELDS)?;
+    let fields = Fields::new("body", "body", v, BODY_FIELDS)?;
     let mass = match fields.required("mass") {
         None => return Err(missing("body.mass", "a positive number")),
         Some(v) => number("body.mass", v)?,
@@ -288,7 +288,7 @@ pub(super) fn parse_endpoint(name: &str, v: Option<&Value>, kind: Kind) -> Resul
             "an object with \"rotation\" or \"quaternion\", and \"position\"",
         ));
     };
-    let fields = Fields::new(name, name, v, &END_FIELDS)?;
+    let fields = Fields::new(name, name, v, END_FIELDS)?;
     let path = |key: &'static str| endpoint_path(name, key);
 
     let rotation = match (fields.get("rotation"), fields.get("quaternion")) {

@@ -34,37 +34,11 @@ const OBJECT: usize = 5;
 const WORD: usize = 6;
 const TEXT: usize = 7;
 
-/// The problem format's keys and enumerated values, spelled by index on the
-/// tape. npm/api.js reads them once through `resultNames()`. A string missing
-/// here still works (spelled out as code units), only more slowly.
-pub const VOCABULARY: [&str; 26] = [
-    "kind",
-    "method",
-    "body",
-    "start",
-    "end",
-    "samples",
-    "mesh",
-    "tolerance",
-    "maxIterations",
-    "kinematics",
-    "inertia",
-    "mass",
-    "box",
-    "rotation",
-    "quaternion",
-    "position",
-    "angularVelocity",
-    "velocity",
-    "geodesic",
-    "minimum-acceleration",
-    "auto",
-    "closed-form",
-    "projection",
-    "relaxation",
-    "exact",
-    "truncated-series",
-];
+/// The problem format's keys and enumerated values ([`crate::problem`]'s own
+/// list), spelled by index on the tape. npm/api.js reads them once through
+/// `resultNames()`. A string missing here would still work (spelled out as
+/// code units), only more slowly.
+pub const VOCABULARY: [&str; 26] = crate::problem::NAMES;
 
 /// Deepest nesting of arrays and objects: the decoder recurses, and a hostile
 /// tape must not exhaust the stack.
