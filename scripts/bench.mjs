@@ -28,10 +28,14 @@ const boundary = {
 const cube = { inertia: [4, 4, 4], mass: 12 };
 const slab = { inertia: [52, 4, 52], mass: 12 };
 
-/** The benchmark cases: each method at samples 101 and 1001; the relaxation at mesh 1000 and 10000. */
+/**
+ * The benchmark cases: each method at samples 101 and 1001; the relaxation at mesh 1000 and 10000;
+ * and, for reference only (no target), the closed form and the projection at 2 samples, which is
+ * the fixed cost of a call.
+ */
 export function cases() {
   const list = [];
-  const add = (name, problem) => list.push({ name, problem: { ...boundary, ...problem } });
+  const add = (name, problem, reference = false) => list.push({ name, problem: { ...boundary, ...problem }, reference });
   for (const samples of [101, 1001]) {
     add(`closed form, cube geodesic, samples ${samples}`, { kind: 'geodesic', method: 'closed-form', body: cube, samples });
     add(`projection, slab geodesic, samples ${samples}`, { kind: 'geodesic', method: 'projection', body: slab, samples });
@@ -43,6 +47,9 @@ export function cases() {
     add(`relaxation, slab geodesic, mesh ${mesh}`, { kind: 'geodesic', method: 'relaxation', body: slab, samples: 101, mesh });
     add(`relaxation, cube min. acceleration, mesh ${mesh}`, { kind: 'minimum-acceleration', method: 'relaxation', body: cube, samples: 101, mesh });
   }
+  add('closed form, cube geodesic, samples 2 (per call)', { kind: 'geodesic', method: 'closed-form', body: cube, samples: 2 }, true);
+  add('projection, slab geodesic, samples 2 (per call)', { kind: 'geodesic', method: 'projection', body: slab, samples: 2 }, true);
+  add('projection, cube min. acceleration, samples 2 (per call)', { kind: 'minimum-acceleration', method: 'projection', body: cube, samples: 2 }, true);
   return only ? list.filter(({ name }) => name.includes(only)) : list;
 }
 
@@ -196,12 +203,21 @@ export async function bench() {
         `${(m / baseMarginal).toFixed(2)}× the baseline's ${(baseMarginal * 1e9).toFixed(0)} ns`,
     );
   }
+  for (const kind of ['slab geodesic', 'cube min. acceleration']) {
+    const perCall = wasm[`projection, ${kind}, samples 2 (per call)`]?.solveInto;
+    if (perCall === undefined) continue;
+    console.log(
+      `- (for reference) projection (${kind}) per call (a 2-sample solveInto): ${format(perCall)}, ` +
+        `${(perCall / baseline[101]).toFixed(2)}× the baseline's whole 101-sample call`,
+    );
+  }
   const slab101 = wasm['relaxation, slab geodesic, samples 101']?.solve;
   if (slab101 !== undefined) check(slab101 <= 0.3e-3, `relaxation slab geodesic, samples 101 ≤ 0.3 ms: ${format(slab101)}`);
   // wasm's solve parses a JS object; the native figure that does the same work parses JSON text.
   for (const [key, label] of [['parseAndSolve', 'native parse + solve'], ['solve', 'native solve of a parsed problem']]) {
     let worst = ['', 0];
-    for (const { name } of list) {
+    for (const { name, reference } of list) {
+      if (reference) continue;
       const r = wasm[name].solve / native[name][key];
       if (r > worst[1]) worst = [name, r];
     }
