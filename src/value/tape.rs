@@ -11,7 +11,7 @@
 //! | 4 | n, then n values | an array |
 //! | 5 | n, then n (key, value) pairs; a key is a string token | an object |
 //! | 6 | an index into [`VOCABULARY`] | a string of the problem format |
-//! | 7 | n, then n UTF-16 code units | any other string |
+//! | 7 | n, then n UTF-16 code units | any other string (npm/encode.js sends at most 256) |
 //!
 //! Every key and enumerated value of the problem format is in [`VOCABULARY`],
 //! so a valid problem is all numbers and small integers: nothing to compare
