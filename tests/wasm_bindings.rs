@@ -13,20 +13,9 @@ use js_sys::Float64Array;
 use se3_motion::{Error, Problem, Value};
 use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
-use wasm_support::{js, solve_into_value, solve_json, solve_value, thrown, unpack, value, with};
-
-const SLAB: &str = r#"{ "kind": "geodesic", "method": "projection",
-  "body": { "inertia": [52, 4, 52], "mass": 12 },
-  "start": { "rotation": [0, 0, 0], "position": [0, 0, 0] },
-  "end": { "rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966], "position": [8, 10, 12] },
-  "samples": 21 }"#;
-
-const CUBE: &str = r#"{ "kind": "minimum-acceleration", "method": "projection",
-  "body": { "inertia": [4, 4, 4], "mass": 12 },
-  "start": { "rotation": [0, 0, 0], "position": [0, 0, 0], "angularVelocity": [1, 2, 3], "velocity": [1, 1, 1] },
-  "end": { "rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966], "position": [8, 10, 12],
-           "angularVelocity": [2, 1, 1], "velocity": [1, 5, 3] },
-  "samples": 21 }"#;
+use wasm_support::{
+    js, solve_into_value, solve_json, solve_value, thrown, unpack, value, with, CUBE, SLAB,
+};
 
 /// The core's error for a value tree (parse, then solve).
 fn core_error(value: &Value) -> Error {

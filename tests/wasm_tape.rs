@@ -14,20 +14,18 @@ use se3_motion::wasm::{self, packed};
 use se3_motion::{Problem, Value};
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::wasm_bindgen_test;
-use wasm_support::{assert_is_motion, error_of, solve_value, thrown, unpack, value, with};
+use wasm_support::{
+    assert_is_motion, error_of, solve_value, thrown, unpack, value, with, CUBE, SLAB,
+};
 
-const SLAB: &str = r#"{"kind": "geodesic", "method": "projection",
-  "body": {"inertia": [52, 4, 52], "mass": 12},
-  "start": {"rotation": [0, 0, 0], "position": [0, 0, 0]},
-  "end": {"rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966], "position": [8, 10, 12]},
-  "samples": 21}"#;
-
-const CUBE: &str = r#"{"kind": "minimum-acceleration", "method": "relaxation",
-  "body": {"inertia": [4, 4, 4], "mass": 12},
-  "start": {"rotation": [0, 0, 0], "position": [0, 0, 0], "angularVelocity": [1, 2, 3], "velocity": [1, 1, 1]},
-  "end": {"rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966], "position": [8, 10, 12],
-          "angularVelocity": [2, 1, 1], "velocity": [1, 5, 3]},
-  "samples": 21}"#;
+/// [`CUBE`] by the relaxation.
+fn cube_by_relaxation() -> String {
+    with(
+        CUBE,
+        r#""method": "projection""#,
+        r#""method": "relaxation""#,
+    )
+}
 
 /// A tape solves exactly as the core solves the tree it encodes, through
 /// `solveTape` and `solveIntoTape`; or fails with the core's error.
@@ -94,9 +92,9 @@ fn names_are_the_cores() {
 #[wasm_bindgen_test]
 fn the_vocabulary_covers_the_problem_format() {
     let everything = [
-        CUBE,
+        &cube_by_relaxation(),
         &with(
-            CUBE,
+            &cube_by_relaxation(),
             r#""samples": 21"#,
             r#""samples": 21, "mesh": 40, "tolerance": 1e-9, "maxIterations": 30, "kinematics": "truncated-series""#,
         ),
@@ -176,15 +174,7 @@ fn decode_words_only(tape: &[f64]) -> bool {
 
 #[wasm_bindgen_test]
 fn valid_problems_are_the_core_motion_bit_for_bit() {
-    for json in [
-        SLAB,
-        CUBE,
-        &with(
-            CUBE,
-            r#""method": "relaxation""#,
-            r#""method": "projection""#,
-        ),
-    ] {
+    for json in [SLAB, CUBE, &cube_by_relaxation()] {
         assert_tree_as_core(&value(json));
         // And the tree is the one the native JSON reader makes.
         let motion = se3_motion::solve(&Problem::from_json(json).expect("valid")).expect("solves");

@@ -9,6 +9,21 @@ use se3_motion::wasm::{self, packed};
 use se3_motion::Value;
 use wasm_bindgen::{JsCast, JsValue};
 
+/// The paper's slab geodesic (section 5) at 21 samples, by the projection.
+pub const SLAB: &str = r#"{ "kind": "geodesic", "method": "projection",
+  "body": { "inertia": [52, 4, 52], "mass": 12 },
+  "start": { "rotation": [0, 0, 0], "position": [0, 0, 0] },
+  "end": { "rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966], "position": [8, 10, 12] },
+  "samples": 21 }"#;
+
+/// The paper's cube minimum-acceleration problem at 21 samples, by the projection.
+pub const CUBE: &str = r#"{ "kind": "minimum-acceleration", "method": "projection",
+  "body": { "inertia": [4, 4, 4], "mass": 12 },
+  "start": { "rotation": [0, 0, 0], "position": [0, 0, 0], "angularVelocity": [1, 2, 3], "velocity": [1, 1, 1] },
+  "end": { "rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966], "position": [8, 10, 12],
+           "angularVelocity": [2, 1, 1], "velocity": [1, 5, 3] },
+  "samples": 21 }"#;
+
 /// A JSON text as the value tree npm/encode.js would read from the same JS value.
 pub fn value(json: &str) -> Value {
     serde_json::from_str(json).unwrap_or_else(|e| panic!("test JSON: {e}: {json}"))
