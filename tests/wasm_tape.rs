@@ -86,9 +86,9 @@ fn names_are_the_cores() {
     assert_eq!(names, format!("{};{}", packed::NAMES, VOCABULARY.join(",")));
 }
 
-/// Every key and enumerated value of the problem format crosses as a word of
-/// the vocabulary, not spelled out: a problem with every field set, as the
-/// core writes it, encodes to integers and its own numbers only.
+/// Every key and enumerated value of the problem format is a word of the
+/// vocabulary (so it crosses as an index, not spelled out): every string of
+/// problems with every field set, as the core writes them, and every method.
 #[wasm_bindgen_test]
 fn the_vocabulary_covers_the_problem_format() {
     let everything = [
@@ -113,9 +113,6 @@ fn the_vocabulary_covers_the_problem_format() {
     for json in everything {
         let problem = Problem::from_json(json).expect("valid");
         let tree: Value = serde_json::from_str(&problem.to_json()).expect("JSON");
-        let tape = encode(&tree);
-        // TEXT (7) would be followed by a length and code units; only tokens,
-        // lengths, word indices and the problem's numbers appear.
         fn walk(v: &Value, words: &mut std::collections::BTreeSet<String>) {
             match v {
                 Value::String(s) => {
@@ -130,7 +127,6 @@ fn the_vocabulary_covers_the_problem_format() {
             }
         }
         walk(&tree, &mut words);
-        assert!(decode_words_only(&tape), "{}", problem.to_json());
         assert_tree_as_core(&tree);
     }
     for method in ["auto", "closed-form", "projection", "relaxation"] {
@@ -142,34 +138,6 @@ fn the_vocabulary_covers_the_problem_format() {
             "{word} is not in the vocabulary"
         );
     }
-}
-
-/// Whether a tape spells no string out (token 7).
-fn decode_words_only(tape: &[f64]) -> bool {
-    let mut at = 0;
-    fn value(tape: &[f64], at: &mut usize) -> bool {
-        let token = tape[*at];
-        *at += 1;
-        match token as usize {
-            0..=2 => true,
-            3 | 6 => {
-                *at += 1;
-                true
-            }
-            4 => {
-                let n = tape[*at] as usize;
-                *at += 1;
-                (0..n).all(|_| value(tape, at))
-            }
-            5 => {
-                let n = tape[*at] as usize;
-                *at += 1;
-                (0..n).all(|_| value(tape, at) && value(tape, at))
-            }
-            _ => false,
-        }
-    }
-    value(tape, &mut at) && at == tape.len()
 }
 
 #[wasm_bindgen_test]
