@@ -97,19 +97,110 @@ function copyOut(memory, offset, length) {
   return new Float64Array(new Float64Array(memory, offset, length)); // the copy constructor: fastest in V8
 }
 
+/** The motion's arrays in header order (H_ARRAYS + i), with their numbers per sample. */
+const ARRAYS = [
+  ['times', 1],
+  ['poses', 16],
+  ['positions', 3],
+  ['quaternions', 4],
+  ['rotationVectors', 3],
+  ['angularVelocities', 3],
+  ['velocities', 3],
+];
+const ARRAY_NAMES = ARRAYS.map(([name]) => name);
+
 /** The whole motion from a solveTape header: scalars, then the seven arrays, each copied once. */
 function motion(h) {
   const out = scalars(h);
   const n = h[H_SAMPLES];
-  const memory = h.buffer;
-  out.times = copyOut(memory, h[H_ARRAYS], n);
-  out.poses = copyOut(memory, h[H_ARRAYS + 1], 16 * n);
-  out.positions = copyOut(memory, h[H_ARRAYS + 2], 3 * n);
-  out.quaternions = copyOut(memory, h[H_ARRAYS + 3], 4 * n);
-  out.rotationVectors = copyOut(memory, h[H_ARRAYS + 4], 3 * n);
-  out.angularVelocities = copyOut(memory, h[H_ARRAYS + 5], 3 * n);
-  out.velocities = copyOut(memory, h[H_ARRAYS + 6], 3 * n);
+  ARRAYS.forEach(([name, stride], i) => {
+    out[name] = copyOut(h.buffer, h[H_ARRAYS + i], stride * n);
+  });
   return out;
+}
+
+// The caller's buffers of solveInto(problem, { … }) are checked and written through
+// the intrinsics, so that no user code (a shadowing `length` or `set`) runs between
+// the solve and the copies, while the header and the arrays are views of wasm memory.
+const TypedArrayPrototype = Object.getPrototypeOf(Float64Array.prototype);
+const typedArrayName = Object.getOwnPropertyDescriptor(TypedArrayPrototype, Symbol.toStringTag).get;
+const typedArrayLength = Object.getOwnPropertyDescriptor(TypedArrayPrototype, 'length').get;
+const typedArraySet = TypedArrayPrototype.set;
+
+function bufferError(field, reason) {
+  return new Se3MotionError(`${field}: ${reason}`, { field, code: 'invalid-input' });
+}
+
+/** An object literal (any realm's `Object.prototype`, or none): the buffers form of solveInto. */
+function isPlainObject(value) {
+  if (typeof value !== 'object' || value === null) return false;
+  try {
+    const prototype = Object.getPrototypeOf(value); // throws on a revoked Proxy
+    return prototype === null || Object.getPrototypeOf(prototype) === null;
+  } catch {
+    return false; // the poses form then describes it
+  }
+}
+
+/**
+ * The buffers given in `target`, as [header index, stride, name, array] (null and
+ * undefined mean absent), or the error of the first unreadable or unknown one.
+ * Read before the problem is encoded: a getter here is user code, and may even
+ * call solve() itself.
+ */
+function readBuffers(target) {
+  let keys;
+  try {
+    keys = Object.keys(target);
+  } catch {
+    return { failure: bufferError('buffers', 'cannot be read (a Proxy trap threw)') };
+  }
+  const buffers = [];
+  for (const key of keys) {
+    const index = ARRAY_NAMES.indexOf(key);
+    if (index < 0) return { failure: bufferError(key, `unknown buffer; expected one of ${ARRAY_NAMES.join(', ')}`) };
+    let array;
+    try {
+      array = target[key];
+    } catch {
+      return { failure: bufferError(key, 'cannot be read (its getter threw)') };
+    }
+    if (array !== undefined && array !== null) buffers.push([index, ARRAYS[index][1], key, array]);
+  }
+  return { buffers };
+}
+
+/** What a value that is not a Float64Array is, for the message. */
+function describe(value, stride) {
+  let array = false;
+  try {
+    array = Array.isArray(value); // throws on a revoked Proxy
+  } catch {
+    // described as an object
+  }
+  if (array) return `an Array (use new Float64Array(${stride} * samples))`;
+  if (ArrayBuffer.isView(value)) return 'another kind of typed array or view';
+  if (typeof value === 'object') return 'an object';
+  return `a ${typeof value === 'bigint' ? 'BigInt' : typeof value}`;
+}
+
+/** Checks every buffer against the solved motion's samples, then copies each field into its buffer. */
+function writeBuffers(h, buffers) {
+  const n = h[H_SAMPLES];
+  for (const [, stride, name, array] of buffers) {
+    const expected = `expected a Float64Array of length ${stride} × samples = ${stride * n}`;
+    if (typedArrayName.call(array) !== 'Float64Array') {
+      throw bufferError(name, `${expected}, got ${describe(array, stride)}`);
+    }
+    const length = typedArrayLength.call(array);
+    if (length !== stride * n) {
+      const detached = length === 0 ? ' (is its buffer detached, e.g. transferred to a worker?)' : '';
+      throw bufferError(name, `${expected}, got a Float64Array of length ${length}${detached}`);
+    }
+  }
+  for (const [index, stride, , array] of buffers) {
+    typedArraySet.call(array, new Float64Array(h.buffer, h[H_ARRAYS + index], stride * n));
+  }
 }
 
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
@@ -126,17 +217,27 @@ export function solve(problem) {
 }
 
 /**
- * Solves a problem and writes only the poses (16 numbers per sample, column-major)
- * into `poses`, a Float64Array of length 16·samples; returns the scalar fields.
+ * Solves a problem without allocating result arrays; returns the scalar fields.
+ * `target` is either the poses buffer (a Float64Array of length 16·samples) or
+ * an object of caller buffers for any of the motion's arrays, each a
+ * Float64Array of length stride·samples (see index.d.ts). Every buffer is
+ * checked before any is written.
  */
-export function solveInto(problem, poses) {
+export function solveInto(problem, target) {
   if (!ready) throw notReady();
+  const read = isPlainObject(target) ? readBuffers(target) : undefined;
   const { tape, emptyViews } = encodeProblem(problem);
+  const buffers = read?.buffers;
+  // The poses alone need no other array: the solver then writes them straight into the buffer
+  // (and checks it, with the messages of the poses form).
+  const posesOnly = read === undefined || (buffers?.length === 1 && buffers[0][2] === 'poses');
   let header;
   try {
-    header = wasm.solveIntoTape(tape, poses);
+    header = posesOnly ? wasm.solveIntoTape(tape, read === undefined ? target : buffers[0][3]) : wasm.solveTape(tape);
   } catch (error) {
-    return rethrow(error, emptyViews);
+    return rethrow(error, emptyViews); // the problem's errors come first
   }
+  if (read?.failure !== undefined) throw read.failure;
+  if (!posesOnly) writeBuffers(header, buffers);
   return scalars(header);
 }

@@ -146,10 +146,31 @@ export class Se3MotionError extends Error {
 export function solve(problem: Problem): Motion;
 
 /**
+ * Caller-owned buffers for {@link solveInto}: any of a motion's arrays, each a `Float64Array`
+ * of length stride · samples (the strides of {@link Motion}: `times` 1, `poses` 16,
+ * `quaternions` 4, the others 3). `null` or `undefined` means not wanted; any other key is an error.
+ */
+export interface MotionBuffers {
+  times?: Float64Array | null;
+  poses?: Float64Array | null;
+  positions?: Float64Array | null;
+  quaternions?: Float64Array | null;
+  rotationVectors?: Float64Array | null;
+  angularVelocities?: Float64Array | null;
+  velocities?: Float64Array | null;
+}
+
+/**
  * Solves a problem and writes only the poses into `poses` (length 16 · samples),
  * without allocating result arrays; returns the scalar fields.
  */
 export function solveInto(problem: Problem, poses: Float64Array): MotionSummary;
+/**
+ * Solves a problem and writes the arrays asked for into the caller's buffers (an object
+ * literal, see {@link MotionBuffers}), without allocating result arrays; returns the scalar
+ * fields. Every buffer is checked, after the problem, before any is written.
+ */
+export function solveInto(problem: Problem, buffers: MotionBuffers): MotionSummary;
 
 /** The instance type of the global constructor `K` where the environment's types declare it, else `never`. */
 type GlobalInstance<K extends string> = typeof globalThis extends { [P in K]: { prototype: infer T } } ? T : never;

@@ -147,22 +147,37 @@ export async function bench() {
   for (let round = 0; round < ROUNDS; round++) {
     for (const { name, problem } of list) {
       const poses = new Float64Array(16 * problem.samples);
+      const n = problem.samples;
+      const buffers = {
+        times: new Float64Array(n),
+        poses: new Float64Array(16 * n),
+        positions: new Float64Array(3 * n),
+        quaternions: new Float64Array(4 * n),
+        rotationVectors: new Float64Array(3 * n),
+        angularVelocities: new Float64Array(3 * n),
+        velocities: new Float64Array(3 * n),
+      };
       collect();
       solve(problem); // fails loudly here rather than inside a timing loop
       record(`${name}/solve`, () => solve(problem));
       collect();
       record(`${name}/solveInto`, () => solveInto(problem, poses));
+      collect();
+      // Every array of solve, into the caller's buffers: solve's work without its fresh arrays.
+      record(`${name}/solveIntoAll`, () => solveInto(problem, buffers));
     }
     for (const samples of [101, 1001]) record(`three/${samples}`, baselines[samples]);
   }
   for (const { name, problem } of list) {
     const solveS = median(batches.get(`${name}/solve`));
     const intoS = median(batches.get(`${name}/solveInto`));
-    wasm[name] = { solve: solveS, solveInto: intoS };
+    const allS = median(batches.get(`${name}/solveIntoAll`));
+    wasm[name] = { solve: solveS, solveInto: intoS, solveIntoAll: allS };
     const n = native[name];
     rows.push(
-      `| ${name} | ${format(solveS)} | ${format(intoS)} | ${format(n.solve)} | ${format(n.solveInto)} | ` +
+      `| ${name} | ${format(solveS)} | ${format(intoS)} | ${format(allS)} | ${format(n.solve)} | ${format(n.solveInto)} | ` +
         `${format(n.parseAndSolve)} | ${(solveS / n.solve).toFixed(2)}× (${(solveS / n.parseAndSolve).toFixed(2)}×) | ` +
+        `${(allS / n.solve).toFixed(2)}× (${(allS / n.parseAndSolve).toFixed(2)}×) | ` +
         `${((intoS / problem.samples) * 1e9).toFixed(0)} ns |`,
     );
   }
@@ -171,9 +186,9 @@ export async function bench() {
 
   console.log(`\n### se3-motion benchmark (Node ${process.version}, medians of ${ROUNDS} interleaved rounds)\n`);
   console.log(
-    '| case | wasm solve | wasm solveInto | native solve | native solve_poses_into | native parse + solve | wasm/native (parse + solve) | wasm solveInto per pose |',
+    '| case | wasm solve | wasm solveInto | wasm solveInto, all 7 arrays | native solve | native solve_poses_into | native parse + solve | wasm/native (parse + solve) | all 7 arrays into buffers / native solve (parse + solve) | wasm solveInto per pose |',
   );
-  console.log('| --- | --- | --- | --- | --- | --- | --- | --- |');
+  console.log('| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
   for (const row of rows) console.log(row);
   console.log(`\n| three.js baseline (slerp + lerp + compose into Float64Array) | per call | per pose |`);
   console.log('| --- | --- | --- |');
@@ -223,6 +238,17 @@ export async function bench() {
     }
     check(worst[1] <= 1.6, `wasm solve ≤ 1.6× ${label}: worst ${worst[1].toFixed(2)}× (${worst[0]})`);
   }
+  // The same outputs without fresh JS arrays, which V8 pays for and native code does not.
+  let worstAll = ['', 0];
+  for (const { name, reference } of list) {
+    if (reference) continue;
+    const r = wasm[name].solveIntoAll / native[name].parseAndSolve;
+    if (r > worstAll[1]) worstAll = [name, r];
+  }
+  console.log(
+    `- (for reference) wasm solveInto of all 7 arrays into the caller's buffers against native parse + solve: ` +
+      `worst ${worstAll[1].toFixed(2)}× (${worstAll[0]})`,
+  );
   for (const kind of ['slab geodesic', 'cube min. acceleration']) {
     const [fine, coarse] = [wasm[`relaxation, ${kind}, mesh 10000`], wasm[`relaxation, ${kind}, mesh 1000`]];
     if (!fine || !coarse) continue;

@@ -1,4 +1,4 @@
-// 100,000 solves (valid and invalid, solve and solveInto) leave memory flat:
+// 100,000 solves (valid and invalid, solve and both forms of solveInto) leave memory flat:
 // wasm linear memory exactly (the allocator never returns memory, so any leak
 // would grow it), the JS heap and RSS within a few MB after GC.
 import assert from 'node:assert/strict';
@@ -31,12 +31,14 @@ const problems = [
 ];
 const relaxation = slabProblem({ method: 'relaxation', samples: 11 });
 const poses = new Float64Array(16 * 11);
+const buffers = { quaternions: new Float64Array(4 * 11), positions: new Float64Array(3 * 11) };
 
 function round(count) {
   for (let n = 0; n < count; n++) {
     const problem = problems[n % problems.length];
     try {
       if (n % 5 === 0) solveInto(problem, poses);
+      else if (n % 5 === 1) solveInto(problem, buffers);
       else solve(problem);
     } catch (error) {
       if (error.name !== 'Se3MotionError') throw error;

@@ -80,3 +80,134 @@ test('a detached buffer (transferred to a worker) is reported as possibly detach
     message: /got a Float64Array of length 0 \(is its buffer detached/,
   });
 });
+
+// solveInto(problem, { poses, quaternions, … }): any of the motion's arrays into the caller's buffers.
+const STRIDES = { times: 1, poses: 16, positions: 3, quaternions: 4, rotationVectors: 3, angularVelocities: 3, velocities: 3 };
+
+/** One NaN-filled buffer per named array, for `samples` samples. */
+function buffersFor(names, samples) {
+  return Object.fromEntries(names.map((name) => [name, new Float64Array(STRIDES[name] * samples).fill(NaN)]));
+}
+
+for (const [name, problem] of paperProblems()) {
+  test(`solveInto with buffers writes every array of solve, bit for bit, and its scalars: ${name}`, () => {
+    const motion = solve(problem);
+    const buffers = buffersFor(Object.keys(STRIDES), problem.samples);
+    const summary = solveInto(problem, buffers);
+    for (const key of Object.keys(STRIDES)) assert.deepEqual(buffers[key], motion[key], key);
+    for (const key of ['kind', 'method', 'samples', 'energy', 'iterations', 'residual', 'mesh', 'branch', 'minSingularValue']) {
+      assert.equal(summary[key], motion[key], key);
+    }
+  });
+}
+
+test('solveInto with buffers writes only the arrays given; null and undefined mean absent', () => {
+  const problem = cubeProblem({ samples: 17, method: 'projection' });
+  const motion = solve(problem);
+  for (const names of [['quaternions', 'positions'], ['poses'], ['times'], ['rotationVectors', 'velocities', 'angularVelocities']]) {
+    const buffers = { ...buffersFor(names, 17), poses: names.includes('poses') ? undefined : null };
+    if (names.includes('poses')) buffers.poses = new Float64Array(16 * 17);
+    const summary = solveInto(problem, buffers);
+    assert.equal(summary.energy, motion.energy);
+    for (const key of names) assert.deepEqual(buffers[key], motion[key], `${names}: ${key}`);
+  }
+  // No buffer at all: the scalars alone.
+  assert.deepEqual(solveInto(problem, {}), solveInto(problem, { times: undefined }));
+  assert.equal(solveInto(problem, {}).energy, motion.energy);
+  // An object without a prototype is a buffers object too.
+  const bare = Object.assign(Object.create(null), buffersFor(['positions'], 17));
+  solveInto(problem, bare);
+  assert.deepEqual(bare.positions, motion.positions);
+});
+
+test('a frame loop of three.js-style quaternion and position updates reuses its buffers', () => {
+  const buffers = buffersFor(['quaternions', 'positions'], 31);
+  for (let frame = 0; frame < 20; frame++) {
+    const problem = slabProblem({ samples: 31, method: 'projection' });
+    problem.end.position = [frame, 1, 2];
+    solveInto(problem, buffers);
+    assert.deepEqual([...buffers.positions.subarray(90, 93)], [frame, 1, 2]);
+    const q = buffers.quaternions.subarray(120, 124);
+    assert.ok(Math.abs(Math.hypot(...q) - 1) < 1e-15);
+  }
+});
+
+test('bad buffers throw a Se3MotionError on the buffer field, after the problem is checked, and write nothing', () => {
+  const problem = slabProblem({ samples: 5 });
+  const fresh = () => buffersFor(['positions', 'quaternions'], 5);
+  const cases = [
+    [{ quaternion: new Float64Array(20) }, 'quaternion', /^quaternion: unknown buffer; expected one of times, poses, positions/],
+    [{ quaternions: [0, 0, 0, 1] }, 'quaternions', /^quaternions: expected a Float64Array of length 4 × samples = 20, got an Array/],
+    [{ quaternions: new Float32Array(20) }, 'quaternions', /got another kind of typed array or view$/],
+    [{ quaternions: new Float64Array(19) }, 'quaternions', /got a Float64Array of length 19$/],
+    [{ velocities: new Proxy(new Float64Array(15), {}) }, 'velocities', /got an object$/],
+    [{ times: Object.create(Float64Array.prototype) }, 'times', /got an object$/],
+    [{ times: 5 }, 'times', /got a number$/],
+    [{ times: 'times' }, 'times', /got a string$/],
+    [{ times: () => {} }, 'times', /got a function$/],
+    [{ times: 5n }, 'times', /got a BigInt$/],
+    [{ get times() { throw new Error('hostile'); } }, 'times', /^times: cannot be read \(its getter threw\)$/],
+    [{ poses: [] }, 'poses', /^poses: expected a Float64Array of length 16 × samples = 80, got an Array/],
+    [{ poses: new Float64Array(80), velocities: new Float64Array(14) }, 'velocities', /length 14$/],
+  ];
+  for (const [index, [extra, field, message]] of cases.entries()) {
+    const good = fresh();
+    const buffers = { ...good };
+    Object.defineProperties(buffers, Object.getOwnPropertyDescriptors(extra));
+    assert.throws(
+      () => solveInto(problem, buffers),
+      (error) => error instanceof Se3MotionError && error.field === field && error.code === 'invalid-input' && message.test(error.message),
+      `case ${index}`,
+    );
+    // The good buffers beside the bad one were not written either.
+    assert.ok(good.positions.every(Number.isNaN) && good.quaternions.every(Number.isNaN), `case ${index} wrote`);
+  }
+  // A shadowing length or set is not consulted: the intrinsics check and write the array.
+  const shadowed = new Float64Array(20).fill(NaN);
+  Object.defineProperty(shadowed, 'length', { get() { throw new Error('hostile length'); } });
+  Object.defineProperty(shadowed, 'set', { value() { throw new Error('hostile set'); } });
+  solveInto(problem, { quaternions: shadowed });
+  assert.deepEqual([...shadowed], [...solve(problem).quaternions]);
+  // The problem's own errors come first.
+  assert.throws(() => solveInto({ ...problem, samples: 0 }, { quaternion: 1 }), { field: 'samples' });
+  // A Proxy whose ownKeys trap throws.
+  const trap = new Proxy({}, { ownKeys() { throw new Error('hostile keys'); } });
+  assert.throws(() => solveInto(problem, trap), { name: 'Se3MotionError', field: 'buffers' });
+  // And the module still works.
+  assert.deepEqual(solveInto(problem, fresh()).energy, solve(problem).energy);
+});
+
+test('a detached buffer in the buffers form is reported as possibly detached', () => {
+  const quaternions = new Float64Array(4 * 5);
+  structuredClone(quaternions.buffer, { transfer: [quaternions.buffer] });
+  assert.throws(() => solveInto(slabProblem({ samples: 5 }), { quaternions }), {
+    name: 'Se3MotionError',
+    field: 'quaternions',
+    message: /got a Float64Array of length 0 \(is its buffer detached/,
+  });
+});
+
+test('a getter of the buffers object may itself call solve without corrupting the outer call', () => {
+  const problem = slabProblem({ samples: 9 });
+  const expected = solve(problem);
+  const inner = cubeProblem({ samples: 3 });
+  const buffers = {
+    get positions() {
+      solve(inner);
+      return this.storage;
+    },
+    storage: undefined,
+  };
+  // `storage` is not a buffer name: rejected, after the getter ran.
+  assert.throws(() => solveInto(problem, buffers), { field: 'storage' });
+  const ok = {
+    store: new Float64Array(27),
+    get positions() {
+      solve(inner);
+      return ok.store;
+    },
+  };
+  Object.defineProperty(ok, 'store', { enumerable: false });
+  solveInto(problem, ok);
+  assert.deepEqual(ok.store, expected.positions);
+});

@@ -2,7 +2,7 @@
 // agrees with the quaternion and position buffers.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { solve } from 'se3-motion';
+import { solve, solveInto } from 'se3-motion';
 import { paperProblems, random, three } from './helpers.mjs';
 
 const THREE = await three();
@@ -69,5 +69,24 @@ test('rigid for arbitrary start rotations and bodies (seeded)', () => {
       continue;
     }
     for (let k = 0; k < 17; k++) assertRigid(matrix.fromArray(motion.poses, 16 * k), `random ${n}, sample ${k}`);
+  }
+});
+
+test("the README's buffers recipe: an Object3D fed quaternions and positions by solveInto has the pose's matrix", () => {
+  const problem = paperProblems()[0][1];
+  const n = problem.samples;
+  const poses = new Float64Array(16 * n);
+  const buffers = { quaternions: new Float64Array(4 * n), positions: new Float64Array(3 * n) };
+  solveInto(problem, poses);
+  solveInto(problem, buffers);
+  const object = new THREE.Object3D();
+  const expected = new THREE.Matrix4();
+  for (let k = 0; k < n; k++) {
+    object.quaternion.fromArray(buffers.quaternions, 4 * k);
+    object.position.fromArray(buffers.positions, 3 * k);
+    object.updateMatrix();
+    expected.fromArray(poses, 16 * k);
+    const worst = Math.max(...object.matrix.elements.map((x, i) => Math.abs(x - expected.elements[i])));
+    assert.ok(worst < 1e-14, `sample ${k}: ${worst}`);
   }
 });

@@ -1,7 +1,7 @@
 // Type-checked against the installed package by types.test.mjs (tsc --noEmit, strict).
 // Each @ts-expect-error line must be an error, or tsc fails: the types are not too loose.
 import { init, solve, solveInto, Se3MotionError } from 'se3-motion';
-import type { InitInput, Motion, MotionSummary, Problem, Method, Kind, Branch, ErrorCode } from 'se3-motion';
+import type { InitInput, Motion, MotionBuffers, MotionSummary, Problem, Method, Kind, Branch, ErrorCode } from 'se3-motion';
 
 await init();
 
@@ -26,6 +26,12 @@ const branch: Branch | undefined = motion.branch;
 const sigma: number | undefined = motion.minSingularValue;
 const summary: MotionSummary = solveInto({ ...problem, body: { box: [2, 10, 2], mass: 12 } }, new Float64Array(16 * 101));
 const energy: number = summary.energy;
+const buffers: MotionBuffers = { quaternions: new Float64Array(4 * 101), positions: new Float64Array(3 * 101), poses: null };
+const fromBuffers: MotionSummary = solveInto(problem, buffers);
+// @ts-expect-error: a misspelt buffer name
+solveInto(problem, { quaternion: new Float64Array(4 * 101) });
+// @ts-expect-error: buffers are Float64Arrays
+solveInto(problem, { positions: new Float32Array(3 * 101) });
 
 try {
   solve(problem);
@@ -76,4 +82,4 @@ solveInto(problem, new Array<number>(1616));
 // @ts-expect-error: the summary has no buffers
 summary.poses;
 
-console.log(sources, poses, method, kind, branch, sigma, energy, badKind, badMethod, both, twoBodies, shortVector, own);
+console.log(sources, poses, method, kind, branch, sigma, energy, fromBuffers, badKind, badMethod, both, twoBodies, shortVector, own);
