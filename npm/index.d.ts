@@ -77,6 +77,12 @@ export interface Problem {
    * only to reproduce the paper's figures.
    */
   kinematics?: 'exact' | 'truncated-series' | Absent;
+  /**
+   * The way round from R(0) to R(1): only that homotopy class. Absent: the cheaper of the two
+   * (relaxation), the short one (closed form, projection). Only the relaxation turns the long
+   * way (`auto` then picks it for isotropic geodesics too).
+   */
+  branch?: Branch | Absent;
 }
 
 /** The scalar fields of a result (all that {@link solveInto} returns). */

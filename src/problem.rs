@@ -32,6 +32,7 @@
 //! | `tolerance` | no, 1e-10 | relaxation Newton tolerance in [[`MIN_TOLERANCE`], [`MAX_TOLERANCE`]] |
 //! | `maxIterations` | no, 50 | relaxation Newton iterations, an integer in 1..=[`MAX_ITERATIONS`] |
 //! | `kinematics` | no, `"exact"` | `"exact"` eq. (7), or `"truncated-series"` eq. (25) to reproduce the paper |
+//! | `branch` | no, the cheaper | `"short"` or `"long"`: the way round from R(0) to R(1), instead of the cheaper of the two (relaxation) or the short one (closed form, projection); see [`Problem::with_branch`] |
 //!
 //! Rules:
 //! - Unknown fields are rejected at every level, and so are duplicate fields.
@@ -72,7 +73,7 @@ use crate::boundary::BoundaryConditions;
 use crate::closed_form::ClosedFormGeodesic;
 use crate::error::{Error, Result};
 use crate::motion::check_samples;
-use crate::motion::{Kind, Method};
+use crate::motion::{Branch, Kind, Method};
 use crate::relaxation::{Kinematics, RelaxationOptions};
 use crate::value::Value;
 use std::str::FromStr;
@@ -156,7 +157,7 @@ impl std::fmt::Display for MethodChoice {
 
 /// Every key and enumerated value of the format, in the groups below; also the
 /// npm crossing's vocabulary ([`crate::value::VOCABULARY`]).
-pub(crate) const NAMES: [&str; 26] = [
+pub(crate) const NAMES: [&str; 29] = [
     // The problem's fields.
     "kind",
     "method",
@@ -168,6 +169,7 @@ pub(crate) const NAMES: [&str; 26] = [
     "tolerance",
     "maxIterations",
     "kinematics",
+    "branch",
     // The body's.
     "inertia",
     "box",
@@ -187,6 +189,9 @@ pub(crate) const NAMES: [&str; 26] = [
     "relaxation",
     "exact",
     "truncated-series",
+    // The values of branch.
+    "short",
+    "long",
 ];
 
 /// `NAMES[from..to]`, in a constant.
@@ -194,12 +199,13 @@ const fn names(from: usize, to: usize) -> &'static [&'static str] {
     NAMES.split_at(to).0.split_at(from).1
 }
 
-const TOP_FIELDS: &[&str] = names(0, 10);
-const BODY_FIELDS: &[&str] = names(10, 13);
-const END_FIELDS: &[&str] = names(13, 18);
-const KINDS: &[&str] = names(18, 20);
-const METHODS: &[&str] = names(20, 24);
-const KINEMATICS: &[&str] = names(24, 26);
+const TOP_FIELDS: &[&str] = names(0, 11);
+const BODY_FIELDS: &[&str] = names(11, 14);
+const END_FIELDS: &[&str] = names(14, 19);
+const KINDS: &[&str] = names(19, 21);
+const METHODS: &[&str] = names(21, 25);
+const KINEMATICS: &[&str] = names(25, 27);
+const BRANCHES: &[&str] = names(27, 29);
 
 /// A validated problem: everything a solver needs, checked.
 ///
@@ -224,6 +230,7 @@ pub struct Problem {
     boundary: BoundaryConditions,
     samples: usize,
     relaxation: RelaxationOptions,
+    branch: Option<Branch>,
 }
 
 impl Problem {
@@ -246,6 +253,7 @@ impl Problem {
             boundary,
             samples: DEFAULT_SAMPLES,
             relaxation: RelaxationOptions::default(),
+            branch: None,
         };
         problem.check_method()?;
         Ok(problem)
@@ -274,6 +282,21 @@ impl Problem {
     pub fn with_samples(self, samples: usize) -> Result<Problem> {
         check_samples(samples)?;
         Ok(Problem { samples, ..self })
+    }
+
+    /// The same problem with the way round fixed: `Some(branch)` solves that
+    /// homotopy class only (π₁(SO(3)) = ℤ₂: short, or long, the other way
+    /// round), `None` (the default) takes the cheaper class (relaxation) or the
+    /// short one (closed form, projection). Only the relaxation turns the long
+    /// way (`auto` then picks it for isotropic geodesics too): `Unsupported` on
+    /// field `branch` for the closed form and the projection. When solved, also
+    /// `InvalidInput` on `branch` where there is no long way to solve: coinciding
+    /// end rotations (within 1e-6 rad) with nothing spinning at the ends, and
+    /// the truncated series (25).
+    pub fn with_branch(self, branch: Option<Branch>) -> Result<Problem> {
+        let problem = Problem { branch, ..self };
+        problem.check_method()?;
+        Ok(problem)
     }
 
     /// The same problem with these relaxation options (see the module docs for the ranges).
@@ -355,6 +378,14 @@ impl Problem {
             },
         };
 
+        let branch = match top.get("branch") {
+            None => None,
+            Some(v) => Some(match choice("branch", v, BRANCHES)? {
+                0 => Branch::Short,
+                _ => Branch::Long,
+            }),
+        };
+
         let problem = Problem {
             kind,
             method,
@@ -362,6 +393,7 @@ impl Problem {
             boundary: BoundaryConditions { start, end },
             samples,
             relaxation,
+            branch,
         };
         problem.check_method()?;
         Ok(problem)
@@ -384,6 +416,8 @@ impl Problem {
             MethodChoice::Projection => Method::Projection,
             MethodChoice::Relaxation => Method::Relaxation,
             MethodChoice::Auto => match (self.kind, self.body.is_isotropic()) {
+                // Only the relaxation turns the long way round.
+                (Kind::Geodesic, true) if self.branch == Some(Branch::Long) => Method::Relaxation,
                 (Kind::Geodesic, true) => Method::ClosedForm,
                 (Kind::Geodesic, false) | (Kind::MinimumAcceleration, true) => Method::Relaxation,
                 (Kind::MinimumAcceleration, false) => Method::Projection,
@@ -409,6 +443,11 @@ impl Problem {
     /// Options of the relaxation (used only when the relaxation runs).
     pub fn relaxation_options(&self) -> &RelaxationOptions {
         &self.relaxation
+    }
+
+    /// The way round asked for, if any (see [`Problem::with_branch`]).
+    pub fn branch(&self) -> Option<Branch> {
+        self.branch
     }
 
     /// The checks that involve several fields: method applicability and half-turns.
@@ -440,6 +479,14 @@ impl Problem {
         }
         if method == Method::Projection {
             self.boundary.check_projectable()?;
+        }
+        // Where there is no long way at all (coinciding end rotations, the
+        // truncated series) the relaxation says so, on `branch`, when it runs.
+        if self.branch == Some(Branch::Long) && method != Method::Relaxation {
+            return Err(Error::unsupported(
+                "branch",
+                "only the relaxation turns the long way round (for minimum acceleration, G = αI)",
+            ));
         }
         Ok(())
     }

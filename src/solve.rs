@@ -42,11 +42,12 @@ impl Solved {
             (Method::Projection, Kind::MinimumAcceleration) => {
                 Solved::Projection(Projection::minimum_acceleration(body, boundary)?)
             }
-            (Method::Relaxation, kind) => Solved::Relaxation(relaxation::solve(
+            (Method::Relaxation, kind) => Solved::Relaxation(relaxation::solve_class(
                 kind,
                 body,
                 boundary,
                 problem.relaxation_options(),
+                problem.branch(),
             )?),
         })
     }

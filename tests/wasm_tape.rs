@@ -99,6 +99,16 @@ fn the_vocabulary_covers_the_problem_format() {
             r#""samples": 21, "mesh": 40, "tolerance": 1e-9, "maxIterations": 30, "kinematics": "truncated-series""#,
         ),
         &with(
+            &cube_by_relaxation(),
+            r#""samples": 21"#,
+            r#""samples": 21, "branch": "long""#,
+        ),
+        &with(
+            &cube_by_relaxation(),
+            r#""samples": 21"#,
+            r#""samples": 21, "branch": "short""#,
+        ),
+        &with(
             SLAB,
             r#""inertia": [52, 4, 52], "mass": 12"#,
             r#""box": [1, 2, 3], "mass": 12"#,

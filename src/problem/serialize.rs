@@ -58,6 +58,8 @@ struct ProblemJson {
     tolerance: f64,
     max_iterations: usize,
     kinematics: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    branch: Option<&'static str>,
 }
 
 impl serde::Serialize for Problem {
@@ -79,6 +81,7 @@ impl serde::Serialize for Problem {
                 Kinematics::Exact => KINEMATICS[0],
                 Kinematics::TruncatedSeries => KINEMATICS[1],
             },
+            branch: self.branch.map(|b| b.as_str()),
         }
         .serialize(serializer)
     }

@@ -39,8 +39,8 @@
 use super::chart::{branch_of, ChartedProblem};
 use super::continuation::solve_by_continuation;
 use super::mesh::{
-    initial_mesh, refine, solve_fixed, transfer, BranchFailure, BranchSolution, Settings,
-    CHART_LIMIT,
+    initial_mesh, refine, solve_fixed, transfer, BranchFailure, BranchFailureReason,
+    BranchSolution, Settings, CHART_LIMIT,
 };
 use super::ode::Ode;
 use super::options::Kinematics;
@@ -69,6 +69,13 @@ const UNSOLVED: BranchFailure = BranchFailure {
     reason: super::mesh::BranchFailureReason::Newton(super::newton::FailureReason::Stalled),
     iterations: 0,
     residual: f64::INFINITY,
+};
+
+/// The failure of a class with nothing to solve.
+const NO_CANDIDATE: BranchFailure = BranchFailure {
+    reason: BranchFailureReason::NoCandidate,
+    iterations: 0,
+    residual: 0.0,
 };
 
 /// A candidate of the branch search: winding k about the relative rotation's
@@ -259,17 +266,24 @@ impl BranchRequest<'_> {
     ///
     /// Newton from the guess is tried on every candidate first; the (costly)
     /// continuation only on failed candidates whose class is neither
-    /// represented by a converged candidate nor excluded by the bound.
+    /// represented by a converged candidate nor excluded by the bound. An error
+    /// names the class that failed and whether the other class converged; a
+    /// class with no candidate at all (the long one of a geodesic between
+    /// coinciding rotations, or of the truncated series) fails with
+    /// [`BranchFailureReason::NoCandidate`].
     pub(crate) fn solve(
         &self,
         class: Option<Branch>,
-    ) -> Result<BranchSolution, (Branch, BranchFailure)> {
+    ) -> Result<BranchSolution, (Branch, BranchFailure, bool)> {
         let mut best: Option<BranchSolution> = None;
         let mut converged = [false; 2];
         let mut failures: Vec<(Branch, BranchFailure)> = Vec::new();
         let class_index = |b: Branch| usize::from(b == Branch::Long);
         let mut pending: Vec<(Candidate, BranchFailure)> = Vec::new();
         let candidates = self.candidates(class);
+        if candidates.is_empty() {
+            return Err((Branch::Long, NO_CANDIDATE, false));
+        }
         for pass in 0..3 {
             let todo: Vec<(Candidate, Option<BranchFailure>)> = match pass {
                 0 => candidates.iter().map(|&c| (c, None)).collect(),
@@ -368,9 +382,9 @@ impl BranchRequest<'_> {
                 _ => false,
             };
             if !converged[class_index(branch)] && !excluded {
-                return Err((branch, failure));
+                return Err((branch, failure, converged[1 - class_index(branch)]));
             }
         }
-        best.ok_or((class.unwrap_or(Branch::Short), UNSOLVED))
+        best.ok_or((class.unwrap_or(Branch::Short), UNSOLVED, false))
     }
 }

@@ -39,6 +39,8 @@ pub(crate) enum BranchFailureReason {
     ChartBreakdown,
     /// The automatic mesh could not meet [`TARGET_ERROR`] within [`MAX_AUTO_MESH`].
     MeshLimit,
+    /// The class asked for has no candidate to solve.
+    NoCandidate,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -218,6 +218,25 @@ pub fn solve_branch(
     )
 }
 
+/// [`solve`] of both classes (`None`) or [`solve_branch`] of one, in one call
+/// for the dispatch of [`crate::solve`] (one copy of the solver in the `.wasm`).
+pub(crate) fn solve_class(
+    kind: Kind,
+    body: &Body,
+    boundary: &BoundaryConditions,
+    options: &RelaxationOptions,
+    class: Option<Branch>,
+) -> Result<RelaxedMotion> {
+    solve_with(
+        kind,
+        body,
+        boundary,
+        options,
+        class,
+        LinearSolver::BlockBanded,
+    )
+}
+
 /// [`solve`] with every Newton step solved by dense Gaussian elimination on the
 /// whole (M−1)N × (M−1)N system, the paper's O((MN)³) approach (section 6).
 /// For the benchmark's comparison only.
@@ -229,6 +248,18 @@ pub fn solve_dense(
     options: &RelaxationOptions,
 ) -> Result<RelaxedMotion> {
     solve_with(kind, body, boundary, options, None, LinearSolver::Dense)
+}
+
+/// `InvalidInput` on `branch` where the long way round was asked for and there
+/// is none: the end rotations coincide (a geodesic, or a minimum-acceleration
+/// motion with nothing spinning at the ends), or the kinematics is the
+/// truncated series (25), kept for the paper's short-branch solves.
+fn no_long_way() -> Error {
+    Error::invalid(
+        "branch",
+        "no long way round: the end rotations coincide (within 1e-6 rad) with no spin at \
+         the ends, or the kinematics is the truncated series (25)",
+    )
 }
 
 /// `Unsupported` on `method`: minimum acceleration (20) is the paper's for G = αI only.
@@ -275,8 +306,15 @@ fn check_options(options: &RelaxationOptions) -> Result<()> {
     Ok(())
 }
 
-/// The field a failure is most likely due to, for the error message.
-fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure) -> Error {
+/// The error of a branch that failed, on the field it is most likely due to.
+/// `other_converged`: the other class converged, so only the comparison is
+/// missing, and the problem's `branch` can take the class that did.
+fn failure_error(
+    kind: Kind,
+    branch: Branch,
+    failure: BranchFailure,
+    other_converged: bool,
+) -> Error {
     let velocity_field = match kind {
         Kind::Geodesic => "end.rotation",
         Kind::MinimumAcceleration => "start.angularVelocity",
@@ -314,6 +352,7 @@ fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure) -> Error {
                 ),
             )
         }
+        BranchFailureReason::NoCandidate => return no_long_way(),
         BranchFailureReason::MeshLimit => (
             "mesh",
             format!(
@@ -322,6 +361,10 @@ fn failure_error(kind: Kind, branch: Branch, failure: BranchFailure) -> Error {
             ),
         ),
     };
+    let mut hint = hint;
+    if branch == Branch::Long && other_converged {
+        hint.push_str("; or \"branch\": \"short\" (the short way round converged)");
+    }
     Error::NotConverged {
         field: field.to_string(),
         iterations: failure.iterations,
@@ -372,8 +415,9 @@ fn solve_with(
         },
     };
     let result = request.solve(only);
-    let solved: BranchSolution =
-        result.map_err(|(branch, failure)| failure_error(kind, branch, failure))?;
+    let solved: BranchSolution = result.map_err(|(branch, failure, other_converged)| {
+        failure_error(kind, branch, failure, other_converged)
+    })?;
     let translation = Translation::new(kind, boundary);
     Ok(RelaxedMotion {
         energy: solved.rotational + translation.functional(kind, body.mass()),

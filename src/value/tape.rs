@@ -38,7 +38,7 @@ const TEXT: usize = 7;
 /// list), spelled by index on the tape. npm/api.js reads them once through
 /// `resultNames()`. A string missing here would still work (spelled out as
 /// code units), only more slowly.
-pub const VOCABULARY: [&str; 26] = crate::problem::NAMES;
+pub const VOCABULARY: [&str; 29] = crate::problem::NAMES;
 
 /// Deepest nesting of arrays and objects: the decoder recurses, and a hostile
 /// tape must not exhaust the stack.

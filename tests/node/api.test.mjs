@@ -6,7 +6,7 @@ import { dirname, join } from 'node:path';
 import { test } from 'node:test';
 import * as pkg from 'se3-motion';
 import { Se3MotionError, init, solve } from 'se3-motion';
-import { arrayFields, paperProblems, slabProblem, strides } from './helpers.mjs';
+import { arrayFields, cubeProblem, paperProblems, slabProblem, strides } from './helpers.mjs';
 
 const installed = dirname(createRequire(import.meta.url).resolve('se3-motion/package.json'));
 
@@ -186,4 +186,26 @@ test('typed arrays are accepted wherever an array of numbers is', () => {
     end: { ...plain.end, rotation: Float64Array.from(plain.end.rotation), position: new Float32Array([8, 10, 12]) },
   };
   assert.deepEqual(solve(typed), solve(plain));
+});
+
+test('branch: "long" takes the other way round, from JS as from JSON', () => {
+  const problem = cubeProblem({ kind: 'geodesic', samples: 5 });
+  const theta = Math.hypot(...problem.end.rotation);
+  const long = solve({ ...problem, branch: 'long' });
+  assert.equal(long.branch, 'long');
+  assert.equal(long.method, 'relaxation'); // auto: the closed form turns the short way only
+  // The long one-parameter subgroup: E (11) = ω₀ᵀGω₀ + m‖Δd‖² with ω₀ = (θ − 2π)n, G = 4I,
+  // m = 12, Δd = (8, 10, 12).
+  const energy = 4 * (2 * Math.PI - theta) ** 2 + 12 * 308;
+  assert.ok(Math.abs(long.energy - energy) < 1e-8 * energy, `${long.energy} vs ${energy}`);
+  const short = solve({ ...problem, branch: null });
+  assert.deepEqual([short.branch, short.method], ['short', 'closed-form']);
+  for (const method of ['projection', 'closed-form']) {
+    assert.throws(() => solve({ ...problem, method, branch: 'long' }), {
+      name: 'Se3MotionError',
+      field: 'branch',
+      code: 'unsupported',
+    });
+  }
+  assert.throws(() => solve({ ...problem, branch: 'Long' }), { field: 'branch', message: /did you mean "long"/ });
 });

@@ -97,7 +97,7 @@ test('strings and keys: lone surrogates, escapes, non-ASCII, __proto__', () => {
     ['constructor', 'constructor'],
     ['\u0000', '"\\u0000"'],
   ];
-  const top = 'expected one of "kind", "method", "body", "start", "end", "samples", "mesh", "tolerance", "maxIterations", "kinematics"';
+  const top = 'expected one of "kind", "method", "body", "start", "end", "samples", "mesh", "tolerance", "maxIterations", "kinematics", "branch"';
   for (const [key, spelled] of keys) {
     const problem = slab();
     Object.defineProperty(problem, key, { value: 1, enumerable: true, writable: true, configurable: true });

@@ -43,6 +43,9 @@ try {
   }
 }
 
+const longWay: Problem = { ...problem, branch: 'long' };
+// @ts-expect-error: a branch is short or long
+const sideways: Problem = { ...problem, branch: 'sideways' };
 // @ts-expect-error: unknown kind
 const badKind: Problem = { ...problem, kind: 'fastest' };
 // @ts-expect-error: `auto` is an option, never a result
@@ -82,4 +85,4 @@ solveInto(problem, new Array<number>(1616));
 // @ts-expect-error: the summary has no buffers
 summary.poses;
 
-console.log(sources, poses, method, kind, branch, sigma, energy, fromBuffers, badKind, badMethod, both, twoBodies, shortVector, own);
+console.log(sources, poses, method, kind, branch, sigma, energy, fromBuffers, longWay, sideways, badKind, badMethod, both, twoBodies, shortVector, own);
