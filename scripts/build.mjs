@@ -77,10 +77,11 @@ export async function buildPackage({ force = false } = {}) {
   // -Os: 1.4 KB smaller than -O3 at the same speed (within 1% for the projection and the
   // closed form, 2.5% slower for a 101-sample relaxation; tested with scripts/bench.mjs cases),
   // which keeps the .wasm under 200,000 bytes. -Oz is larger here.
-  log('wasm-opt -Os');
+  log('wasm-opt -Os --converge');
   const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
   // Rust's wasm32 layout leaves low memory unused and a fresh instance's memory is zeroed.
-  const flags = ['-Os', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
+  // --converge: -Os again until nothing changes (88 bytes, the same speed, a few seconds).
+  const flags = ['-Os', '--converge', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
   run(wasmOpt, [wasmFile, ...flags, ...wasmFeatures, '-o', wasmFile]);
   const size = statSync(wasmFile).size;
   log(`se3_motion_bg.wasm: ${(size / 1024).toFixed(1)} KiB`);
