@@ -246,6 +246,29 @@ test('an invalid value shows a message beside the field and in the status line, 
   });
 });
 
+test('the way-round control takes the long way with the relaxation, and says why the projection cannot', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const read = async (name) => ({
+      pixels: await canvasPixels(page, `branch-${name}.png`),
+      energy: number(await text(page, 'readout-energy')),
+      branch: await text(page, 'readout-branch'),
+    });
+    const cheaper = await read('cheaper');
+    await choose(page, 'branch', 'long');
+    const long = await read('long');
+    await choose(page, 'branch', 'short');
+    const short = await read('short');
+    assert.deepEqual([cheaper.branch, long.branch, short.branch], ['short', 'long', 'short']);
+    assert.equal(short.energy, cheaper.energy);
+    assert.ok(long.energy > short.energy, `E long ${long.energy} ≤ E short ${short.energy}`);
+    assert.ok(difference(short.pixels, long.pixels) > 0.002, 'the long way round looks the same');
+    await choose(page, 'branch', 'cheaper');
+    await choose(page, 'method', 'projection');
+    await checkInvalid(page, [['branch', 'long', 'message-branch', /branch: only the relaxation turns the long way round/]]);
+  });
+});
+
 test('compare mode on the slab preset shows both bodies and a non-zero largest angle', async () => {
   await onPage({ hash: 'paper-fig-3' }, async (page) => {
     assert.equal(await page.getByTestId('method').inputValue(), 'compare');

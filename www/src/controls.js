@@ -15,6 +15,12 @@ const METHODS = [
   ['closed-form', 'closed form (G = αI)'],
   ['auto', 'auto'],
 ];
+// The problem's `branch`: absent (the relaxation's cheaper way round), or one way only.
+const BRANCHES = [
+  ['cheaper', 'the cheaper'],
+  ['short', 'short'],
+  ['long', 'long (relaxation)'],
+];
 const BODY_MODES = [
   ['box-physical', 'box, m/12 (physical)'],
   ['box-paper', 'box, m/24 (paper §5)'],
@@ -229,6 +235,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
       el('legend', { text: 'Motion' }),
       select('kind', 'kind', KINDS, 'kind'),
       select('method', 'method', METHODS, 'method'),
+      select('branch', 'way round', BRANCHES, 'branch'),
       scalar('samples', 'samples', 'samples', { min: 2, max: 2001, step: 1 }),
     ]),
     el('fieldset', {}, [
@@ -343,6 +350,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     const params = {
       kind: inputs.get('kind').value,
       method: inputs.get('method').value,
+      branch: inputs.get('branch').value,
       bodyMode: bodyMode.value,
       box: ['a', 'b', 'c'].map((a) => num(`box-${a}`)),
       mass: num('mass'),
@@ -358,6 +366,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     const set = setValue;
     set('kind', values.kind);
     set('method', values.method);
+    set('branch', values.branch ?? 'cheaper');
     set('body-mode', values.bodyMode);
     values.box.forEach((v, i) => set(`box-${'abc'[i]}`, v));
     values.inertia.forEach((v, i) => set(`inertia-${'xyz'[i]}`, v));
@@ -423,6 +432,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     if (path.startsWith('body')) return { id: 'body-mode', message: text };
     if (path.startsWith('samples')) return { id: 'samples', message: text };
     if (path.startsWith('kind')) return { id: 'kind', message: text };
+    if (path.startsWith('branch')) return { id: 'branch', message: text };
     if (path.startsWith('start') || path.startsWith('end')) {
       const id = `${path.split('.')[0]}-rotation`;
       return { id, inputs: [0, 1, 2].map((i) => `${id}-${i}`), message: text };

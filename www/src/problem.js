@@ -3,7 +3,7 @@ import { equivalentBox } from './inertia.js';
 
 /** The problem object for `solve()`, with the given method ("compare" is two problems, one per method). */
 export function buildProblem(params, method) {
-  const { kind, bodyMode, box, mass, inertia, start, end, samples } = params;
+  const { kind, bodyMode, box, mass, inertia, start, end, samples, branch } = params;
   let body;
   if (bodyMode === 'box-physical') body = { box: [...box], mass };
   else if (bodyMode === 'box-paper') {
@@ -18,7 +18,10 @@ export function buildProblem(params, method) {
     angularVelocity: [...e.angularVelocity],
     velocity: [...e.velocity],
   });
-  return { kind, method, body, start: endpoint(start), end: endpoint(end), samples };
+  const problem = { kind, method, body, start: endpoint(start), end: endpoint(end), samples };
+  // "cheaper" is the default: the field left out.
+  if (branch === 'short' || branch === 'long') problem.branch = branch;
+  return problem;
 }
 
 /** The box to draw: the one given, or in the advanced mode the physical box with the given inertia. */
