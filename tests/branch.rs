@@ -28,6 +28,11 @@ fn problem(
     )
 }
 
+/// `json` with `"branch": branch` added.
+fn branched(json: &str, branch: &str) -> String {
+    format!("{}, \"branch\": \"{branch}\"}}", json.trim_end_matches('}'))
+}
+
 fn solved(json: &str) -> Motion {
     solve(&Problem::from_json(json).expect("valid problem")).expect("solves")
 }
@@ -118,14 +123,8 @@ fn the_relaxations_branch_option_solves_that_class_only() {
         r#", "method": "relaxation""#,
     );
     let free = solved(&json);
-    let short = solved(&format!(
-        "{}, \"branch\": \"short\"}}",
-        json.trim_end_matches('}')
-    ));
-    let long = solved(&format!(
-        "{}, \"branch\": \"long\"}}",
-        json.trim_end_matches('}')
-    ));
+    let short = solved(&branched(&json, "short"));
+    let long = solved(&branched(&json, "long"));
     assert_eq!(
         (free.branch, short.branch, long.branch),
         (Some(Branch::Short), Some(Branch::Short), Some(Branch::Long))
@@ -184,18 +183,11 @@ fn thin_rod_long_branch_off_the_chart_offers_branch_short() {
             .contains(r#"; or "branch": "short" (the short way round converged)"#),
         "{error}"
     );
-    let short = solved(&format!(
-        "{}, \"branch\": \"short\"}}",
-        json.trim_end_matches('}')
-    ));
+    let short = solved(&branched(&json, "short"));
     assert_eq!(short.branch, Some(Branch::Short));
     assert_matches_shooting(&short, &rod, 1e-6);
     // Asking for the long way alone says why it fails, without the hint.
-    let long = Problem::from_json(&format!(
-        "{}, \"branch\": \"long\"}}",
-        json.trim_end_matches('}')
-    ))
-    .unwrap();
+    let long = Problem::from_json(&branched(&json, "long")).unwrap();
     let error = solve(&long).expect_err("leaves the chart");
     assert!(
         error.to_string().contains("exponential chart")
@@ -208,106 +200,89 @@ fn thin_rod_long_branch_off_the_chart_offers_branch_short() {
 fn a_branch_that_cannot_be_solved_is_an_error_on_field_branch() {
     let r0 = Vector3::new(0.1, 0.2, 0.3);
     let r1 = Vector3::new(0.5, -0.4, 1.0);
+    let (slab, cube) = ([52.0, 4.0, 52.0], [4.0, 4.0, 4.0]);
+    const ONLY: &str = "only the relaxation turns the long way round";
+    const NONE: &str = "no long way round: the end rotations coincide";
+    // (kind, inertia, end rotation, extra fields, code, part of the reason)
     let cases = [
-        // Only the relaxation turns the long way round.
         (
-            problem(
-                "geodesic",
-                [52.0, 4.0, 52.0],
-                &r0,
-                &r1,
-                r#", "method": "projection", "branch": "long""#,
-            ),
+            "geodesic",
+            slab,
+            r1,
+            r#", "method": "projection", "branch": "long""#,
             "unsupported",
-            "only the relaxation turns the long way round",
+            ONLY,
         ),
         (
-            problem(
-                "minimum-acceleration",
-                [52.0, 4.0, 52.0],
-                &r0,
-                &r1,
-                r#", "branch": "long""#,
-            ),
+            "minimum-acceleration",
+            slab,
+            r1,
+            r#", "branch": "long""#,
             "unsupported",
-            "only the relaxation turns the long way round",
+            ONLY,
         ),
         (
-            problem(
-                "geodesic",
-                [4.0, 4.0, 4.0],
-                &r0,
-                &r1,
-                r#", "method": "closed-form", "branch": "long""#,
-            ),
+            "geodesic",
+            cube,
+            r1,
+            r#", "method": "closed-form", "branch": "long""#,
             "unsupported",
-            "only the relaxation turns the long way round",
+            ONLY,
         ),
         // No axis to turn about.
         (
-            problem(
-                "geodesic",
-                [4.0, 4.0, 4.0],
-                &r0,
-                &r0,
-                r#", "branch": "long""#,
-            ),
+            "geodesic",
+            cube,
+            r0,
+            r#", "branch": "long""#,
             "invalid-input",
-            "no long way round: the end rotations coincide",
+            NONE,
         ),
         (
-            problem(
-                "geodesic",
-                [52.0, 4.0, 52.0],
-                &r0,
-                &r0,
-                r#", "method": "relaxation", "branch": "long""#,
-            ),
+            "geodesic",
+            slab,
+            r0,
+            r#", "method": "relaxation", "branch": "long""#,
             "invalid-input",
-            "no long way round: the end rotations coincide",
+            NONE,
         ),
         // The paper's series is kept for its short-branch solves.
         (
-            problem(
-                "geodesic",
-                [52.0, 4.0, 52.0],
-                &r0,
-                &r1,
-                r#", "kinematics": "truncated-series", "branch": "long""#,
-            ),
+            "geodesic",
+            slab,
+            r1,
+            r#", "kinematics": "truncated-series", "branch": "long""#,
             "invalid-input",
             "or the kinematics is the truncated series (25)",
         ),
         // Not a branch.
         (
-            problem(
-                "geodesic",
-                [4.0, 4.0, 4.0],
-                &r0,
-                &r1,
-                r#", "branch": "sideways""#,
-            ),
+            "geodesic",
+            cube,
+            r1,
+            r#", "branch": "sideways""#,
             "invalid-input",
             r#"expected one of "short", "long", got the string "sideways""#,
         ),
         (
-            problem(
-                "geodesic",
-                [4.0, 4.0, 4.0],
-                &r0,
-                &r1,
-                r#", "branch": "Long""#,
-            ),
+            "geodesic",
+            cube,
+            r1,
+            r#", "branch": "Long""#,
             "invalid-input",
             r#"(did you mean "long"?)"#,
         ),
         (
-            problem("geodesic", [4.0, 4.0, 4.0], &r0, &r1, r#", "branch": 1"#),
+            "geodesic",
+            cube,
+            r1,
+            r#", "branch": 1"#,
             "invalid-input",
             "got 1",
         ),
     ];
-    for (json, code, reason) in cases {
+    for (kind, inertia, end, extra, code, reason) in cases {
+        let json = problem(kind, inertia, &r0, &end, extra);
         let error = Problem::from_json(&json)
             .and_then(|p| solve(&p).map(|_| ()))
             .expect_err(&json);

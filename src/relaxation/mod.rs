@@ -189,14 +189,7 @@ pub fn solve(
     boundary: &BoundaryConditions,
     options: &RelaxationOptions,
 ) -> Result<RelaxedMotion> {
-    solve_with(
-        kind,
-        body,
-        boundary,
-        options,
-        None,
-        LinearSolver::BlockBanded,
-    )
+    solve_class(kind, body, boundary, options, None)
 }
 
 /// Solves one given branch only (no comparison with the other), e.g. to
@@ -208,18 +201,11 @@ pub fn solve_branch(
     options: &RelaxationOptions,
     branch: Branch,
 ) -> Result<RelaxedMotion> {
-    solve_with(
-        kind,
-        body,
-        boundary,
-        options,
-        Some(branch),
-        LinearSolver::BlockBanded,
-    )
+    solve_class(kind, body, boundary, options, Some(branch))
 }
 
-/// [`solve`] of both classes (`None`) or [`solve_branch`] of one, in one call
-/// for the dispatch of [`crate::solve`] (one copy of the solver in the `.wasm`).
+/// [`solve`] of both classes (`None`) or [`solve_branch`] of one; the dispatch
+/// of [`crate::solve`] calls this alone (one copy of the solver in the `.wasm`).
 pub(crate) fn solve_class(
     kind: Kind,
     body: &Body,
