@@ -146,11 +146,11 @@ export async function bench() {
   const baselines = { 101: threeBaseline(THREE, 101), 1001: threeBaseline(THREE, 1001) };
   for (let round = 0; round < ROUNDS; round++) {
     for (const { name, problem } of list) {
-      const poses = new Float64Array(16 * problem.samples);
       const n = problem.samples;
+      const poses = new Float64Array(16 * n);
       const buffers = {
         times: new Float64Array(n),
-        poses: new Float64Array(16 * n),
+        poses,
         positions: new Float64Array(3 * n),
         quaternions: new Float64Array(4 * n),
         rotationVectors: new Float64Array(3 * n),

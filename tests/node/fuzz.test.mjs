@@ -8,11 +8,9 @@ import { spawnSync } from 'node:child_process';
 import { test } from 'node:test';
 import { types } from 'node:util';
 import { Se3MotionError, solve, solveInto } from 'se3-motion';
-import { arrayFields, cli, cubeProblem, random, slabProblem } from './helpers.mjs';
+import { arrayFields, cli, cubeProblem, random, slabProblem, strides } from './helpers.mjs';
 
 const CASES = Number(process.env.SE3_MOTION_FUZZ_CASES ?? 4000);
-/** The arrays of solveInto's buffers form, with their numbers per sample. */
-const BUFFERS = [['times', 1], ['poses', 16], ['positions', 3], ['quaternions', 4], ['rotationVectors', 3], ['angularVelocities', 3], ['velocities', 3]];
 
 function hostile() {
   const revocable = Proxy.revocable({}, {});
@@ -141,7 +139,7 @@ test(`fuzz: ${CASES} malformed problems through solve and solveInto`, () => {
     if (n % 8 === 4) {
       // The buffers form: some of the motion's arrays (or a misspelt one), right-sized, wrong-sized or junk.
       const buffers = {};
-      for (const [name, stride] of BUFFERS) {
+      for (const [name, stride] of Object.entries(strides)) {
         const roll = next();
         if (roll < 0.4) buffers[name] = new Float64Array(stride * 7).fill(NaN);
         else if (roll < 0.45) buffers[name] = new Float64Array(stride * 7 + 1);
@@ -150,7 +148,7 @@ test(`fuzz: ${CASES} malformed problems through solve and solveInto`, () => {
       if (next() < 0.05) buffers.quaternion = new Float64Array(4 * 7);
       try {
         solveInto(problem, buffers);
-        for (const [name] of BUFFERS) {
+        for (const name of arrayFields) {
           const array = buffers[name];
           if (array instanceof Float64Array && array.length > 0) assert.ok(!array.some(Number.isNaN), `${label}: NaN in ${name}`);
         }

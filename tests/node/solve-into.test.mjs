@@ -2,7 +2,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { Se3MotionError, solve, solveInto } from 'se3-motion';
-import { cubeProblem, paperProblems, slabProblem } from './helpers.mjs';
+import { cubeProblem, paperProblems, slabProblem, strides } from './helpers.mjs';
 
 for (const [name, problem] of paperProblems()) {
   test(`solveInto writes the same poses as solve and returns its scalars: ${name}`, () => {
@@ -82,19 +82,18 @@ test('a detached buffer (transferred to a worker) is reported as possibly detach
 });
 
 // solveInto(problem, { poses, quaternions, … }): any of the motion's arrays into the caller's buffers.
-const STRIDES = { times: 1, poses: 16, positions: 3, quaternions: 4, rotationVectors: 3, angularVelocities: 3, velocities: 3 };
 
 /** One NaN-filled buffer per named array, for `samples` samples. */
 function buffersFor(names, samples) {
-  return Object.fromEntries(names.map((name) => [name, new Float64Array(STRIDES[name] * samples).fill(NaN)]));
+  return Object.fromEntries(names.map((name) => [name, new Float64Array(strides[name] * samples).fill(NaN)]));
 }
 
 for (const [name, problem] of paperProblems()) {
   test(`solveInto with buffers writes every array of solve, bit for bit, and its scalars: ${name}`, () => {
     const motion = solve(problem);
-    const buffers = buffersFor(Object.keys(STRIDES), problem.samples);
+    const buffers = buffersFor(Object.keys(strides), problem.samples);
     const summary = solveInto(problem, buffers);
-    for (const key of Object.keys(STRIDES)) assert.deepEqual(buffers[key], motion[key], key);
+    for (const key of Object.keys(strides)) assert.deepEqual(buffers[key], motion[key], key);
     for (const key of ['kind', 'method', 'samples', 'energy', 'iterations', 'residual', 'mesh', 'branch', 'minSingularValue']) {
       assert.equal(summary[key], motion[key], key);
     }
