@@ -53,7 +53,10 @@ pub fn c(y: f64) -> f64 {
         C_SERIES.iter().rev().fold(0.0, |acc, &ck| acc * y2 + ck)
     } else {
         let half = 0.5 * y;
-        let alpha = half * half.cos() / half.sin();
+        let alpha = {
+            let (s, c) = crate::trig::sin_cos(half);
+            half * c / s
+        };
         (1.0 - alpha) / (y * y)
     }
 }
@@ -73,7 +76,7 @@ pub fn c_prime_over_y(y: f64) -> f64 {
         acc
     } else {
         let half = 0.5 * y;
-        let (s, co) = half.sin_cos();
+        let (s, co) = crate::trig::sin_cos(half);
         let cot = co / s;
         let alpha = half * cot;
         let alpha_prime = 0.5 * cot - y / (4.0 * s * s);

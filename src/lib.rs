@@ -30,6 +30,7 @@ pub mod so3;
 mod solve;
 #[cfg(test)]
 mod test_random;
+pub(crate) mod trig;
 pub mod value;
 
 #[cfg(target_arch = "wasm32")]

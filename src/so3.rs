@@ -45,7 +45,7 @@ fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
         let t2 = theta * theta;
         (1.0 - t2 / 6.0, 0.5 - t2 / 24.0)
     } else {
-        let (s, c) = theta.sin_cos();
+        let (s, c) = crate::trig::sin_cos(theta);
         (s / theta, (1.0 - c) / (theta * theta))
     }
 }
@@ -243,10 +243,10 @@ pub fn rotation_vector_to_quaternion(sigma: &Vector3<f64>) -> [f64; 4] {
     let half_sinc = if theta < SMALL_ANGLE {
         0.5 - theta * theta / 48.0
     } else {
-        (0.5 * theta).sin() / theta
+        crate::trig::sin(0.5 * theta) / theta
     };
     let v = sigma * half_sinc;
-    [v.x, v.y, v.z, (0.5 * theta).cos()]
+    [v.x, v.y, v.z, crate::trig::cos(0.5 * theta)]
 }
 
 #[cfg(test)]

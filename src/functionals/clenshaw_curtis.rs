@@ -22,7 +22,7 @@ struct Level {
 impl Level {
     fn new(n: usize) -> Level {
         let cosines: Vec<f64> = (0..2 * n)
-            .map(|m| (std::f64::consts::PI * m as f64 / n as f64).cos())
+            .map(|m| crate::trig::cos(std::f64::consts::PI * m as f64 / n as f64))
             .collect();
         let nodes = (0..=n).map(|k| 0.5 * (1.0 - cosines[k])).collect();
         // w_k = (c_k/N)(1 − Σ_{j=1}^{N/2} b_j cos(2πjk/N)/(4j² − 1)), halved for [0, 1].

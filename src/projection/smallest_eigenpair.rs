@@ -69,7 +69,7 @@ pub(super) fn smallest_eigenpair(p: &Matrix3<f64>) -> (f64, Vector3<f64>) {
     let r = (0.5 * det / (radius * radius * radius)).clamp(-1.0, 1.0);
     let phi = r.acos() / 3.0;
     if r <= 0.5 {
-        let lambda = q + 2.0 * radius * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+        let lambda = q + 2.0 * radius * crate::trig::cos(phi + 2.0 * std::f64::consts::FRAC_PI_3);
         let v = null_vector(
             b00 + q - lambda,
             b11 + q - lambda,
@@ -80,7 +80,7 @@ pub(super) fn smallest_eigenpair(p: &Matrix3<f64>) -> (f64, Vector3<f64>) {
         );
         return (lambda, v.unwrap_or_else(Vector3::x));
     }
-    let lambda_max = q + 2.0 * radius * phi.cos();
+    let lambda_max = q + 2.0 * radius * crate::trig::cos(phi);
     let Some(v) = null_vector(
         b00 + q - lambda_max,
         b11 + q - lambda_max,
