@@ -47,41 +47,42 @@ const C_SERIES: [f64; 7] = [
 ];
 
 /// c(y) = (1 − α(y))/y², α(y) = (y/2)cot(y/2), for 0 ≤ y < 2π.
+#[inline]
 pub fn c(y: f64) -> f64 {
-    if y < SERIES_BELOW {
-        let y2 = y * y;
-        C_SERIES.iter().rev().fold(0.0, |acc, &ck| acc * y2 + ck)
-    } else {
-        let half = 0.5 * y;
-        let alpha = {
-            let (s, c) = crate::trig::sin_cos(half);
-            half * c / s
-        };
-        (1.0 - alpha) / (y * y)
-    }
+    c_and_c_prime_over_y(y).0
 }
 
 /// c'(y)/y, finite at y = 0 (= 1/360), for 0 ≤ y < 2π.
 ///
 /// Closed form: with α' = ½cot(y/2) − y/(4 sin²(y/2)),
 /// c'(y)/y = −α'/y³ − 2(1 − α)/y⁴.
+#[inline]
 pub fn c_prime_over_y(y: f64) -> f64 {
+    c_and_c_prime_over_y(y).1
+}
+
+/// ([`c`], [`c_prime_over_y`]) from one sine and cosine of y/2.
+#[inline]
+pub fn c_and_c_prime_over_y(y: f64) -> (f64, f64) {
+    let y2 = y * y;
     if y < SERIES_BELOW {
-        let y2 = y * y;
+        let c = C_SERIES.iter().rev().fold(0.0, |acc, &ck| acc * y2 + ck);
         // d/dy Σ c_k y^{2k} / y = Σ 2k c_k y^{2k−2}.
         let mut acc = 0.0;
         for k in (1..C_SERIES.len()).rev() {
             acc = acc * y2 + 2.0 * k as f64 * C_SERIES[k];
         }
-        acc
+        (c, acc)
     } else {
         let half = 0.5 * y;
         let (s, co) = crate::trig::sin_cos(half);
         let cot = co / s;
         let alpha = half * cot;
         let alpha_prime = 0.5 * cot - y / (4.0 * s * s);
-        let y2 = y * y;
-        -alpha_prime / (y2 * y) - 2.0 * (1.0 - alpha) / (y2 * y2)
+        (
+            (1.0 - half * co / s) / y2,
+            -alpha_prime / (y2 * y) - 2.0 * (1.0 - alpha) / (y2 * y2),
+        )
     }
 }
 
@@ -89,7 +90,7 @@ pub fn c_prime_over_y(y: f64) -> f64 {
 #[inline]
 fn coefficients(kinematics: Kinematics, y: f64) -> (f64, f64) {
     match kinematics {
-        Kinematics::Exact => (c(y), c_prime_over_y(y)),
+        Kinematics::Exact => c_and_c_prime_over_y(y),
         // (25): I + ½σ̂ + σ̂²/12 + σ̂⁴/720 = I + ½σ̂ + (1/12 − y²/720)σ̂².
         Kinematics::TruncatedSeries => (1.0 / 12.0 - y * y / 720.0, -1.0 / 360.0),
     }

@@ -120,10 +120,25 @@ pub(crate) mod fdlibm {
     }
 
     /// x = n·π/2 + (y0 + y1) with |y0 + y1| ≲ π/4; returns (n mod 4, y0, y1).
-    /// NaN and ±∞ give NaN.
+    /// NaN and ±∞ give NaN. Out of line: the callers inline only |x| ≤ π/4.
+    #[inline(never)]
     pub(crate) fn reduce(x: f64) -> (u32, f64, f64) {
         if x.abs() <= FRAC_PI_4 {
             return (0, x, 0.0);
+        }
+        // fdlibm's shortcut for n = ±1, ±2, except next to π/2 and π, where
+        // the one-round remainder cancels (the top 20 bits of the mantissa match).
+        let high = (x.to_bits() >> 32) as u32 & 0x7fff_ffff;
+        if high <= 0x400f_6a7a && high & 0xf_ffff != 0x9_21fb {
+            let n = if high <= 0x4002_d97c { 1.0 } else { 2.0 };
+            let (n, quadrant) = if x > 0.0 {
+                (n, n as u32)
+            } else {
+                (-n, 4 - n as u32)
+            };
+            let z = x - n * PIO2_1;
+            let y0 = z - n * PIO2_1T;
+            return (quadrant, y0, (z - y0) - n * PIO2_1T);
         }
         let f = (x * INV_PIO2).round_ties_even();
         if x.abs() < MEDIUM {
@@ -179,7 +194,11 @@ pub(crate) mod fdlibm {
     }
 
     /// (sin x, cos x) from one reduction.
+    #[inline]
     pub fn sin_cos(x: f64) -> (f64, f64) {
+        if x.abs() <= FRAC_PI_4 {
+            return (k_sin(x, 0.0), k_cos(x, 0.0));
+        }
         let (n, y0, y1) = reduce(x);
         let (s, c) = (k_sin(y0, y1), k_cos(y0, y1));
         match n {
@@ -191,7 +210,11 @@ pub(crate) mod fdlibm {
     }
 
     /// sin x.
+    #[inline]
     pub fn sin(x: f64) -> f64 {
+        if x.abs() <= FRAC_PI_4 {
+            return k_sin(x, 0.0);
+        }
         let (n, y0, y1) = reduce(x);
         match n {
             0 => k_sin(y0, y1),
@@ -202,7 +225,11 @@ pub(crate) mod fdlibm {
     }
 
     /// cos x.
+    #[inline]
     pub fn cos(x: f64) -> f64 {
+        if x.abs() <= FRAC_PI_4 {
+            return k_cos(x, 0.0);
+        }
         let (n, y0, y1) = reduce(x);
         match n {
             0 => k_cos(y0, y1),
