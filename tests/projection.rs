@@ -444,6 +444,90 @@ fn energy_resolves_the_peak_near_a_half_turn() {
     }
 }
 
+/// A planar minimum-acceleration cubic, rotations about z: with G = diag(g, g, g₃)
+/// the xy block of M(t)W is w·m(t) for the complex cubic
+/// m(t) = h₀₀ + ik₀h₁₀ + e^{iθ}(h₀₁ + ik₁h₁₁) (Hermite basis, ω = (0, 0, k) at
+/// the ends), and the projection's rotation is R_z(arg m(t)): ω = Im(ṁ/m),
+/// ω̇ = Im(m̈/m − (ṁ/m)²), with no polar decomposition. k₀, k₁ put a zero of m
+/// at t* = 0.379, between the Clenshaw–Curtis nodes 0.355 and 0.402, and k₀ + δ
+/// moves it off by about δ: a peak of ω of width ~δ far from any node.
+#[test]
+fn acceleration_resolves_a_near_singular_pose_between_nodes() {
+    type C = (f64, f64);
+    let mul = |a: C, b: C| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let add = |a: C, b: C| (a.0 + b.0, a.1 + b.1);
+    let div = |a: C, b: C| {
+        let d = b.0 * b.0 + b.1 * b.1;
+        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    };
+    // The Hermite basis h₀₀, h₁₀, h₀₁, h₁₁ and its first two derivatives.
+    let hermite = |t: f64, order: usize| -> [f64; 4] {
+        let (t2, t3) = (t * t, t * t * t);
+        match order {
+            0 => [
+                2.0 * t3 - 3.0 * t2 + 1.0,
+                t3 - 2.0 * t2 + t,
+                3.0 * t2 - 2.0 * t3,
+                t3 - t2,
+            ],
+            1 => [
+                6.0 * t2 - 6.0 * t,
+                3.0 * t2 - 4.0 * t + 1.0,
+                6.0 * t - 6.0 * t2,
+                3.0 * t2 - 2.0 * t,
+            ],
+            _ => [12.0 * t - 6.0, 6.0 * t - 4.0, 6.0 - 12.0 * t, 6.0 * t - 2.0],
+        }
+    };
+    let (t_star, theta): (f64, f64) = (0.379, 2.5);
+    let e = (theta.cos(), theta.sin());
+    // m(t*) = 0: k₀(0, h₁₀) + k₁h₁₁(−sin θ, cos θ) = −(h₀₀ + e^{iθ}h₀₁).
+    let h = hermite(t_star, 0);
+    let c = add((h[0], 0.0), (e.0 * h[2], e.1 * h[2]));
+    let k1 = c.0 / (h[3] * theta.sin());
+    let k0_zero = (-c.1 - k1 * h[3] * theta.cos()) / h[1];
+    let body = Body::from_inertia([2.0, 2.0, 1.0], 1.0).unwrap();
+    for delta in [1e-2, 1e-3, 1e-4] {
+        let k0 = k0_zero + delta;
+        let m = |t: f64, order: usize| {
+            let h = hermite(t, order);
+            add((h[0], k0 * h[1]), mul(e, (h[2], k1 * h[3])))
+        };
+        let density = |t: f64| {
+            let (m0, m1, m2) = (m(t, 0), m(t, 1), m(t, 2));
+            let q = div(m1, m0);
+            let w_dot = add(div(m2, m0), mul((-q.0, -q.1), q)).1;
+            let z = |v: f64| Vector3::new(0.0, 0.0, v);
+            functionals::acceleration_density(&body, &z(q.1), &z(w_dot), &Vector3::zeros())
+        };
+        // Panels graded geometrically towards t* from 1e-9 out.
+        let mut breakpoints: Vec<f64> = (0..31)
+            .map(|j| 1e-9 * 2f64.powi(j))
+            .flat_map(|s| [t_star - s, t_star + s])
+            .filter(|t| (0.0..=1.0).contains(t))
+            .chain([0.0, t_star, 1.0])
+            .collect();
+        breakpoints.sort_by(f64::total_cmp);
+        let reference = functionals::integrate_adaptive_on(density, &breakpoints, 1e-13);
+        let endpoint = |theta: f64, k: f64| Endpoint {
+            angular_velocity: Vector3::new(0.0, 0.0, k),
+            ..Endpoint::at_rest(so3::exp(&Vector3::new(0.0, 0.0, theta)), Vector3::zeros())
+        };
+        let bc = BoundaryConditions {
+            start: endpoint(0.0, k0),
+            end: endpoint(theta, k1),
+        };
+        let energy = Projection::minimum_acceleration(&body, &bc)
+            .unwrap()
+            .energy();
+        // Measured: 1.0e-13, 2.8e-12 and 2.0e-11 relative.
+        assert!(
+            (energy - reference).abs() < 1e-10 * reference,
+            "δ {delta}: {energy} vs {reference}"
+        );
+    }
+}
+
 /// Every state of `sample_uniform` (or of `sample_poses_uniform`), by index,
 /// checking that each index comes exactly once with its time.
 fn uniform_states(p: &mut Projection, samples: usize, poses_only: bool) -> Vec<se3_motion::State> {
