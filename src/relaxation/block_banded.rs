@@ -180,11 +180,15 @@ impl BlockBandedSolver {
                 }
             }
             let inv = 1.0 / w[j * stride + j];
-            for i in j + 1..rows {
-                let factor = w[i * stride + j] * inv;
+            // Row j against each row below it, as two disjoint slices (no
+            // bounds checks in the update, which the compiler then vectorizes).
+            let (upper, lower) = w.split_at_mut((j + 1) * stride);
+            let pivot_row = &upper[j * stride + j + 1..j * stride + cols];
+            for row in lower.chunks_exact_mut(stride).take(rows - j - 1) {
+                let factor = row[j] * inv;
                 if factor != 0.0 {
-                    for c in j + 1..cols {
-                        w[i * stride + c] -= factor * w[j * stride + c];
+                    for (x, &v) in row[j + 1..cols].iter_mut().zip(pivot_row) {
+                        *x -= factor * v;
                     }
                 }
             }
