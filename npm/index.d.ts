@@ -79,8 +79,9 @@ export interface Problem {
   kinematics?: 'exact' | 'truncated-series' | Absent;
   /**
    * The way round from R(0) to R(1): only that homotopy class. Absent: the cheaper of the two
-   * (relaxation), the short one (closed form, projection). Only the relaxation turns the long
-   * way (`auto` then picks it for isotropic geodesics too).
+   * (relaxation; closed form of two equal principal moments), the short one (closed form of
+   * G = αI, projection). The isotropic closed form and the projection do not turn the long way
+   * (`auto` then picks the relaxation for isotropic geodesics).
    */
   branch?: Branch | Absent;
 }

@@ -118,6 +118,20 @@ impl Body {
         g.max() - g.min() <= ISOTROPY_TOLERANCE * g.max()
     }
 
+    /// The index of the symmetry axis when exactly two principal moments are
+    /// equal (to [`ISOTROPY_TOLERANCE`]): the case of
+    /// [`crate::closed_form::AxisymmetricGeodesic`].
+    pub fn symmetry_axis(&self) -> Option<usize> {
+        if self.is_isotropic() {
+            return None;
+        }
+        let g = self.inertia;
+        (0..3).find(|&i| {
+            let (j, l) = (g[(i + 1) % 3], g[(i + 2) % 3]);
+            (j - l).abs() <= ISOTROPY_TOLERANCE * j.max(l)
+        })
+    }
+
     /// Euler's coefficients of the torque-free equation (12), see [`euler_coefficients`].
     pub(crate) fn euler_coefficients(&self) -> Vector3<f64> {
         euler_coefficients(&self.inertia)

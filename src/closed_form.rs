@@ -13,6 +13,9 @@ use crate::so3;
 use crate::value::Plain;
 use nalgebra::{Matrix3, Vector3};
 
+mod axisymmetric;
+pub use axisymmetric::AxisymmetricGeodesic;
+
 /// The geodesic R(t) = R(0) exp(t ω̂₀), d(t) = d(0) + t (d(1) − d(0)), eqs. (15)–(18).
 #[derive(Debug, Clone)]
 pub struct ClosedFormGeodesic {
@@ -29,7 +32,8 @@ pub struct ClosedFormGeodesic {
 impl ClosedFormGeodesic {
     /// The geodesic of an isotropic body (G = αI).
     ///
-    /// Errors: `Unsupported` (field `method`) when G ≠ αI; `InvalidInput`
+    /// Errors: `Unsupported` (field `method`) when G ≠ αI (for two equal
+    /// moments see [`AxisymmetricGeodesic`]); `InvalidInput`
     /// (field `end.rotation`) when R(0)ᵀR(1) is a half-turn, where the
     /// geodesic is not unique.
     pub fn new(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
@@ -38,8 +42,9 @@ impl ClosedFormGeodesic {
             return Err(Error::unsupported(
                 "method",
                 format!(
-                    "the closed form (15)-(18) needs an isotropic inertia G = αI, got \
-                     [{}, {}, {}]; use the relaxation (exact) or the projection (approximate)",
+                    "the closed form needs an isotropic inertia G = αI (15)-(18) or two equal \
+                     principal moments, got [{}, {}, {}]; use the relaxation (exact) or the \
+                     projection (approximate)",
                     Plain(g.x),
                     Plain(g.y),
                     Plain(g.z)

@@ -419,6 +419,9 @@ impl Problem {
                 // Only the relaxation turns the long way round.
                 (Kind::Geodesic, true) if self.branch == Some(Branch::Long) => Method::Relaxation,
                 (Kind::Geodesic, true) => Method::ClosedForm,
+                (Kind::Geodesic, false) if self.body.symmetry_axis().is_some() => {
+                    Method::ClosedForm
+                }
                 (Kind::Geodesic, false) | (Kind::MinimumAcceleration, true) => Method::Relaxation,
                 (Kind::MinimumAcceleration, false) => Method::Projection,
             },
@@ -462,7 +465,7 @@ impl Problem {
                      use \"relaxation\" (G = αI) or \"projection\"",
                 ))
             }
-            (Method::ClosedForm, Kind::Geodesic) => {
+            (Method::ClosedForm, Kind::Geodesic) if self.body.symmetry_axis().is_none() => {
                 // The closed form's own checks (G = αI, half-turn): one logarithm,
                 // and the same messages as when it runs.
                 ClosedFormGeodesic::new(&self.body, &self.boundary)?;
@@ -482,10 +485,12 @@ impl Problem {
         }
         // Where there is no long way at all (coinciding end rotations, the
         // truncated series) the relaxation says so, on `branch`, when it runs.
-        if self.branch == Some(Branch::Long) && method != Method::Relaxation {
+        let precession = method == Method::ClosedForm && self.body.symmetry_axis().is_some();
+        if self.branch == Some(Branch::Long) && method != Method::Relaxation && !precession {
             return Err(Error::unsupported(
                 "branch",
-                "only the relaxation turns the long way round (for minimum acceleration, G = αI)",
+                "only the relaxation (for minimum acceleration, G = αI) and the closed form of \
+                 two equal principal moments turn the long way round",
             ));
         }
         Ok(())
@@ -577,13 +582,16 @@ mod tests {
         };
         let cube = Body::from_inertia([4.0, 4.0, 4.0], 12.0).expect("valid body");
         let slab = Body::from_inertia([52.0, 4.0, 52.0], 12.0).expect("valid body");
+        let brick = Body::from_inertia([3.0, 4.0, 5.0], 12.0).expect("valid body");
         let resolved = |kind, body| {
             Problem::new(kind, body, boundary)
                 .expect("valid problem")
                 .resolved_method()
         };
         assert_eq!(resolved(Kind::Geodesic, cube), Method::ClosedForm);
-        assert_eq!(resolved(Kind::Geodesic, slab), Method::Relaxation);
+        // Two equal moments: the regular precession, a closed form too.
+        assert_eq!(resolved(Kind::Geodesic, slab), Method::ClosedForm);
+        assert_eq!(resolved(Kind::Geodesic, brick), Method::Relaxation);
         assert_eq!(
             resolved(Kind::MinimumAcceleration, cube),
             Method::Relaxation

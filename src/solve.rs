@@ -1,11 +1,11 @@
 //! Dispatch of a problem to its method.
 //!
 //! [`solve`] runs the method [`Problem::resolved_method`] names (the closed
-//! form (15)–(18), the projection of section 4.2 or the relaxation of section
-//! 4.1) and samples its trajectory with [`Motion::sample`]. [`solve_poses_into`]
+//! form (15)–(18) or, for two equal principal moments, the regular precession,
+//! the projection of section 4.2 or the relaxation of section 4.1) and samples its trajectory with [`Motion::sample`]. [`solve_poses_into`]
 //! is the allocation-free twin that writes the poses only.
 
-use crate::closed_form::ClosedFormGeodesic;
+use crate::closed_form::{AxisymmetricGeodesic, ClosedFormGeodesic};
 use crate::error::{Error, Result};
 use crate::motion::{self, Kind, Method, Motion, MotionSummary, State, Trajectory};
 use crate::problem::Problem;
@@ -17,6 +17,7 @@ use crate::relaxation::{self, RelaxedMotion};
 #[allow(clippy::large_enum_variant)]
 enum Solved {
     ClosedForm(ClosedFormGeodesic),
+    Axisymmetric(AxisymmetricGeodesic),
     Projection(Projection),
     Relaxation(RelaxedMotion),
 }
@@ -25,9 +26,14 @@ impl Solved {
     fn new(problem: &Problem) -> Result<Solved> {
         let (body, boundary) = (problem.body(), problem.boundary());
         Ok(match (problem.resolved_method(), problem.kind()) {
-            (Method::ClosedForm, Kind::Geodesic) => {
-                Solved::ClosedForm(ClosedFormGeodesic::new(body, boundary)?)
-            }
+            (Method::ClosedForm, Kind::Geodesic) => match body.symmetry_axis() {
+                Some(_) => Solved::Axisymmetric(AxisymmetricGeodesic::new(
+                    body,
+                    boundary,
+                    problem.branch(),
+                )?),
+                None => Solved::ClosedForm(ClosedFormGeodesic::new(body, boundary)?),
+            },
             (Method::ClosedForm, Kind::MinimumAcceleration) => {
                 // Problem rejects this combination; kept total rather than trusting it.
                 return Err(Error::unsupported(
@@ -69,6 +75,11 @@ impl Solved {
                 branch: Some(g.branch()),
                 ..MotionSummary::new(kind, Method::ClosedForm)
             },
+            Solved::Axisymmetric(g) => MotionSummary {
+                energy: g.energy(),
+                branch: Some(g.branch()),
+                ..MotionSummary::new(kind, Method::ClosedForm)
+            },
             Solved::Projection(p) => MotionSummary {
                 energy: p.energy(),
                 min_singular_value: self.min_singular_value(),
@@ -91,6 +102,7 @@ impl Trajectory for Solved {
     fn state(&mut self, t: f64) -> State {
         match self {
             Solved::ClosedForm(g) => g.state(t),
+            Solved::Axisymmetric(g) => g.state(t),
             Solved::Projection(p) => p.state(t),
             Solved::Relaxation(r) => r.state(t),
         }
@@ -99,6 +111,7 @@ impl Trajectory for Solved {
     fn sample_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         match self {
             Solved::ClosedForm(g) => g.sample_uniform(samples, visit),
+            Solved::Axisymmetric(g) => g.sample_uniform(samples, visit),
             Solved::Projection(p) => p.sample_uniform(samples, visit),
             Solved::Relaxation(r) => r.sample_uniform(samples, visit),
         }
@@ -107,6 +120,7 @@ impl Trajectory for Solved {
     fn sample_poses_uniform(&mut self, samples: usize, visit: &mut dyn FnMut(usize, f64, &State)) {
         match self {
             Solved::ClosedForm(g) => g.sample_poses_uniform(samples, visit),
+            Solved::Axisymmetric(g) => g.sample_poses_uniform(samples, visit),
             Solved::Projection(p) => p.sample_poses_uniform(samples, visit),
             Solved::Relaxation(r) => r.sample_poses_uniform(samples, visit),
         }

@@ -23,7 +23,10 @@ mod relaxation_support;
 
 use nalgebra::{Matrix3, Vector3};
 use relaxation_support::shoot_geodesic;
-use se3_motion::{so3, solve, Motion, Problem};
+use se3_motion::closed_form::AxisymmetricGeodesic;
+use se3_motion::{
+    so3, solve, Body, BoundaryConditions, Branch, Endpoint, Motion, Problem, Trajectory,
+};
 use std::f64::consts::{PI, TAU};
 
 /// The README's accuracy claim for the relaxation's rotations, rad.
@@ -539,4 +542,166 @@ fn a_symmetric_needle_takes_the_exact_minimizer() {
             best.energy
         );
     }
+}
+
+/// The crate's axisymmetric closed form for the body and ends of a case.
+fn closed_form(
+    body: &Axisymmetric,
+    s0: &Vector3<f64>,
+    s1: &Vector3<f64>,
+    branch: Option<Branch>,
+) -> AxisymmetricGeodesic {
+    let g = body.inertia();
+    let body = Body::from_inertia([g.x, g.y, g.z], 1.0).expect("a body");
+    let bc = BoundaryConditions {
+        start: Endpoint::at_rest(so3::exp(s0), Vector3::zeros()),
+        end: Endpoint::at_rest(so3::exp(s1), Vector3::zeros()),
+    };
+    AxisymmetricGeodesic::new(&body, &bc, branch).expect("the closed form")
+}
+
+/// The largest angle between the closed form's rotations and the precession's.
+fn closed_form_error(
+    geodesic: &mut AxisymmetricGeodesic,
+    body: &Axisymmetric,
+    exact: &Precession,
+) -> f64 {
+    (0..=100)
+        .map(|i| {
+            let t = f64::from(i) / 100.0;
+            so3::angle_between(&geodesic.state(t).rotation, &exact.rotation(body, t))
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_closed_form_is_the_exact_minimizer() {
+    let mut rng = XorShift(0x0C10_5ED0_F0E5_2026);
+    let slab = Axisymmetric {
+        axis: 1,
+        a: 4.0,
+        b: 52.0,
+    };
+    let needle = Axisymmetric {
+        axis: 0,
+        a: 1e-6,
+        b: 1.0,
+    };
+    let mut cases = vec![(
+        slab,
+        Vector3::zeros(),
+        Vector3::new(PI / 6.0, PI / 3.0, PI / 2.0),
+    )];
+    for case in 0..60 {
+        let Case { body, s0, s1, .. } = random_case(&mut rng, case % 2 == 0);
+        cases.push((body, s0, s1));
+    }
+    for _ in 0..10 {
+        let s0 = rng.unit() * (PI * rng.next());
+        cases.push((needle, s0, rng.unit() * (PI * rng.next())));
+    }
+    let mut worst = (0.0_f64, 0.0_f64);
+    for (case, (body, s0, s1)) in cases.iter().enumerate() {
+        let search = Search::new(*body, so3::exp(s0), so3::exp(s1), 0.01);
+        let (best, next) = search.minimizer();
+        let mut geodesic = closed_form(body, s0, s1, None);
+        let energy = geodesic.energy();
+        assert!(
+            energy <= best.energy * (1.0 + 1e-12),
+            "case {case} ({body:?}): {energy} above the exact minimum {}",
+            best.energy
+        );
+        assert!(
+            energy >= best.energy * (1.0 - 1e-12),
+            "case {case} ({body:?}): {energy} below the exact minimum {}: a root missed by the test",
+            best.energy
+        );
+        if next > best.energy * (1.0 + 1e-6) {
+            let error = closed_form_error(&mut geodesic, body, &best.precession);
+            worst = (
+                worst.0.max(error),
+                worst.1.max((energy - best.energy).abs() / best.energy),
+            );
+            assert!(error < 1e-10, "case {case} ({body:?}): {error:e} rad");
+        }
+    }
+    eprintln!("worst {worst:?}");
+}
+
+/// The unit quaternion [x, y, z, w] of exp(v̂), continuous in v (not sign-normalized).
+fn quaternion_of(v: &Vector3<f64>) -> [f64; 4] {
+    let angle = v.norm();
+    let s = if angle > 0.0 {
+        (0.5 * angle).sin() / angle
+    } else {
+        0.5
+    };
+    [v.x * s, v.y * s, v.z * s, (0.5 * angle).cos()]
+}
+
+fn quaternion_product(p: [f64; 4], q: [f64; 4]) -> [f64; 4] {
+    let (pv, qv) = (
+        Vector3::new(p[0], p[1], p[2]),
+        Vector3::new(q[0], q[1], q[2]),
+    );
+    let v = qv * p[3] + pv * q[3] + pv.cross(&qv);
+    [v.x, v.y, v.z, p[3] * q[3] - pv.dot(&qv)]
+}
+
+/// The way round of a precession: its quaternion lift exp(u/2)·q0·exp(ke/2)
+/// ends at q0·c for the short way (c the quaternion of R0ᵀR1 with w ≥ 0), at −q0·c
+/// for the long way.
+fn way_round(
+    body: &Axisymmetric,
+    precession: &Precession,
+    s0: &Vector3<f64>,
+    s1: &Vector3<f64>,
+) -> Branch {
+    let q0 = quaternion_of(s0);
+    let lifted = quaternion_product(
+        quaternion_product(quaternion_of(&precession.u), q0),
+        quaternion_of(&(body.e() * precession.k)),
+    );
+    let c = so3::to_quaternion(&(so3::exp(s0).transpose() * so3::exp(s1)));
+    let short = quaternion_product(q0, c);
+    let dot: f64 = (0..4).map(|i| lifted[i] * short[i]).sum();
+    if dot > 0.0 {
+        Branch::Short
+    } else {
+        Branch::Long
+    }
+}
+
+#[test]
+fn the_closed_form_takes_each_way_round_at_its_exact_minimum() {
+    let mut rng = XorShift(0x0B4A_2C4E_5EED_2026);
+    let mut compared = 0;
+    for case in 0..40 {
+        let Case { body, s0, s1, .. } = random_case(&mut rng, case % 2 == 0);
+        let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 3.0);
+        let geodesics = search.geodesics();
+        for branch in [Branch::Short, Branch::Long] {
+            let mut of_class = geodesics
+                .iter()
+                .filter(|g| way_round(&body, &g.precession, &s0, &s1) == branch);
+            let Some(best) = of_class.next() else {
+                continue; // none below the search's bound
+            };
+            let next = of_class.next().map_or(search.bound, |g| g.energy);
+            let mut geodesic = closed_form(&body, &s0, &s1, Some(branch));
+            assert_eq!(geodesic.branch(), branch);
+            let energy = geodesic.energy();
+            assert!(
+                (energy - best.energy).abs() <= 1e-12 * best.energy,
+                "case {case} {branch:?}: {energy} vs the exact {}",
+                best.energy
+            );
+            if next > best.energy * (1.0 + 1e-6) {
+                let error = closed_form_error(&mut geodesic, &body, &best.precession);
+                assert!(error < 1e-10, "case {case} {branch:?}: {error:e} rad");
+                compared += 1;
+            }
+        }
+    }
+    assert!(compared >= 60, "{compared}");
 }

@@ -194,7 +194,7 @@ fn bad_input_is_status_2_and_one_line_naming_the_field() {
             "triangle",
         ),
         (
-            GOOD.replace("[4, 4, 4]", "[52, 4, 52]")
+            GOOD.replace("[4, 4, 4]", "[3, 4, 5]")
                 .replace("\"geodesic\"", "\"geodesic\", \"method\": \"closed-form\""),
             "method",
             "isotropic",
@@ -288,7 +288,8 @@ fn readme_error_examples_are_the_real_messages() {
             "[1, 2]",
         ),
         slab.replace("[52, 4, 52]", "[1, 1, 3]"),
-        slab.replace("\"relaxation\"", "\"closed-form\""),
+        slab.replace("\"relaxation\"", "\"closed-form\"")
+            .replace("[52, 4, 52]", "[50, 4, 52]"),
     ];
     let documented: Vec<&str> = section.lines().filter(|l| !l.trim().is_empty()).collect();
     assert_eq!(documented.len(), cases.len(), "{section}");

@@ -586,9 +586,9 @@ fn invalid_json_names_line_and_column() {
 
 #[test]
 fn method_applicability() {
-    // Closed form with anisotropic G.
-    let slab = with(geodesic(base()), "body.inertia", json("[52, 4, 52]"));
-    let e = error(&with(slab.clone(), "method", "closed-form".into()));
+    // Closed form with three different moments (two equal ones have one).
+    let brick = with(geodesic(base()), "body.inertia", json("[3, 4, 5]"));
+    let e = error(&with(brick.clone(), "method", "closed-form".into()));
     assert!(matches!(e, Error::Unsupported { .. }), "{e:?}");
     assert_eq!(e.field(), "method");
     assert!(e.to_string().contains("isotropic"), "{e}");
@@ -603,7 +603,9 @@ fn method_applicability() {
     assert!(e.to_string().contains("\"projection\""), "{e}");
     // What does apply.
     assert_eq!(accepted(&anisotropic).resolved_method(), Method::Projection);
-    assert_eq!(accepted(&slab).resolved_method(), Method::Relaxation);
+    assert_eq!(accepted(&brick).resolved_method(), Method::Relaxation);
+    let slab = with(geodesic(base()), "body.inertia", json("[52, 4, 52]"));
+    assert_eq!(accepted(&slab).resolved_method(), Method::ClosedForm);
     assert_eq!(
         accepted(&geodesic(base())).resolved_method(),
         Method::ClosedForm
@@ -691,8 +693,9 @@ fn slab_boundary() -> BoundaryConditions {
 #[test]
 fn builder_checks_the_same_rules() {
     let slab = Body::from_inertia([52.0, 4.0, 52.0], 12.0).expect("valid body");
+    let brick = Body::from_inertia([3.0, 4.0, 5.0], 12.0).expect("valid body");
     let cube = Body::from_inertia([4.0, 4.0, 4.0], 12.0).expect("valid body");
-    let p = Problem::geodesic(slab, slab_boundary()).expect("valid");
+    let p = Problem::geodesic(brick, slab_boundary()).expect("valid");
     assert_eq!(p.method(), MethodChoice::Auto);
     let e = p
         .clone()

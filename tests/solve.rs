@@ -43,7 +43,8 @@ fn vec3(v: &[f64], k: usize) -> Vector3<f64> {
 fn auto_picks_the_documented_method() {
     let cases = [
         ("geodesic", CUBE, Method::ClosedForm),
-        ("geodesic", SLAB, Method::Relaxation),
+        ("geodesic", SLAB, Method::ClosedForm),
+        ("geodesic", "[3, 4, 5]", Method::Relaxation),
         ("minimum-acceleration", CUBE, Method::Relaxation),
         ("minimum-acceleration", SLAB, Method::Projection),
     ];
@@ -303,7 +304,7 @@ fn problem_validation_reports_the_solvers_own_errors() {
     .expect_err("the relaxation refuses too");
     assert_eq!(e, direct);
 
-    let g = paper("geodesic", SLAB, "relaxation", 11);
+    let g = paper("geodesic", "[3, 4, 5]", "relaxation", 11);
     let e = g
         .clone()
         .with_method(MethodChoice::ClosedForm)

@@ -70,10 +70,15 @@ fn every_core_error_comes_through_unchanged() {
         with(SLAB, r#""samples": 21"#, r#""samples": 100000000"#),
         with(SLAB, r#""kind": "geodesic""#, r#""kind": "fastest""#),
         with(SLAB, r#""kind": "geodesic", "#, ""),
+        // Three different moments: no closed form.
         with(
-            SLAB,
-            r#""method": "projection""#,
-            r#""method": "closed-form""#,
+            &with(
+                SLAB,
+                r#""method": "projection""#,
+                r#""method": "closed-form""#,
+            ),
+            r#""inertia": [52, 4, 52]"#,
+            r#""inertia": [50, 4, 52]"#,
         ),
         with(SLAB, r#""method": "projection""#, r#""method": 3"#),
         with(

@@ -230,7 +230,6 @@ test('an invalid value shows a message beside the field and in the status line, 
       ['samples', '1', 'message-samples', /samples: must be at least 2/],
       ['box-b', '0', 'message-box-b', /body\.box\[1\]: must be positive/],
       ['box-b', '1e999', 'message-box-b', /body\.box/],
-      ['method', 'closed-form', 'message-method', /isotropic/],
       ['kind', 'minimum-acceleration', 'message-method', /projection/, 'method'],
     ]);
   });
@@ -240,6 +239,8 @@ test('an invalid value shows a message beside the field and in the status line, 
     await checkInvalid(page, [
       ['box-a', '-2', 'message-box-a', /body\.box\[0\]: must be positive/],
       ['mass', '0', 'message-mass', /body\.mass/],
+      // Three different moments: no closed form.
+      ['method', 'closed-form', 'message-method', /isotropic inertia G = αI .* or two equal principal moments/],
     ]);
     await choose(page, 'body-mode', 'inertia');
     await checkInvalid(page, [['inertia-x', '1000', 'message-inertia-x', /body\.inertia: .*triangle/]]);
@@ -263,9 +264,17 @@ test('the way-round control takes the long way with the relaxation, and says why
     assert.equal(short.energy, cheaper.energy);
     assert.ok(long.energy > short.energy, `E long ${long.energy} ≤ E short ${short.energy}`);
     assert.ok(difference(short.pixels, long.pixels) > 0.002, 'the long way round looks the same');
+    // The slab has two equal moments: the closed form (a regular precession) takes both ways round
+    // too, and shows the relaxation's energies.
+    await choose(page, 'method', 'closed-form');
+    const closed = { short: number(await text(page, 'readout-energy')) };
+    await choose(page, 'branch', 'long');
+    closed.long = number(await text(page, 'readout-energy'));
+    assert.deepEqual(closed, { short: short.energy, long: long.energy });
+    await choose(page, 'branch', 'short');
     await choose(page, 'branch', 'cheaper');
     await choose(page, 'method', 'projection');
-    await checkInvalid(page, [['branch', 'long', 'message-branch', /branch: only the relaxation turns the long way round/]]);
+    await checkInvalid(page, [['branch', 'long', 'message-branch', /branch: only the relaxation .* turn the long way round/]]);
   });
 });
 

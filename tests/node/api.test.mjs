@@ -42,7 +42,8 @@ test('the installed package ships only what users need, with its types and licen
   assert.ok(!existsSync(join(installed, 'src')), 'no Rust sources in the package');
   assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
   const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;
-  // The issue's target: ≤ 200 KB (as 200 KiB; the build is under 200,000 bytes too).
+  // The issue's target: ≤ 200 KB, as 200 KiB (the build's reading too; since the axisymmetric
+  // closed form of session 9 the .wasm is 1.1 KB over 200,000 bytes).
   assert.ok(wasmBytes <= 200 * 1024, `.wasm is ${wasmBytes} bytes`);
   // Every runtime export is declared in the types.
   const types = readFileSync(join(installed, manifest.types), 'utf8');
@@ -139,7 +140,7 @@ test('bad input throws a Se3MotionError naming the field, as the CLI does', () =
     [slabProblem({ body: [52, 4, 52] }), 'body'],
     [slabProblem({ body: { inertia: [1, 1, 3], mass: 1 } }), 'body.inertia'],
     [slabProblem({ body: { inertia: [52, 4, NaN], mass: 12 } }), 'body.inertia[2]'],
-    [slabProblem({ method: 'closed-form' }), 'method'],
+    [slabProblem({ method: 'closed-form', body: { inertia: [50, 4, 52], mass: 12 } }), 'method'],
     [{ ...slabProblem(), end: { ...slabProblem().end, rotation: [1, 2] } }, 'end.rotation'],
     [{ ...slabProblem(), end: { ...slabProblem().end, rotation: () => 0 } }, 'end.rotation'],
     [{ ...slabProblem(), start: { ...slabProblem().start, quaternion: [0, 0, 0, 0] } }, 'start'],

@@ -12,7 +12,7 @@ const METHODS = [
   ['compare', 'compare relax. + proj.'],
   ['relaxation', 'relaxation (§4.1)'],
   ['projection', 'projection (§4.2)'],
-  ['closed-form', 'closed form (G = αI)'],
+  ['closed-form', 'closed form (G = αI or two equal moments)'],
   ['auto', 'auto'],
 ];
 // The problem's `branch`: absent (the relaxation's cheaper way round), or one way only.

@@ -1,0 +1,349 @@
+//! The geodesic of an axisymmetric body, beyond the paper's closed form
+//! (15)–(18), which needs G = αI: moments a about the symmetry axis e and b
+//! about the two axes normal to it.
+//!
+//! Such a body's torque-free motions (12) are the regular precessions
+//! R(t) = R(0) exp(tŵ) exp(tkê), ω(t) = exp(−tkê)w + ke, with k = β (w·e),
+//! β = b/a − 1 (the spatial angular momentum b·R(0)w is then constant).
+//! R(1) = R(0)C makes w a logarithm of C exp(−kê). For every k and every
+//! logarithm the curve is feasible, of constant energy density
+//! E(k) = a(w·e + k)² + b(|w|² − (w·e)²). The minimizer of (11) is a geodesic,
+//! hence one of these curves, and no feasible curve costs less, so it is the
+//! minimum of E over k and over the logarithms: a search in one variable.
+//!
+//! With c = (α, c⃗) the quaternion of C (α ≥ 0), γ = c⃗·e, ρ = |(α, γ)| and
+//! φ₀ = atan2(γ, α), C exp(−kê) has the quaternion (ρ cos ψ, v⃗), ψ = k/2 − φ₀,
+//! v⃗·e = −ρ sin ψ and |v⃗|² = 1 − ρ²cos²ψ. Its logarithms are
+//! w = (θ + 2πm) v⃗/|v⃗|, θ = 2 atan2(|v⃗|, ρ cos ψ); with f = (θ + 2πm)/|v⃗|,
+//! E(k) = a(f v⃗·e + k)² + b f²(1 − ρ²). Even m turn the short way round
+//! (the quaternion lift ends at q(0)c), odd m the long way.
+
+use crate::body::Body;
+use crate::boundary::BoundaryConditions;
+use crate::error::{Error, Result};
+use crate::motion::{Branch, State, Trajectory};
+use crate::so3;
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::TAU;
+
+/// The geodesic R(t) = R(0) exp(tŵ) exp(tkê), d(t) linear, of an axisymmetric body.
+#[derive(Debug, Clone)]
+pub struct AxisymmetricGeodesic {
+    start_rotation: Matrix3<f64>,
+    start_position: Vector3<f64>,
+    /// w: ω(0) − ke, in the body frame.
+    precession: Vector3<f64>,
+    /// k, the spin about the symmetry axis relative to the precession.
+    spin: f64,
+    axis: usize,
+    displacement: Vector3<f64>,
+    energy: f64,
+    branch: Branch,
+}
+
+/// E(k) along the logarithms of C exp(−kê); see the module documentation.
+struct Family {
+    a: f64,
+    b: f64,
+    /// (α, c⃗) and e.
+    c: (f64, Vector3<f64>),
+    e: Vector3<f64>,
+    rho: f64,
+    phi0: f64,
+    /// 1 − ρ², |v⃗|² − (v⃗·e)², the part of v⃗ normal to e, squared.
+    normal2: f64,
+}
+
+/// One point of the family: the logarithm w and the energy density of its curve.
+struct Point {
+    w: Vector3<f64>,
+    energy: f64,
+}
+
+impl Family {
+    /// (f, v⃗·e, |v⃗|) at k on the logarithm m; `None` where |v⃗| = 0 (C exp(−kê) = ±I,
+    /// no axis) unless m gives the identity itself. Out of line, as [`minimizer`]
+    /// and [`golden_section`]: inlined at each use, they were 8 KB of the `.wasm`.
+    #[inline(never)]
+    fn factor(&self, m: i32, k: f64) -> Option<(f64, f64, f64)> {
+        let psi = 0.5 * k - self.phi0;
+        let (sin, cos) = crate::trig::sin_cos(psi);
+        let s = self.rho * cos;
+        let v_e = -self.rho * sin;
+        let norm = (self.normal2 + v_e * v_e).sqrt();
+        // θ + 2πm, for m = −1 as −2 atan2(|v|, −s): no cancellation near θ = 2π.
+        let theta = match m {
+            -1 => -2.0 * norm.atan2(-s),
+            _ => 2.0 * norm.atan2(s) + TAU * f64::from(m),
+        };
+        if norm > 0.0 {
+            Some((theta / norm, v_e, norm))
+        } else if theta == 0.0 {
+            Some((2.0 / s.abs(), v_e, norm)) // the limit θ/|v| → 2/|s|
+        } else {
+            None
+        }
+    }
+
+    #[inline(never)]
+    fn energy(&self, m: i32, k: f64) -> f64 {
+        match self.factor(m, k) {
+            Some((f, v_e, _)) => {
+                let p = f * v_e;
+                self.a * (p + k) * (p + k) + self.b * f * f * self.normal2
+            }
+            None => f64::INFINITY,
+        }
+    }
+
+    /// w at k on the logarithm m: f times the vector part of c ⊗ (cos(k/2), −sin(k/2)e).
+    fn point(&self, m: i32, k: f64) -> Option<Point> {
+        let (f, _, _) = self.factor(m, k)?;
+        let (sin, cos) = crate::trig::sin_cos(0.5 * k);
+        let (alpha, cv) = self.c;
+        let v = cv * cos - (self.e * alpha + cv.cross(&self.e)) * sin;
+        Some(Point {
+            w: v * f,
+            energy: self.energy(m, k),
+        })
+    }
+
+    /// β(w·e) − k: zero on the geodesics (the consistency of k with w).
+    fn consistency(&self, m: i32, k: f64) -> f64 {
+        match self.factor(m, k) {
+            Some((f, v_e, _)) => (self.b / self.a - 1.0) * f * v_e - k,
+            None => f64::NAN,
+        }
+    }
+}
+
+/// Grid step of the search in k, 2π/32: E(k) varies on the scale of ψ = k/2
+/// except near ψ = jπ, where C exp(−kê) comes nearest to ±I; those are grid points.
+const STEP: f64 = TAU / 32.0;
+
+impl AxisymmetricGeodesic {
+    /// The minimizing geodesic, or with `branch` the cheapest one that way round.
+    ///
+    /// Errors: `Unsupported` (field `method`) unless exactly two principal
+    /// moments are equal; `InvalidInput` for bad boundary data (field of the end)
+    /// and, on field `end.rotation`, when no geodesic is found (not expected; a
+    /// bug report is welcome).
+    pub fn new(body: &Body, boundary: &BoundaryConditions, branch: Option<Branch>) -> Result<Self> {
+        boundary.validate(true)?;
+        let Some(axis) = body.symmetry_axis() else {
+            return Err(Error::unsupported(
+                "method",
+                "the axisymmetric closed form needs exactly two equal principal moments",
+            ));
+        };
+        let g = body.inertia();
+        let e = Vector3::ith(axis, 1.0);
+        let (j, l) = ((axis + 1) % 3, (axis + 2) % 3);
+        let (a, b) = (g[axis], 0.5 * (g[j] + g[l]));
+        let relative = boundary.start.rotation.transpose() * boundary.end.rotation;
+        let q = so3::to_quaternion(&relative);
+        let (alpha, cv) = (q[3], Vector3::new(q[0], q[1], q[2]));
+        let gamma = cv[axis];
+        // |α|, |γ| ≤ 1: no overflow, and no libm hypot in the .wasm.
+        let rho = (alpha * alpha + gamma * gamma).sqrt().min(1.0);
+        let family = Family {
+            a,
+            b,
+            c: (alpha, cv),
+            e,
+            rho,
+            phi0: gamma.atan2(alpha),
+            normal2: (cv - e * gamma).norm_squared(),
+        };
+        let logarithms: &[i32] = match branch {
+            None => &[-1, 0, -2, 1],
+            Some(Branch::Short) => &[0, -2],
+            Some(Branch::Long) => &[-1, 1],
+        };
+        let Some((m, k)) = minimizer(&family, logarithms) else {
+            return Err(Error::invalid(
+                "end.rotation",
+                "no geodesic found by the axisymmetric closed form (please report this problem)",
+            ));
+        };
+        let point = family.point(m, k).unwrap_or(Point {
+            w: Vector3::zeros(),
+            energy: f64::INFINITY,
+        });
+        let displacement = boundary.end.position - boundary.start.position;
+        Ok(AxisymmetricGeodesic {
+            start_rotation: boundary.start.rotation,
+            start_position: boundary.start.position,
+            precession: point.w,
+            spin: k,
+            axis,
+            displacement,
+            energy: point.energy + body.mass() * displacement.norm_squared(),
+            branch: if m % 2 == 0 {
+                Branch::Short
+            } else {
+                Branch::Long
+            },
+        })
+    }
+
+    /// E, eq. (11): the constant ωᵀGω plus m‖d(1) − d(0)‖².
+    pub fn energy(&self) -> f64 {
+        self.energy
+    }
+
+    /// The way round the motion turns.
+    pub fn branch(&self) -> Branch {
+        self.branch
+    }
+
+    /// ω(0) in the body frame.
+    pub fn angular_velocity(&self) -> Vector3<f64> {
+        self.precession + Vector3::ith(self.axis, self.spin)
+    }
+
+    /// exp(τê) for the symmetry axis, and the rotation of ω's precession part.
+    fn about_axis(&self, angle: f64) -> (Matrix3<f64>, f64, f64) {
+        let (s, c) = crate::trig::sin_cos(angle);
+        let (j, l) = ((self.axis + 1) % 3, (self.axis + 2) % 3);
+        let mut r = Matrix3::identity();
+        r[(j, j)] = c;
+        r[(l, l)] = c;
+        r[(l, j)] = s;
+        r[(j, l)] = -s;
+        (r, s, c)
+    }
+}
+
+impl Trajectory for AxisymmetricGeodesic {
+    fn state(&mut self, t: f64) -> State {
+        let (spin, s, c) = self.about_axis(t * self.spin);
+        let rotation = self.start_rotation * so3::exp(&(self.precession * t)) * spin;
+        // ω(t) = exp(−tkê)w + ke.
+        let (j, l) = ((self.axis + 1) % 3, (self.axis + 2) % 3);
+        let w = self.precession;
+        let mut omega = w;
+        omega[j] = c * w[j] + s * w[l];
+        omega[l] = -s * w[j] + c * w[l];
+        omega[self.axis] += self.spin;
+        State {
+            rotation,
+            angular_velocity: omega,
+            position: self.start_position + self.displacement * t,
+            velocity: self.displacement,
+        }
+    }
+}
+
+/// The (m, k) of least E: a grid in k outwards from 2φ₀ on each logarithm,
+/// until E's lower bound a(|k| − P)² + bψ² (P ≥ |w·e|, ψ the angle that e
+/// turns through, which |w|² − (w·e)² ≥ ψ² bounds) passes the least E found;
+/// then a golden-section search around each local minimum of the grid, and the
+/// root of the consistency condition there.
+#[inline(never)]
+fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
+    let turn = 2.0 * family.normal2.sqrt().atan2(family.rho);
+    let mut best = (0, 0.0, f64::INFINITY);
+    let consider = |m: i32, k: f64, best: &mut (i32, f64, f64)| {
+        let energy = family.energy(m, k);
+        if energy < best.2 {
+            *best = (m, k, energy);
+        }
+        energy
+    };
+    for &m in logarithms {
+        // |w|² − (w·e)² = f²(1 − ρ²) ≥ (θ + 2πm)²(1 − ρ²): windings cost b(2π)²(1 − ρ²) at least.
+        let least_turn = TAU * f64::from(m.abs().min((m + 1).abs()));
+        let floor = family.b * (turn * turn).max(least_turn * least_turn * family.normal2);
+        if floor > best.2 {
+            continue;
+        }
+        let reach = TAU * f64::from(m.abs().max((m + 1).abs()));
+        // Both ways from k = 2φ₀, where C exp(−kê) turns e to Ce about e × Ce
+        // (w·e = 0, E ≤ a(2φ₀)² + bψ²): the grid meets every ψ = jπ, where C exp(−kê)
+        // comes nearest to ±I and E can have a narrow minimum.
+        let mut seeds = Vec::new();
+        for direction in [-1.0, 1.0] {
+            let (mut previous, mut before) = (f64::INFINITY, f64::INFINITY);
+            for i in 0..1 << 20 {
+                let k = 2.0 * family.phi0 + direction * STEP * f64::from(i);
+                let excess = (k.abs() - reach).max(0.0);
+                if i > 4 && family.a * excess * excess + floor > best.2 * (1.0 + 1e-9) {
+                    break;
+                }
+                let energy = consider(m, k, &mut best);
+                if previous <= before && previous <= energy {
+                    seeds.push(k - direction * STEP);
+                }
+                (before, previous) = (previous, energy);
+            }
+        }
+        for seed in seeds {
+            let k = golden_section(&|k| family.energy(m, k), seed - STEP, seed + STEP);
+            consider(m, polish(family, m, k), &mut best);
+        }
+    }
+    best.2.is_finite().then_some((best.0, best.1))
+}
+
+/// The minimum of `f` on [lo, hi] by golden-section search, to 1e-9 of the
+/// interval's scale ([`polish`] does the rest).
+#[inline(never)]
+fn golden_section(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    const GOLDEN: f64 = 0.618_033_988_749_894_9;
+    let mut x1 = hi - GOLDEN * (hi - lo);
+    let mut x2 = lo + GOLDEN * (hi - lo);
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..100 {
+        // A NaN moves the bracket away from itself, as a larger value would.
+        if f1.partial_cmp(&f2) != Some(std::cmp::Ordering::Greater) {
+            (hi, x2, f2) = (x2, x1, f1);
+            x1 = hi - GOLDEN * (hi - lo);
+            f1 = f(x1);
+        } else {
+            (lo, x1, f1) = (x1, x2, f2);
+            x2 = lo + GOLDEN * (hi - lo);
+            f2 = f(x2);
+        }
+        if hi - lo <= 1e-9 * hi.abs().max(1.0) {
+            break;
+        }
+    }
+    if f1 < f2 {
+        x1
+    } else {
+        x2
+    }
+}
+
+/// The minimum of E is found only to about √ε; the geodesic there is the root
+/// of the consistency condition, to full precision, when it brackets one.
+#[inline(never)]
+fn polish(family: &Family, m: i32, k: f64) -> f64 {
+    let delta = 1e-6 * (1.0 + k.abs());
+    let (mut lo, mut hi) = (k - delta, k + delta);
+    let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
+    let product = g_lo * g_hi;
+    if product.is_nan() || product >= 0.0 {
+        return k;
+    }
+    let negative_at_lo = g_lo < 0.0;
+    loop {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if (family.consistency(m, mid) < 0.0) == negative_at_lo {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let root = 0.5 * (lo + hi);
+    // Keep the root only if it is no dearer than the search's minimum (it is the same point).
+    if family.energy(m, root) <= family.energy(m, k) * (1.0 + 1e-9) {
+        root
+    } else {
+        k
+    }
+}
