@@ -38,6 +38,7 @@ export function cases() {
   const add = (name, problem, reference = false) => list.push({ name, problem: { ...boundary, ...problem }, reference });
   for (const samples of [101, 1001]) {
     add(`closed form, cube geodesic, samples ${samples}`, { kind: 'geodesic', method: 'closed-form', body: cube, samples });
+    add(`closed form, slab geodesic (precession), samples ${samples}`, { kind: 'geodesic', method: 'closed-form', body: slab, samples });
     add(`projection, slab geodesic, samples ${samples}`, { kind: 'geodesic', method: 'projection', body: slab, samples });
     add(`projection, cube min. acceleration, samples ${samples}`, { kind: 'minimum-acceleration', method: 'projection', body: cube, samples });
     add(`relaxation, slab geodesic, samples ${samples}`, { kind: 'geodesic', method: 'relaxation', body: slab, samples });
