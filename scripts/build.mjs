@@ -76,7 +76,7 @@ export async function buildPackage({ force = false } = {}) {
   run('wasm-bindgen', [raw, '--target', 'web', '--out-dir', distDir, '--out-name', 'se3_motion', '--no-typescript']);
   // -Os: 1.4 KB smaller than -O3 at the same speed (within 1% for the projection and the
   // closed form, 2.5% slower for a 101-sample relaxation; tested with scripts/bench.mjs cases),
-  // which keeps the .wasm under 200,000 bytes. -Oz is larger here.
+  // which keeps the .wasm within 200 KiB. -Oz is no smaller here.
   log('wasm-opt -Os --converge');
   const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
   // Rust's wasm32 layout leaves low memory unused and a fresh instance's memory is zeroed.
