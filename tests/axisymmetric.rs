@@ -705,3 +705,118 @@ fn the_closed_form_takes_each_way_round_at_its_exact_minimum() {
     }
     assert!(compared >= 60, "{compared}");
 }
+
+/// Where R(0)ᵀR(1) is a turn about the symmetry axis (or none), every axis is
+/// the axis of a full loop: an oblate body's long way round is then partly about
+/// a transverse axis, cheaper than spinning the long way about e.
+#[test]
+fn an_oblate_body_loops_the_long_way_partly_about_a_transverse_axis() {
+    let disc = Axisymmetric {
+        axis: 0,
+        a: 2.0,
+        b: 1.0,
+    };
+    let s0 = Vector3::new(0.3, -0.2, 0.5);
+    for kappa in [0.0, 1.0, -2.5] {
+        // Exactly a turn about e, then off it by δ about a transverse axis: the
+        // loop's axis is then fixed by the ends, and its energy within about δ.
+        let mut exact = f64::NAN;
+        for delta in [0.0, 1e-9, 1e-6, 1e-3] {
+            let tilt = so3::exp(&(Vector3::new(0.0, 0.6, 0.8) * delta));
+            let s1 = so3::log(&(so3::exp(&s0) * so3::exp(&(disc.e() * kappa)) * tilt));
+            let case = format!("κ {kappa}, δ {delta}");
+            let mut geodesic = closed_form(&disc, &s0, &s1, Some(Branch::Long));
+            assert_eq!(geodesic.branch(), Branch::Long);
+            let energy = geodesic.energy();
+            let spin = disc.a * (TAU - kappa.abs()).powi(2);
+            assert!(
+                energy < spin,
+                "{case}: {energy} not below the long spin's {spin}"
+            );
+            if delta == 0.0 {
+                exact = energy;
+                if kappa == 0.0 {
+                    // A full turn about a transverse axis: ω = 2π n⊥, E = b(2π)².
+                    let turn = disc.b * TAU * TAU;
+                    assert!((energy - turn).abs() < 1e-12 * energy, "{energy}");
+                }
+            } else {
+                assert!(
+                    (energy - exact).abs() < 100.0 * delta * exact,
+                    "{case}: {energy} against {exact} at δ = 0"
+                );
+            }
+            // It ends at R(1), and it is a free motion: RK4 from (R(0), ω(0)).
+            let w0 = geodesic.angular_velocity();
+            let shot = shoot_geodesic(&disc.inertia(), &so3::exp(&s0), &w0, 11, 4000);
+            for (i, r) in shot.iter().enumerate() {
+                let t = i as f64 / 10.0;
+                let error = so3::angle_between(r, &geodesic.state(t).rotation);
+                assert!(error < 1e-10, "{case}, t {t}: {error:e} rad from RK4");
+            }
+            let end = so3::angle_between(&geodesic.state(1.0).rotation, &so3::exp(&s1));
+            assert!(end < 1e-12, "{case}: ends {end:e} rad from R(1)");
+            // The constant ωᵀGω is the energy.
+            assert!(
+                (disc.density(&w0) - energy).abs() < 1e-12 * energy,
+                "{case}"
+            );
+            // The short way is (about) the spin about e through κ.
+            let short = closed_form(&disc, &s0, &s1, None);
+            assert_eq!(short.branch(), Branch::Short);
+            let spun = disc.a * kappa * kappa;
+            assert!(
+                (short.energy() - spun).abs() <= 1e-12 + 100.0 * delta * (1.0 + spun),
+                "{case}: short {} against {spun}",
+                short.energy()
+            );
+        }
+    }
+}
+
+/// Oblate bodies whose ends differ by nearly a turn about the symmetry axis,
+/// against the exhaustive search, both ways round.
+#[test]
+fn near_turns_about_the_axis_take_the_exact_minimizer_both_ways_round() {
+    let mut rng = XorShift(0x0B1A_7E5E_ED00_2026);
+    let (mut compared, mut worst) = (0, 0.0_f64);
+    for case in 0..24 {
+        let body = Axisymmetric {
+            axis: case % 3,
+            a: 1.0 + rng.next(),
+            b: 1.0,
+        };
+        let s0 = rng.unit() * (PI * rng.next());
+        let kappa = PI * (2.0 * rng.next() - 1.0);
+        let delta = 10f64.powf(-2.0 - rng.next());
+        let s1 = so3::log(
+            &(so3::exp(&s0) * so3::exp(&(body.e() * kappa)) * so3::exp(&(rng.unit() * delta))),
+        );
+        let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 3.0);
+        let geodesics = search.geodesics();
+        for branch in [Branch::Short, Branch::Long] {
+            let Some(best) = geodesics
+                .iter()
+                .find(|g| way_round(&body, &g.precession, &s0, &s1) == branch)
+            else {
+                continue;
+            };
+            let mut geodesic = closed_form(&body, &s0, &s1, Some(branch));
+            let energy = geodesic.energy();
+            assert!(
+                (energy - best.energy).abs() <= 1e-10 * best.energy,
+                "case {case} {branch:?} ({body:?}, κ {kappa}, δ {delta}): {energy} vs {}",
+                best.energy
+            );
+            let error = closed_form_error(&mut geodesic, &body, &best.precession);
+            worst = worst.max(error);
+            // Within about 1e-2 of a turn about e the search's grid in k resolves the
+            // precession's axis less finely (the axis sweeps round in a change of k of
+            // about δ): measured up to 5.4e-8 rad here, against 2e-15 elsewhere.
+            assert!(error < 1e-7, "case {case} {branch:?}: {error:e} rad");
+            compared += 1;
+        }
+    }
+    assert!(compared >= 24, "{compared}");
+    eprintln!("near turns: worst {worst:e} rad over {compared}");
+}

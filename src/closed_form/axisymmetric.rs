@@ -24,7 +24,7 @@ use crate::error::{Error, Result};
 use crate::motion::{Branch, State, Trajectory};
 use crate::so3;
 use nalgebra::{Matrix3, Vector3};
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// The geodesic R(t) = R(0) exp(tŵ) exp(tkê), d(t) linear, of an axisymmetric body.
 #[derive(Debug, Clone)]
@@ -108,6 +108,41 @@ impl Family {
         })
     }
 
+    /// Near k = 2(φ₀ + jπ), the point of logarithm m whose axis has the component
+    /// n_e along e: |v⃗| = √(1 − ρ²)/√(1 − n_e²), then ψ = jπ + ε with
+    /// sin ε = ∓v⃗·e/ρ. Returns (k, E, w, θ + 2πm).
+    #[inline(never)]
+    fn near_loop(&self, m: i32, j: f64, n_e: f64) -> (f64, f64, Vector3<f64>, f64) {
+        let transverse = (1.0 - n_e * n_e).max(0.0).sqrt();
+        let norm = self.normal2.sqrt() / transverse;
+        let parity = if j == 0.0 { 1.0 } else { -1.0 };
+        let sin = -parity * n_e * norm / self.rho;
+        let epsilon = sin.atan2((1.0 - sin * sin).max(0.0).sqrt());
+        let k = 2.0 * (self.phi0 + j * PI + epsilon);
+        let s = parity * self.rho * (1.0 - sin * sin).max(0.0).sqrt();
+        let theta = match m {
+            -1 => -2.0 * norm.atan2(-s),
+            _ => 2.0 * norm.atan2(s) + TAU * f64::from(m),
+        };
+        let energy =
+            self.a * (theta * n_e + k).powi(2) + self.b * theta * theta * transverse * transverse;
+        // The transverse direction of v⃗ at k: c⃗'s, turned about e by −k/2.
+        let (sk, ck) = crate::trig::sin_cos(0.5 * k);
+        let (_, cv) = self.c;
+        let normal = (cv - self.e * cv.dot(&self.e)) * ck - cv.cross(&self.e) * sk;
+        let direction = if normal.norm() > 0.0 {
+            normal.normalize()
+        } else {
+            Vector3::ith((self.e.iamax() + 1) % 3, 1.0)
+        };
+        (
+            k,
+            energy,
+            (self.e * n_e + direction * transverse) * theta,
+            theta,
+        )
+    }
+
     /// β(w·e) − k: zero on the geodesics (the consistency of k with w).
     fn consistency(&self, m: i32, k: f64) -> f64 {
         match self.factor(m, k) {
@@ -166,10 +201,42 @@ impl AxisymmetricGeodesic {
                 "no geodesic found by the axisymmetric closed form (please report this problem)",
             ));
         };
-        let point = family.point(m, k).unwrap_or(Point {
+        let mut point = family.point(m, k).unwrap_or(Point {
             w: Vector3::zeros(),
             energy: f64::INFINITY,
         });
+        let (mut m, mut k) = (m, k);
+        if a > b && family.normal2 < 1e-2 {
+            // C is near a turn about e. Near k = 2(φ₀ + jπ), C exp(−kê) is then within
+            // √(1 − ρ²) of ±I, and the axis of its logarithms sweeps through every
+            // direction in a change of k of about that much: the grid misses it, and
+            // below about 1e-8 a double of k does not resolve it. An oblate body's
+            // cheapest loops lie there (partly about a transverse axis), so they are
+            // found by their axis instead.
+            for &winding in logarithms {
+                for j in [-1.0, 0.0, 1.0] {
+                    // The geodesic's n_e = k/(βθ), by fixed-point iteration (k and θ
+                    // depend on n_e only through √(1 − ρ²)).
+                    // |n_e| ≤ √ρ² keeps |v⃗| ≤ 1: ψ within jπ ± π/2.
+                    let limit = family.rho;
+                    let mut n_e = 0.0;
+                    for _ in 0..8 {
+                        let (spin, _, _, theta) = family.near_loop(winding, j, n_e);
+                        n_e = (spin / ((b / a - 1.0) * theta)).clamp(-limit, limit);
+                    }
+                    let (spin, energy, w, theta) = family.near_loop(winding, j, n_e);
+                    // A geodesic within rounding of the search's point is the same one,
+                    // which the search resolves only to ε/√(1 − ρ²) in its axis.
+                    let geodesic =
+                        (spin - (b / a - 1.0) * theta * n_e).abs() <= 1e-12 * (1.0 + spin.abs());
+                    let rounding = if geodesic { 1e-12 } else { 0.0 };
+                    if energy <= point.energy * (1.0 + rounding) && energy < f64::INFINITY {
+                        point = Point { w, energy };
+                        (m, k) = (winding, spin);
+                    }
+                }
+            }
+        }
         let displacement = boundary.end.position - boundary.start.position;
         Ok(AxisymmetricGeodesic {
             start_rotation: boundary.start.rotation,
@@ -243,19 +310,20 @@ impl Trajectory for AxisymmetricGeodesic {
 #[inline(never)]
 fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
     let turn = 2.0 * family.normal2.sqrt().atan2(family.rho);
+    // Grid points only bound the search (`least`); the answer is a refined point,
+    // where rounding cannot leave a neighbour of the geodesic the cheaper.
     let mut best = (0, 0.0, f64::INFINITY);
-    let consider = |m: i32, k: f64, best: &mut (i32, f64, f64)| {
+    let mut least = f64::INFINITY;
+    let probe = |m: i32, k: f64, least: &mut f64| {
         let energy = family.energy(m, k);
-        if energy < best.2 {
-            *best = (m, k, energy);
-        }
+        *least = least.min(energy);
         energy
     };
     for &m in logarithms {
         // |w|² − (w·e)² = f²(1 − ρ²) ≥ (θ + 2πm)²(1 − ρ²): windings cost b(2π)²(1 − ρ²) at least.
         let least_turn = TAU * f64::from(m.abs().min((m + 1).abs()));
         let floor = family.b * (turn * turn).max(least_turn * least_turn * family.normal2);
-        if floor > best.2 {
+        if floor > least {
             continue;
         }
         let reach = TAU * f64::from(m.abs().max((m + 1).abs()));
@@ -268,10 +336,10 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
             for i in 0..1 << 20 {
                 let k = 2.0 * family.phi0 + direction * STEP * f64::from(i);
                 let excess = (k.abs() - reach).max(0.0);
-                if i > 4 && family.a * excess * excess + floor > best.2 * (1.0 + 1e-9) {
+                if i > 4 && family.a * excess * excess + floor > least * (1.0 + 1e-9) {
                     break;
                 }
-                let energy = consider(m, k, &mut best);
+                let energy = probe(m, k, &mut least);
                 if previous <= before && previous <= energy {
                     seeds.push(k - direction * STEP);
                 }
@@ -280,7 +348,11 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
         }
         for seed in seeds {
             let k = golden_section(&|k| family.energy(m, k), seed - STEP, seed + STEP);
-            consider(m, polish(family, m, k), &mut best);
+            let k = polish(family, m, k);
+            let energy = probe(m, k, &mut least);
+            if energy < best.2 {
+                best = (m, k, energy);
+            }
         }
     }
     best.2.is_finite().then_some((best.0, best.1))
@@ -291,6 +363,7 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
 #[inline(never)]
 fn golden_section(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     const GOLDEN: f64 = 0.618_033_988_749_894_9;
+    let width = hi - lo;
     let mut x1 = hi - GOLDEN * (hi - lo);
     let mut x2 = lo + GOLDEN * (hi - lo);
     let (mut f1, mut f2) = (f(x1), f(x2));
@@ -305,7 +378,7 @@ fn golden_section(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
             x2 = lo + GOLDEN * (hi - lo);
             f2 = f(x2);
         }
-        if hi - lo <= 1e-9 * hi.abs().max(1.0) {
+        if hi - lo <= 1e-9 * width || hi - lo <= 4.0 * f64::EPSILON * hi.abs() {
             break;
         }
     }
@@ -321,6 +394,8 @@ fn golden_section(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
 #[inline(never)]
 fn polish(family: &Family, m: i32, k: f64) -> f64 {
     let delta = 1e-6 * (1.0 + k.abs());
+    // (A bracket wider than a narrow feature's may hold a root elsewhere: the
+    // energy check below keeps the search's point then.)
     let (mut lo, mut hi) = (k - delta, k + delta);
     let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
     let product = g_lo * g_hi;
