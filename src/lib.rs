@@ -21,6 +21,7 @@ pub mod closed_form;
 pub mod error;
 pub mod exponential_coordinates;
 pub mod functionals;
+mod golden_section;
 pub mod motion;
 pub mod paper;
 pub mod problem;

@@ -21,6 +21,7 @@
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
 use crate::error::{Error, Result};
+use crate::golden_section::golden_section;
 use crate::motion::{Branch, State, Trajectory};
 use crate::so3;
 use nalgebra::{Matrix3, Vector3};
@@ -347,7 +348,7 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
             }
         }
         for seed in seeds {
-            let k = golden_section(&|k| family.energy(m, k), seed - STEP, seed + STEP);
+            let k = golden_section(&|k| family.energy(m, k), seed - STEP, seed + STEP, 1e-9);
             let k = polish(family, m, k);
             let energy = probe(m, k, &mut least);
             if energy < best.2 {
@@ -356,37 +357,6 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
         }
     }
     best.2.is_finite().then_some((best.0, best.1))
-}
-
-/// The minimum of `f` on [lo, hi] by golden-section search, to 1e-9 of the
-/// interval's scale ([`polish`] does the rest).
-#[inline(never)]
-fn golden_section(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
-    const GOLDEN: f64 = 0.618_033_988_749_894_9;
-    let width = hi - lo;
-    let mut x1 = hi - GOLDEN * (hi - lo);
-    let mut x2 = lo + GOLDEN * (hi - lo);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    for _ in 0..100 {
-        // A NaN moves the bracket away from itself, as a larger value would.
-        if f1.partial_cmp(&f2) != Some(std::cmp::Ordering::Greater) {
-            (hi, x2, f2) = (x2, x1, f1);
-            x1 = hi - GOLDEN * (hi - lo);
-            f1 = f(x1);
-        } else {
-            (lo, x1, f1) = (x1, x2, f2);
-            x2 = lo + GOLDEN * (hi - lo);
-            f2 = f(x2);
-        }
-        if hi - lo <= 1e-9 * width || hi - lo <= 4.0 * f64::EPSILON * hi.abs() {
-            break;
-        }
-    }
-    if f1 < f2 {
-        x1
-    } else {
-        x2
-    }
 }
 
 /// The minimum of E is found only to about √ε; the geodesic there is the root

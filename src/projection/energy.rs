@@ -4,6 +4,7 @@
 use super::warm_start::WarmStart;
 use super::Projection;
 use crate::functionals;
+use crate::golden_section::golden_section;
 use crate::motion::Kind;
 
 /// Relative tolerance of the energy quadrature.
@@ -88,27 +89,7 @@ impl Projection {
     /// distance to t*, across which the integrand varies.
     fn dip_breakpoints(&self, t: f64) -> Vec<f64> {
         let floor_at = |t: f64| self.hessian_floor_at(t);
-        const GOLDEN: f64 = 0.618_033_988_749_894_9;
-        let (mut lo, mut hi) = ((t - 0.1).max(0.0), (t + 0.1).min(1.0));
-        let mut x1 = hi - GOLDEN * (hi - lo);
-        let mut x2 = lo + GOLDEN * (hi - lo);
-        let (mut f1, mut f2) = (floor_at(x1), floor_at(x2));
-        for _ in 0..80 {
-            // NaN compares false: it moves the bracket away from itself.
-            if f1 < f2 || f2.is_nan() {
-                (hi, x2, f2) = (x2, x1, f1);
-                x1 = hi - GOLDEN * (hi - lo);
-                f1 = floor_at(x1);
-            } else {
-                (lo, x1, f1) = (x1, x2, f2);
-                x2 = lo + GOLDEN * (hi - lo);
-                f2 = floor_at(x2);
-            }
-            if hi - lo <= 4.0 * f64::EPSILON * hi.max(1.0) {
-                break;
-            }
-        }
-        let centre = 0.5 * (lo + hi);
+        let centre = golden_section(&floor_at, (t - 0.1).max(0.0), (t + 0.1).min(1.0), 0.0);
         let speed = self.curve.a_dot(centre).norm();
         let width = (floor_at(centre) / speed)
             .max(f64::EPSILON * centre.max(1e-300))
