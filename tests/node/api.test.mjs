@@ -43,7 +43,7 @@ test('the installed package ships only what users need, with its types and licen
   assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
   const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;
   // The issue's target: ≤ 200 KB, as 200 KiB (the build's reading too; since the axisymmetric
-  // closed form of session 9 the .wasm is 2.4 KB over 200,000 bytes).
+  // closed form of session 9 the .wasm is 2.3 KB over 200,000 bytes).
   assert.ok(wasmBytes <= 200 * 1024, `.wasm is ${wasmBytes} bytes`);
   // Every runtime export is declared in the types.
   const types = readFileSync(join(installed, manifest.types), 'utf8');
