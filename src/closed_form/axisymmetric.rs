@@ -17,6 +17,12 @@
 //! w = (θ + 2πm) v⃗/|v⃗|, θ = 2 atan2(|v⃗|, ρ cos ψ); with f = (θ + 2πm)/|v⃗|,
 //! E(k) = a(f v⃗·e + k)² + b f²(1 − ρ²). Even m turn the short way round
 //! (the quaternion lift ends at q(0)c), odd m the long way.
+//!
+//! Where C is near a turn about e (1 − ρ² small), the axis v⃗/|v⃗| sweeps round
+//! near ψ = jπ within a change of k of about √(1 − ρ²), which a grid in k misses
+//! and, below about 1e-8, a double of k does not resolve. An oblate body's
+//! cheapest loops lie there (a full turn partly about a transverse axis), so
+//! they are also found by their axis component n_e = v⃗·e/|v⃗| instead of by k.
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;
@@ -208,17 +214,12 @@ impl AxisymmetricGeodesic {
         });
         let (mut m, mut k) = (m, k);
         if a > b && family.normal2 < 1e-2 {
-            // C is near a turn about e. Near k = 2(φ₀ + jπ), C exp(−kê) is then within
-            // √(1 − ρ²) of ±I, and the axis of its logarithms sweeps through every
-            // direction in a change of k of about that much: the grid misses it, and
-            // below about 1e-8 a double of k does not resolve it. An oblate body's
-            // cheapest loops lie there (partly about a transverse axis), so they are
-            // found by their axis instead.
+            // C near a turn about e: an oblate body's loops, by their axis (module docs).
             for &winding in logarithms {
                 for j in [-1.0, 0.0, 1.0] {
                     // The geodesic's n_e = k/(βθ), by fixed-point iteration (k and θ
-                    // depend on n_e only through √(1 − ρ²)).
-                    // |n_e| ≤ √ρ² keeps |v⃗| ≤ 1: ψ within jπ ± π/2.
+                    // depend on n_e only through √(1 − ρ²)); |n_e| ≤ ρ keeps |v⃗| ≤ 1,
+                    // ψ within jπ ± π/2.
                     let limit = family.rho;
                     let mut n_e = 0.0;
                     for _ in 0..8 {
@@ -226,12 +227,12 @@ impl AxisymmetricGeodesic {
                         n_e = (spin / ((b / a - 1.0) * theta)).clamp(-limit, limit);
                     }
                     let (spin, energy, w, theta) = family.near_loop(winding, j, n_e);
-                    // A geodesic within rounding of the search's point is the same one,
-                    // which the search resolves only to ε/√(1 − ρ²) in its axis.
+                    // Only a geodesic (where the iteration converged) is taken; within
+                    // rounding of the search's point it is the same one, which the
+                    // search resolves only to ε/√(1 − ρ²) in its axis.
                     let geodesic =
                         (spin - (b / a - 1.0) * theta * n_e).abs() <= 1e-12 * (1.0 + spin.abs());
-                    let rounding = if geodesic { 1e-12 } else { 0.0 };
-                    if energy <= point.energy * (1.0 + rounding) && energy < f64::INFINITY {
+                    if geodesic && energy <= point.energy * (1.0 + 1e-12) {
                         point = Point { w, energy };
                         (m, k) = (winding, spin);
                     }
