@@ -419,7 +419,12 @@ impl Problem {
                 // Only the relaxation turns the long way round.
                 (Kind::Geodesic, true) if self.branch == Some(Branch::Long) => Method::Relaxation,
                 (Kind::Geodesic, true) => Method::ClosedForm,
-                (Kind::Geodesic, false) if self.body.symmetry_axis().is_some() => {
+                // The paper's truncated series asks for its relaxation, as before the
+                // closed form of two equal moments existed.
+                (Kind::Geodesic, false)
+                    if self.body.symmetry_axis().is_some()
+                        && self.relaxation.kinematics == Kinematics::Exact =>
+                {
                     Method::ClosedForm
                 }
                 (Kind::Geodesic, false) | (Kind::MinimumAcceleration, true) => Method::Relaxation,
