@@ -61,11 +61,10 @@ fn auto_picks_the_documented_method() {
         );
     }
     // The paper's truncated series (25) is the relaxation's: auto keeps it for the slab.
-    let truncated = Problem::from_json(
-        &paper("geodesic", SLAB, "auto", 11)
-            .to_json()
-            .replace("\"kinematics\":\"exact\"", "\"kinematics\":\"truncated-series\""),
-    )
+    let truncated = Problem::from_json(&paper("geodesic", SLAB, "auto", 11).to_json().replace(
+        "\"kinematics\":\"exact\"",
+        "\"kinematics\":\"truncated-series\"",
+    ))
     .expect("valid");
     assert_eq!(truncated.resolved_method(), Method::Relaxation);
 }
