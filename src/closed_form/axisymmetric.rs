@@ -52,6 +52,8 @@ pub struct AxisymmetricGeodesic {
 struct Family {
     a: f64,
     b: f64,
+    /// β = b/a − 1.
+    beta: f64,
     /// (α, c⃗) and e.
     c: (f64, Vector3<f64>),
     e: Vector3<f64>,
@@ -68,11 +70,11 @@ struct Point {
 }
 
 impl Family {
-    /// (f, v⃗·e, |v⃗|) at k on the logarithm m; `None` where |v⃗| = 0 (C exp(−kê) = ±I,
+    /// (f, v⃗·e) at k on the logarithm m; `None` where |v⃗| = 0 (C exp(−kê) = ±I,
     /// no axis) unless m gives the identity itself. Out of line, as [`minimizer`]
     /// and [`golden_section`]: inlined at each use, they were 8 KB of the `.wasm`.
     #[inline(never)]
-    fn factor(&self, m: i32, k: f64) -> Option<(f64, f64, f64)> {
+    fn factor(&self, m: i32, k: f64) -> Option<(f64, f64)> {
         let psi = 0.5 * k - self.phi0;
         let (sin, cos) = crate::trig::sin_cos(psi);
         let s = self.rho * cos;
@@ -84,9 +86,9 @@ impl Family {
             _ => 2.0 * norm.atan2(s) + TAU * f64::from(m),
         };
         if norm > 0.0 {
-            Some((theta / norm, v_e, norm))
+            Some((theta / norm, v_e))
         } else if theta == 0.0 {
-            Some((2.0 / s.abs(), v_e, norm)) // the limit θ/|v| → 2/|s|
+            Some((2.0 / s.abs(), v_e)) // the limit θ/|v| → 2/|s|
         } else {
             None
         }
@@ -95,7 +97,7 @@ impl Family {
     #[inline(never)]
     fn energy(&self, m: i32, k: f64) -> f64 {
         match self.factor(m, k) {
-            Some((f, v_e, _)) => {
+            Some((f, v_e)) => {
                 let p = f * v_e;
                 self.a * (p + k) * (p + k) + self.b * f * f * self.normal2
             }
@@ -105,7 +107,7 @@ impl Family {
 
     /// w at k on the logarithm m: f times the vector part of c ⊗ (cos(k/2), −sin(k/2)e).
     fn point(&self, m: i32, k: f64) -> Option<Point> {
-        let (f, _, _) = self.factor(m, k)?;
+        let (f, _) = self.factor(m, k)?;
         let (sin, cos) = crate::trig::sin_cos(0.5 * k);
         let (alpha, cv) = self.c;
         let v = cv * cos - (self.e * alpha + cv.cross(&self.e)) * sin;
@@ -153,7 +155,7 @@ impl Family {
     /// β(w·e) − k: zero on the geodesics (the consistency of k with w).
     fn consistency(&self, m: i32, k: f64) -> f64 {
         match self.factor(m, k) {
-            Some((f, v_e, _)) => (self.b / self.a - 1.0) * f * v_e - k,
+            Some((f, v_e)) => self.beta * f * v_e - k,
             None => f64::NAN,
         }
     }
@@ -191,6 +193,7 @@ impl AxisymmetricGeodesic {
         let family = Family {
             a,
             b,
+            beta: b / a - 1.0,
             c: (alpha, cv),
             e,
             rho,
@@ -224,14 +227,14 @@ impl AxisymmetricGeodesic {
                     let mut n_e = 0.0;
                     for _ in 0..8 {
                         let (spin, _, _, theta) = family.near_loop(winding, j, n_e);
-                        n_e = (spin / ((b / a - 1.0) * theta)).clamp(-limit, limit);
+                        n_e = (spin / (family.beta * theta)).clamp(-limit, limit);
                     }
                     let (spin, energy, w, theta) = family.near_loop(winding, j, n_e);
                     // Only a geodesic (where the iteration converged) is taken; within
                     // rounding of the search's point it is the same one, which the
                     // search resolves only to ε/√(1 − ρ²) in its axis.
                     let geodesic =
-                        (spin - (b / a - 1.0) * theta * n_e).abs() <= 1e-12 * (1.0 + spin.abs());
+                        (spin - family.beta * theta * n_e).abs() <= 1e-12 * (1.0 + spin.abs());
                     if geodesic && energy <= point.energy * (1.0 + 1e-12) {
                         point = Point { w, energy };
                         (m, k) = (winding, spin);
