@@ -774,24 +774,33 @@ fn an_oblate_body_loops_the_long_way_partly_about_a_transverse_axis() {
     }
 }
 
-/// Oblate bodies whose ends differ by nearly a turn about the symmetry axis,
-/// against the exhaustive search, both ways round.
+/// Oblate bodies whose ends differ by nearly a turn about the symmetry axis:
+/// (body, log R0, log R1, δ), δ the turn's distance from one about e.
+fn near_turn_cases() -> Vec<(Axisymmetric, Vector3<f64>, Vector3<f64>, f64)> {
+    let mut rng = XorShift(0x0B1A_7E5E_ED00_2026);
+    (0..24)
+        .map(|case| {
+            let body = Axisymmetric {
+                axis: case % 3,
+                a: 1.0 + rng.next(),
+                b: 1.0,
+            };
+            let s0 = rng.unit() * (PI * rng.next());
+            let kappa = PI * (2.0 * rng.next() - 1.0);
+            let delta = 10f64.powf(-2.0 - rng.next());
+            let s1 = so3::log(
+                &(so3::exp(&s0) * so3::exp(&(body.e() * kappa)) * so3::exp(&(rng.unit() * delta))),
+            );
+            (body, s0, s1, delta)
+        })
+        .collect()
+}
+
+/// Near ends a turn about e apart, against the exhaustive search, both ways round.
 #[test]
 fn near_turns_about_the_axis_take_the_exact_minimizer_both_ways_round() {
-    let mut rng = XorShift(0x0B1A_7E5E_ED00_2026);
     let (mut compared, mut worst) = (0, 0.0_f64);
-    for case in 0..24 {
-        let body = Axisymmetric {
-            axis: case % 3,
-            a: 1.0 + rng.next(),
-            b: 1.0,
-        };
-        let s0 = rng.unit() * (PI * rng.next());
-        let kappa = PI * (2.0 * rng.next() - 1.0);
-        let delta = 10f64.powf(-2.0 - rng.next());
-        let s1 = so3::log(
-            &(so3::exp(&s0) * so3::exp(&(body.e() * kappa)) * so3::exp(&(rng.unit() * delta))),
-        );
+    for (case, (body, s0, s1, delta)) in near_turn_cases().into_iter().enumerate() {
         let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 3.0);
         let geodesics = search.geodesics();
         for branch in [Branch::Short, Branch::Long] {
@@ -805,18 +814,60 @@ fn near_turns_about_the_axis_take_the_exact_minimizer_both_ways_round() {
             let energy = geodesic.energy();
             assert!(
                 (energy - best.energy).abs() <= 1e-10 * best.energy,
-                "case {case} {branch:?} ({body:?}, κ {kappa}, δ {delta}): {energy} vs {}",
+                "case {case} {branch:?} ({body:?}, δ {delta}): {energy} vs {}",
                 best.energy
             );
             let error = closed_form_error(&mut geodesic, &body, &best.precession);
             worst = worst.max(error);
-            // Within about 1e-2 of a turn about e the search's grid in k resolves the
-            // precession's axis less finely (the axis sweeps round in a change of k of
-            // about δ): measured up to 5.4e-8 rad here, against 2e-15 elsewhere.
-            assert!(error < 1e-7, "case {case} {branch:?}: {error:e} rad");
+            // Measured 5.4e-14 rad (6.2e-8 before the polish widened its bracket).
+            assert!(error < 1e-12, "case {case} {branch:?}: {error:e} rad");
             compared += 1;
         }
     }
     assert!(compared >= 24, "{compared}");
     eprintln!("near turns: worst {worst:e} rad over {compared}");
+}
+
+/// Regression: near a turn about the axis the energy can be nearly flat along
+/// the family, and the search's point then lay up to 3.5e-5 in k from the
+/// geodesic, outside the polish's bracket; the closed form returned a curve
+/// that reaches R1 but is not a free motion (6.2e-8 rad from the minimizer).
+/// Checked here by Euler's equations alone: for moments a about e and b
+/// normal to it, Gω̇ = Gω × ω makes ω·e constant and turns the rest of ω about
+/// e at the rate −(1 − a/b) ω·e.
+#[test]
+fn regression_near_turn_flat_energy_is_polished_to_a_free_motion() {
+    let mut worst = 0.0_f64;
+    for (case, (body, s0, s1, _)) in near_turn_cases().into_iter().enumerate() {
+        for branch in [None, Some(Branch::Short), Some(Branch::Long)] {
+            let g = body.inertia();
+            let crate_body = Body::from_inertia([g.x, g.y, g.z], 1.0).expect("a body");
+            let bc = BoundaryConditions {
+                start: Endpoint::at_rest(so3::exp(&s0), Vector3::zeros()),
+                end: Endpoint::at_rest(so3::exp(&s1), Vector3::zeros()),
+            };
+            let Ok(mut geodesic) = AxisymmetricGeodesic::new(&crate_body, &bc, branch) else {
+                continue;
+            };
+            let end = so3::angle_between(&geodesic.state(1.0).rotation, &so3::exp(&s1));
+            assert!(end < 1e-13, "case {case} {branch:?}: misses R1 by {end:e}");
+            let e = body.e();
+            let (w0, w1) = (
+                geodesic.state(0.0).angular_velocity,
+                geodesic.state(1.0).angular_velocity,
+            );
+            let (n0, n1) = (w0 - e * w0.dot(&e), w1 - e * w1.dot(&e));
+            let turned = e.dot(&n0.cross(&n1)).atan2(n0.dot(&n1));
+            let rate = -(1.0 - body.a / body.b) * w0.dot(&e);
+            let miss = (turned - rate + PI).rem_euclid(TAU) - PI;
+            // The angle is resolved to ε/|ω⊥|; the scale makes it relative.
+            let residual = miss.abs() * n0.norm() / w0.norm().max(1.0);
+            worst = worst.max(residual);
+            assert!(
+                residual < 1e-12,
+                "case {case} {branch:?}: ω turns by {turned}, Euler's equations {rate}"
+            );
+        }
+    }
+    eprintln!("near turns, Euler residual: worst {worst:e}");
 }

@@ -363,36 +363,39 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
     best.2.is_finite().then_some((best.0, best.1))
 }
 
-/// The minimum of E is found only to about √ε; the geodesic there is the root
-/// of the consistency condition, to full precision, when it brackets one.
+/// The minimum of E is found only to about √ε, and where E is nearly flat along
+/// the family (near a turn about e) much less finely; the geodesic there is the
+/// root of the consistency condition, to full precision. Brackets of growing
+/// width around the search's point, each bisected where it brackets a root that
+/// is no dearer than that point (it is then the same geodesic, or one as cheap).
 #[inline(never)]
 fn polish(family: &Family, m: i32, k: f64) -> f64 {
-    let delta = 1e-6 * (1.0 + k.abs());
-    // (A bracket wider than a narrow feature's may hold a root elsewhere: the
-    // energy check below keeps the search's point then.)
-    let (mut lo, mut hi) = (k - delta, k + delta);
-    let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
-    let product = g_lo * g_hi;
-    if product.is_nan() || product >= 0.0 {
-        return k;
-    }
-    let negative_at_lo = g_lo < 0.0;
-    loop {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
+    let limit = family.energy(m, k) * (1.0 + 1e-9);
+    for width in [1e-6, 1e-5, 1e-4, 1e-3] {
+        let delta = width * (1.0 + k.abs());
+        let (mut lo, mut hi) = (k - delta, k + delta);
+        let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
+        let product = g_lo * g_hi;
+        if product.is_nan() || product >= 0.0 {
+            continue;
         }
-        if (family.consistency(m, mid) < 0.0) == negative_at_lo {
-            lo = mid;
-        } else {
-            hi = mid;
+        let negative_at_lo = g_lo < 0.0;
+        loop {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if (family.consistency(m, mid) < 0.0) == negative_at_lo {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let root = 0.5 * (lo + hi);
+        // A wider bracket than a narrow feature's may hold a root elsewhere, or a pole.
+        if family.energy(m, root) <= limit {
+            return root;
         }
     }
-    let root = 0.5 * (lo + hi);
-    // Keep the root only if it is no dearer than the search's minimum (it is the same point).
-    if family.energy(m, root) <= family.energy(m, k) * (1.0 + 1e-9) {
-        root
-    } else {
-        k
-    }
+    k
 }
