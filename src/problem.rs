@@ -524,6 +524,8 @@ mod tests {
     fn edit_distance_and_suggestions() {
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("MaxIterations", "maxiterations"), 0);
+        assert_eq!(edit_distance("maß", "mass"), 2);
         assert_eq!(
             suggestion("angularVelocty", END_FIELDS),
             Some("angularVelocity")

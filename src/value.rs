@@ -61,12 +61,7 @@ impl Value {
             Value::Number(x) => format_number(*x),
             Value::String(s) => {
                 const MAX: usize = 24;
-                if s.chars().count() > MAX {
-                    let head: String = s.chars().take(MAX).collect();
-                    format!("the string {}…", quote(&head))
-                } else {
-                    format!("the string {}", quote(s))
-                }
+                format!("the string {}", quote_at_most(s, MAX))
             }
             Value::Array(items) if items.is_empty() => "an empty array".to_owned(),
             Value::Array(items) => format!("an array of {}", items.len()),
@@ -212,9 +207,17 @@ pub fn format_significant(x: f64, digits: i32) -> String {
 /// `s` in double quotes with JSON escapes, for error messages. (Rust's `{:?}` would
 /// pull Unicode printability tables into the wasm binary.)
 pub fn quote(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
+    quote_at_most(s, usize::MAX)
+}
+
+/// [`quote`] of the first `max` characters of `s`, followed by `…` when `s` is
+/// longer: one pass (counting the characters first, then collecting the head,
+/// took 1 KB of the wasm).
+pub fn quote_at_most(s: &str, max: usize) -> String {
+    let mut out = String::with_capacity(s.len().min(max) + 2);
     out.push('"');
-    for c in s.chars() {
+    let mut chars = s.chars();
+    for c in chars.by_ref().take(max) {
         match c {
             '"' => out.push_str("\\\""),
             '\\' => out.push_str("\\\\"),
@@ -222,12 +225,18 @@ pub fn quote(s: &str) -> String {
             '\t' => out.push_str("\\t"),
             '\r' => out.push_str("\\r"),
             c if (c as u32) < 0x20 || c == '\u{7f}' => {
-                out.push_str(&format!("\\u{:04x}", c as u32));
+                const HEX: &[u8; 16] = b"0123456789abcdef";
+                out.push_str("\\u00");
+                out.push(char::from(HEX[(c as usize >> 4) & 15]));
+                out.push(char::from(HEX[c as usize & 15]));
             }
             c => out.push(c),
         }
     }
     out.push('"');
+    if chars.next().is_some() {
+        out.push('…');
+    }
     out
 }
 
@@ -456,5 +465,15 @@ mod tests {
         assert_eq!(Value::Object(vec![]).describe(), "an object");
         let long = "x".repeat(100);
         assert!(Value::from(long.as_str()).describe().ends_with('…'));
+    }
+
+    #[test]
+    fn quotes_with_json_escapes_and_shortens_by_characters() {
+        assert_eq!(quote("a\"b\\c\n\t\r"), r#""a\"b\\c\n\t\r""#);
+        assert_eq!(quote("\u{0}\u{1f}\u{7f}é"), r#""\u0000\u001f\u007fé""#);
+        assert_eq!(quote_at_most("ééé", 3), "\"ééé\"");
+        assert_eq!(quote_at_most("éééé", 3), "\"ééé\"…");
+        assert_eq!(quote_at_most("", 0), "\"\"");
+        assert_eq!(quote_at_most("a", 0), "\"\"…");
     }
 }

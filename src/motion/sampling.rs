@@ -192,6 +192,12 @@ impl Visits {
     }
 }
 
+/// One allocation site for the seven arrays (inlined, each had its own, in the wasm).
+#[inline(never)]
+fn zeros(n: usize) -> Vec<f64> {
+    vec![0.0; n]
+}
+
 impl Motion {
     /// Evaluates `trajectory` at t_k = k/(samples − 1), k = 0..samples, in
     /// increasing order, and records, per sample:
@@ -217,13 +223,13 @@ impl Motion {
         let mut motion = Motion {
             kind: summary.kind,
             method: summary.method,
-            times: vec![0.0; n],
-            poses: vec![0.0; POSE_STRIDE * n],
-            positions: vec![0.0; 3 * n],
-            quaternions: vec![0.0; 4 * n],
-            rotation_vectors: vec![0.0; 3 * n],
-            angular_velocities: vec![0.0; 3 * n],
-            velocities: vec![0.0; 3 * n],
+            times: zeros(n),
+            poses: zeros(POSE_STRIDE * n),
+            positions: zeros(3 * n),
+            quaternions: zeros(4 * n),
+            rotation_vectors: zeros(3 * n),
+            angular_velocities: zeros(3 * n),
+            velocities: zeros(3 * n),
             energy: summary.energy,
             iterations: summary.iterations,
             residual: summary.residual,

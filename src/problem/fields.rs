@@ -8,7 +8,7 @@ use crate::boundary::Endpoint;
 use crate::error::{Error, Result};
 use crate::motion::Kind;
 use crate::so3;
-use crate::value::{format_exponential, format_number, quote, Value};
+use crate::value::{format_exponential, format_number, quote_at_most, Value};
 use nalgebra::Vector3;
 
 /// The entries of an object, checked against its allowed field names.
@@ -77,11 +77,8 @@ pub(super) fn join(prefix: &str, key: &str) -> String {
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
     let key = if plain {
         key.to_owned()
-    } else if key.chars().count() > MAX {
-        let head: String = key.chars().take(MAX).collect();
-        format!("{}…", quote(&head))
     } else {
-        quote(key)
+        quote_at_most(key, MAX)
     };
     if prefix.is_empty() {
         key
@@ -108,18 +105,19 @@ pub(super) fn missing(field: &str, expected: &str) -> Error {
 
 /// The allowed name closest to `key` in edit distance, if it is close enough to be a typo.
 pub(super) fn suggestion<'n>(key: &str, allowed: &[&'n str]) -> Option<&'n str> {
-    let lower = key.to_ascii_lowercase();
     allowed
         .iter()
-        .map(|&name| (edit_distance(&lower, &name.to_ascii_lowercase()), name))
+        .map(|&name| (edit_distance(key, name), name))
         .filter(|&(d, name)| d <= 2.max(name.len() / 4))
         .min_by_key(|&(d, _)| d)
         .map(|(_, name)| name)
 }
 
-/// Levenshtein distance over chars.
+/// Levenshtein distance over characters, ignoring ASCII case, from any `a` to
+/// an ASCII `b` (the format's names; its bytes are then its characters, and no
+/// `Vec<char>` or lowercased copies are needed).
 pub(super) fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
+    let b = b.as_bytes();
     let mut row: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {
         let mut diagonal = row[0];
@@ -128,7 +126,7 @@ pub(super) fn edit_distance(a: &str, b: &str) -> usize {
             let above = row[j + 1];
             row[j + 1] = (above + 1)
                 .min(row[j] + 1)
-                .min(diagonal + usize::from(ca != cb));
+                .min(diagonal + usize::from(!ca.eq_ignore_ascii_case(&char::from(cb))));
             diagonal = above;
         }
     }
