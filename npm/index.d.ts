@@ -24,7 +24,12 @@ type Absent = null | undefined;
 
 /** The functional minimized: kinetic energy (11), or covariant acceleration (19). */
 export type Kind = 'geodesic' | 'minimum-acceleration';
-/** The method asked for; `auto` (the default) picks the best one that applies. */
+/**
+ * The method asked for; `auto` (the default) picks the best one that applies. Where
+ * its relaxation does not converge (fast boundary spins) and no `branch` is given,
+ * it returns the cheapest motion found: the other way round's relaxation or the
+ * projection (`Motion.method` and `Motion.branch` say which).
+ */
 export type MethodOption = 'auto' | 'closed-form' | 'projection' | 'relaxation';
 /** The method actually used. */
 export type Method = Exclude<MethodOption, 'auto'>;

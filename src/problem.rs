@@ -115,8 +115,14 @@ pub const ORTHONORMALITY_TOLERANCE: f64 = 1e-6;
 /// The method requested: a [`Method`], or `auto`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum MethodChoice {
-    /// The closed form for isotropic geodesics, otherwise the relaxation where it
-    /// applies (any geodesic; minimum acceleration with G = αI), otherwise the projection.
+    /// The closed form for geodesics with G = αI or two equal principal moments
+    /// (with the exact kinematics; the truncated series (25) is the
+    /// relaxation's), otherwise the relaxation where it applies (any geodesic;
+    /// minimum acceleration with G = αI), otherwise the projection. Where the
+    /// relaxation does not converge (the motion leaves the exponential chart
+    /// of (7)) and no branch is asked for, the cheapest feasible motion found:
+    /// the other class's relaxation if it converged, or the projection
+    /// ([`crate::Motion::method`] and `branch` say which).
     #[default]
     Auto,
     /// [`Method::ClosedForm`].
@@ -286,13 +292,15 @@ impl Problem {
 
     /// The same problem with the way round fixed: `Some(branch)` solves that
     /// homotopy class only (π₁(SO(3)) = ℤ₂: short, or long, the other way
-    /// round), `None` (the default) takes the cheaper class (relaxation) or the
-    /// short one (closed form, projection). Only the relaxation turns the long
-    /// way (`auto` then picks it for isotropic geodesics too): `Unsupported` on
-    /// field `branch` for the closed form and the projection. When solved, also
-    /// `InvalidInput` on `branch` where there is no long way to solve: coinciding
-    /// end rotations (within 1e-6 rad) with nothing spinning at the ends, and
-    /// the truncated series (25).
+    /// round), `None` (the default) takes the cheaper class (relaxation, and the
+    /// closed form of two equal moments) or the short one (isotropic closed
+    /// form, projection). The relaxation and the closed form of two equal
+    /// moments turn the long way (`auto` then picks the relaxation for
+    /// isotropic geodesics): `Unsupported` on field `branch` for the isotropic
+    /// closed form and the projection. When solved by the relaxation, also
+    /// `InvalidInput` on `branch` where there is no long way to solve:
+    /// coinciding end rotations (within 1e-6 rad) with nothing spinning at the
+    /// ends, and the truncated series (25).
     pub fn with_branch(self, branch: Option<Branch>) -> Result<Problem> {
         let problem = Problem { branch, ..self };
         problem.check_method()?;
@@ -416,7 +424,7 @@ impl Problem {
             MethodChoice::Projection => Method::Projection,
             MethodChoice::Relaxation => Method::Relaxation,
             MethodChoice::Auto => match (self.kind, self.body.is_isotropic()) {
-                // Only the relaxation turns the long way round.
+                // The isotropic closed form turns the short way only.
                 (Kind::Geodesic, true) if self.branch == Some(Branch::Long) => Method::Relaxation,
                 (Kind::Geodesic, true) => Method::ClosedForm,
                 // The paper's truncated series asks for its relaxation, as before the

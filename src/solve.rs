@@ -8,7 +8,7 @@
 use crate::closed_form::{AxisymmetricGeodesic, ClosedFormGeodesic};
 use crate::error::{Error, Result};
 use crate::motion::{self, Kind, Method, Motion, MotionSummary, State, Trajectory};
-use crate::problem::Problem;
+use crate::problem::{MethodChoice, Problem};
 use crate::projection::Projection;
 use crate::relaxation::{self, RelaxedMotion};
 
@@ -42,20 +42,53 @@ impl Solved {
                      use \"relaxation\" (G = αI) or \"projection\"",
                 ));
             }
-            (Method::Projection, Kind::Geodesic) => {
-                Solved::Projection(Projection::geodesic(body, boundary)?)
+            (Method::Projection, _) => Solved::Projection(Self::projection(problem)?),
+            (Method::Relaxation, kind) => {
+                let relaxed = relaxation::solve_class_or_other(
+                    kind,
+                    body,
+                    boundary,
+                    problem.relaxation_options(),
+                    problem.branch(),
+                );
+                match relaxed {
+                    Ok(r) => Solved::Relaxation(r),
+                    Err((error, other)) if Self::falls_back(problem, &error) => {
+                        Self::cheapest_found(problem, other).ok_or(error)?
+                    }
+                    Err((error, _)) => return Err(error),
+                }
             }
-            (Method::Projection, Kind::MinimumAcceleration) => {
-                Solved::Projection(Projection::minimum_acceleration(body, boundary)?)
-            }
-            (Method::Relaxation, kind) => Solved::Relaxation(relaxation::solve_class(
-                kind,
-                body,
-                boundary,
-                problem.relaxation_options(),
-                problem.branch(),
-            )?),
         })
+    }
+
+    /// The projection of section 4.2 for the problem's kind.
+    fn projection(problem: &Problem) -> Result<Projection> {
+        let (body, boundary) = (problem.body(), problem.boundary());
+        match problem.kind() {
+            Kind::Geodesic => Projection::geodesic(body, boundary),
+            Kind::MinimumAcceleration => Projection::minimum_acceleration(body, boundary),
+        }
+    }
+
+    /// `auto` where the relaxation did not converge and no way round was asked
+    /// for: the motion turns further than the exponential chart of (7) reaches,
+    /// or Newton stalls (fast boundary spins, thin bodies turning the long way).
+    fn falls_back(problem: &Problem, error: &Error) -> bool {
+        problem.method() == MethodChoice::Auto
+            && problem.branch().is_none()
+            && matches!(error, Error::NotConverged { .. })
+    }
+
+    /// The cheaper of the class that converged (if one did) and the projection
+    /// (section 4.2, which has no chart): both are feasible, so the cheaper is
+    /// the best motion known. `method` and `branch` report which it is.
+    fn cheapest_found(problem: &Problem, other: Option<Box<RelaxedMotion>>) -> Option<Solved> {
+        match (other, Self::projection(problem).ok()) {
+            (Some(r), Some(p)) if p.energy() < r.energy => Some(Solved::Projection(p)),
+            (Some(r), _) => Some(Solved::Relaxation(*r)),
+            (None, p) => p.map(Solved::Projection),
+        }
     }
 
     /// The projection's smallest singular value of M(t)W over the times evaluated so far.
@@ -139,8 +172,10 @@ impl Trajectory for Solved {
 /// ```
 ///
 /// Errors: those of the method (`NotConverged` when Newton does not reach the
-/// tolerance, e.g. for extreme boundary velocities), and a non-finite state
-/// (`method`), which is reported rather than returned as numbers.
+/// tolerance, e.g. for extreme boundary velocities; `auto` then returns the
+/// cheapest motion found instead, see [`MethodChoice::Auto`]), and a
+/// non-finite state (`method`), which is reported rather than returned as
+/// numbers.
 // Not inlined: every entry point (CLI, wasm exports) shares one copy.
 #[inline(never)]
 pub fn solve(problem: &Problem) -> Result<Motion> {

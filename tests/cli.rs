@@ -245,8 +245,9 @@ fn usage_errors() {
 #[test]
 fn boundary_velocities_too_large_to_converge() {
     // ‖ω‖ ≈ 1,700 rad per unit time: no relaxation converges; the CLI says so
-    // on one line and prints no motion.
-    let text = r#"{"kind": "minimum-acceleration", "body": {"inertia": [4, 4, 4], "mass": 12},
+    // on one line and prints no motion. (`auto` would return the projection.)
+    let text = r#"{"kind": "minimum-acceleration", "method": "relaxation",
+      "body": {"inertia": [4, 4, 4], "mass": 12},
       "start": {"rotation": [0, 0, 0], "position": [0, 0, 0],
                 "angularVelocity": [1000, -1000, 1000], "velocity": [1, 1, 1]},
       "end": {"rotation": [0.5, 1, 1.5], "position": [8, 10, 12],

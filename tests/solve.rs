@@ -248,6 +248,119 @@ fn a_relaxation_that_cannot_converge_is_an_error_not_a_motion() {
     }
 }
 
+/// Minimum acceleration of a cube spinning at 10–19 rad/s at the ends: the
+/// relaxation's curve turns further than the exponential chart of (7) reaches
+/// in one class (the first) or in both (the second).
+const FAST_SPINS: [&str; 2] = [
+    r#"{ "kind": "minimum-acceleration", "method": "METHOD",
+  "body": { "inertia": [0.17448946458332926, 0.17448946458332926, 0.17448946458332926],
+            "mass": 7.057665855794932 },
+  "start": { "rotation": [-1.0260097924931992, -1.6540701658059205, 1.1725947931599245],
+             "position": [0, 0, 0],
+             "angularVelocity": [9.11549487130165, -1.555107263991773, 4.379195876478543],
+             "velocity": [-10.598430618651701, 3.28492892057219, 0.06590432744534525] },
+  "end": { "rotation": [-1.8590993317153406, -0.8922672713499817, 1.001676744998161],
+           "position": [-0.44374301568540053, -1.3422741345579636, -6.690934227436789],
+           "angularVelocity": [5.755221405890407, 8.812609245993027, 15.313631513807987],
+           "velocity": [-6.29729495712942, 15.936837369218857, 9.681712439625922] },
+  "samples": 41 BRANCH }"#,
+    r#"{ "kind": "minimum-acceleration", "method": "METHOD",
+  "body": { "inertia": [0.5802229435083933, 0.5802229435083933, 0.5802229435083933],
+            "mass": 8.934750042007913 },
+  "start": { "rotation": [0.5916459056785136, 1.742645564727664, 1.6644656411530616],
+             "position": [0, 0, 0],
+             "angularVelocity": [2.947773799564608, 0.49631899684809966, 18.881800439685264],
+             "velocity": [-4.765715154447121, -13.634985713196098, 11.390381685745927] },
+  "end": { "rotation": [-1.0276774531632167, -2.2546475940098265, -1.0347882911848107],
+           "position": [2.7218598207045575, -1.2349016258107226, -8.29773986543181],
+           "angularVelocity": [16.12629283071864, -1.5517344048584913, -8.495824777280596],
+           "velocity": [2.9432962014037667, 7.124067379971897, -7.594030647043164] },
+  "samples": 41 BRANCH }"#,
+];
+
+fn fast_spins(case: usize, method: &str, branch: &str) -> Problem {
+    let json = FAST_SPINS[case]
+        .replace("METHOD", method)
+        .replace("BRANCH", branch);
+    Problem::from_json(&json).unwrap_or_else(|e| panic!("valid problem: {e}"))
+}
+
+/// `auto` returns the cheapest motion it found where the relaxation of the
+/// cheaper class fails: the other class's, or the projection's.
+#[test]
+fn auto_falls_back_to_the_cheapest_motion_found_where_the_relaxation_cannot_converge() {
+    let mut methods = Vec::new();
+    for case in 0..FAST_SPINS.len() {
+        match solve(&fast_spins(case, "relaxation", "")) {
+            Err(e @ Error::NotConverged { .. }) => {
+                assert!(e.to_string().contains("exponential chart"), "{e}")
+            }
+            other => panic!("case {case}: expected NotConverged, got {other:?}"),
+        }
+        // Every feasible motion there is: each class's relaxation, and the projection.
+        let mut found: Vec<Motion> = ["short", "long"]
+            .iter()
+            .filter_map(|b| {
+                solve(&fast_spins(
+                    case,
+                    "relaxation",
+                    &format!(r#", "branch": "{b}""#),
+                ))
+                .ok()
+            })
+            .collect();
+        found.push(solved(&fast_spins(case, "projection", "")));
+        let cheapest = found
+            .iter()
+            .min_by(|a, b| a.energy.total_cmp(&b.energy))
+            .expect("the projection at least");
+        let p = fast_spins(case, "auto", "");
+        assert_eq!(p.resolved_method(), Method::Relaxation);
+        let m = solved(&p);
+        assert_eq!(
+            (m.method, m.branch),
+            (cheapest.method, cheapest.branch),
+            "case {case}"
+        );
+        assert_eq!(m.energy, cheapest.energy, "case {case}");
+        assert_eq!(m.poses, cheapest.poses, "case {case}");
+        methods.push(m.method);
+        let (a, b) = (&p.boundary().start, &p.boundary().end);
+        let last = p.samples() - 1;
+        assert!(so3::angle_between(&rotation(&m, 0), &a.rotation) < 1e-9);
+        assert!(so3::angle_between(&rotation(&m, last), &b.rotation) < 1e-9);
+        assert!((vec3(&m.positions, last) - b.position).norm() < 1e-9);
+        assert!((vec3(&m.angular_velocities, 0) - a.angular_velocity).norm() < 1e-6);
+        assert!((vec3(&m.angular_velocities, last) - b.angular_velocity).norm() < 1e-6);
+        assert!((vec3(&m.velocities, last) - b.velocity).norm() < 1e-9);
+        // The poses-only path takes the same way.
+        let mut poses = vec![0.0; 16 * p.samples()];
+        let summary = solve_poses_into(&p, &mut poses).expect("solves");
+        assert_eq!(summary.method, m.method);
+        assert_eq!(poses, m.poses);
+        // A way round asked for is the relaxation's alone: no fallback then.
+        for branch in ["short", "long"] {
+            let asked = solve(&fast_spins(
+                case,
+                "auto",
+                &format!(r#", "branch": "{branch}""#),
+            ));
+            let relaxed = solve(&fast_spins(
+                case,
+                "relaxation",
+                &format!(r#", "branch": "{branch}""#),
+            ));
+            match (asked, relaxed) {
+                (Ok(x), Ok(y)) => assert_eq!(x.poses, y.poses),
+                (Err(x), Err(y)) => assert_eq!(x.to_string(), y.to_string()),
+                (x, y) => panic!("case {case} {branch}: auto {x:?}, relaxation {y:?}"),
+            }
+        }
+    }
+    // Both kinds of fallback are exercised.
+    assert_eq!(methods, [Method::Relaxation, Method::Projection]);
+}
+
 /// Regression: a geodesic that did not converge was told to "reduce the
 /// boundary velocities", which geodesics do not use; and one iteration read
 /// "after 1 iterations".

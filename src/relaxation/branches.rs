@@ -99,6 +99,10 @@ impl Candidate {
     }
 }
 
+/// A class that neither converged nor was excluded: which, why, and the
+/// cheapest solution of the other class if that one converged.
+pub(crate) type BranchesFailure = (Branch, BranchFailure, Option<Box<BranchSolution>>);
+
 /// What to solve.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct BranchRequest<'a> {
@@ -271,10 +275,7 @@ impl BranchRequest<'_> {
     /// class with no candidate at all (the long one of a geodesic between
     /// coinciding rotations, or of the truncated series) fails with
     /// [`BranchFailureReason::NoCandidate`].
-    pub(crate) fn solve(
-        &self,
-        class: Option<Branch>,
-    ) -> Result<BranchSolution, (Branch, BranchFailure, bool)> {
+    pub(crate) fn solve(&self, class: Option<Branch>) -> Result<BranchSolution, BranchesFailure> {
         let mut best: Option<BranchSolution> = None;
         let mut converged = [false; 2];
         let mut failures: Vec<(Branch, BranchFailure)> = Vec::new();
@@ -282,7 +283,7 @@ impl BranchRequest<'_> {
         let mut pending: Vec<(Candidate, BranchFailure)> = Vec::new();
         let candidates = self.candidates(class);
         if candidates.is_empty() {
-            return Err((Branch::Long, NO_CANDIDATE, false));
+            return Err((Branch::Long, NO_CANDIDATE, None));
         }
         for pass in 0..3 {
             let todo: Vec<(Candidate, Option<BranchFailure>)> = match pass {
@@ -382,9 +383,10 @@ impl BranchRequest<'_> {
                 _ => false,
             };
             if !converged[class_index(branch)] && !excluded {
-                return Err((branch, failure, converged[1 - class_index(branch)]));
+                // `best` is then of the other class, if that converged.
+                return Err((branch, failure, best.map(Box::new)));
             }
         }
-        best.ok_or((class.unwrap_or(Branch::Short), UNSOLVED, false))
+        best.ok_or((class.unwrap_or(Branch::Short), UNSOLVED, None))
     }
 }

@@ -213,6 +213,18 @@ pub(crate) fn solve_class(
     options: &RelaxationOptions,
     class: Option<Branch>,
 ) -> Result<RelaxedMotion> {
+    solve_class_or_other(kind, body, boundary, options, class).map_err(|(error, _)| error)
+}
+
+/// [`solve_class`], whose error also carries the other class's motion where
+/// only one class failed (the cheaper of the two is then unknown), for `auto`.
+pub(crate) fn solve_class_or_other(
+    kind: Kind,
+    body: &Body,
+    boundary: &BoundaryConditions,
+    options: &RelaxationOptions,
+    class: Option<Branch>,
+) -> std::result::Result<RelaxedMotion, (Error, Option<Box<RelaxedMotion>>)> {
     solve_with(
         kind,
         body,
@@ -233,7 +245,7 @@ pub fn solve_dense(
     boundary: &BoundaryConditions,
     options: &RelaxationOptions,
 ) -> Result<RelaxedMotion> {
-    solve_with(kind, body, boundary, options, None, LinearSolver::Dense)
+    solve_with(kind, body, boundary, options, None, LinearSolver::Dense).map_err(|(error, _)| error)
 }
 
 /// `InvalidInput` on `branch` where the long way round was asked for and there
@@ -366,15 +378,18 @@ fn solve_with(
     options: &RelaxationOptions,
     only: Option<Branch>,
     solver: LinearSolver,
-) -> Result<RelaxedMotion> {
-    check_options(options)?;
-    boundary.validate(kind == Kind::MinimumAcceleration)?;
+) -> std::result::Result<RelaxedMotion, (Error, Option<Box<RelaxedMotion>>)> {
+    let alone = |error| (error, None);
+    check_options(options).map_err(alone)?;
+    boundary
+        .validate(kind == Kind::MinimumAcceleration)
+        .map_err(alone)?;
     let inertia = body.inertia();
     let ode = match kind {
         Kind::Geodesic => Ode::Geodesic(GeodesicOde::new(&inertia, options.kinematics)),
         Kind::MinimumAcceleration => {
             if !body.is_isotropic() {
-                return Err(anisotropic_minimum_acceleration(body));
+                return Err(alone(anisotropic_minimum_acceleration(body)));
             }
             Ode::MinimumAcceleration(MinimumAccelerationOde {
                 kinematics: options.kinematics,
@@ -385,7 +400,7 @@ fn solve_with(
     let short = so3::log(&relative);
     let theta = short.norm();
     if kind == Kind::Geodesic && body.is_isotropic() && theta > PI - HALF_TURN_TOLERANCE {
-        return Err(crate::boundary::half_turn_error(theta));
+        return Err(alone(crate::boundary::half_turn_error(theta)));
     }
     let request = BranchRequest {
         ode: &ode,
@@ -400,12 +415,25 @@ fn solve_with(
             solver,
         },
     };
-    let result = request.solve(only);
-    let solved: BranchSolution = result.map_err(|(branch, failure, other_converged)| {
-        failure_error(kind, branch, failure, other_converged)
-    })?;
+    let motion = |solved: BranchSolution| relaxed_motion(kind, body, boundary, solved);
+    match request.solve(only) {
+        Ok(solved) => Ok(motion(solved)),
+        Err((branch, failure, other)) => Err((
+            failure_error(kind, branch, failure, other.is_some()),
+            other.map(|solved| Box::new(motion(*solved))),
+        )),
+    }
+}
+
+/// The motion of a converged class: its mesh solution and the translation.
+fn relaxed_motion(
+    kind: Kind,
+    body: &Body,
+    boundary: &BoundaryConditions,
+    solved: BranchSolution,
+) -> RelaxedMotion {
     let translation = Translation::new(kind, boundary);
-    Ok(RelaxedMotion {
+    RelaxedMotion {
         energy: solved.rotational + translation.functional(kind, body.mass()),
         iterations: solved.iterations,
         residual: solved.residual,
@@ -416,7 +444,7 @@ fn solve_with(
         solution: solved.solution,
         translation,
         cursor: 0,
-    })
+    }
 }
 
 impl Trajectory for RelaxedMotion {
