@@ -13,8 +13,8 @@ export const distDir = join(root, 'npm', 'dist');
 export const targetDir = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : join(root, 'target');
 export const wasmFile = join(distDir, 'se3_motion_bg.wasm');
 export const glueFile = join(distDir, 'se3_motion.js');
-/** The issue's size target for the shipped .wasm (a warning when missed). */
-export const targetWasmBytes = 200 * 1024;
+/** The issue's size target for the shipped .wasm, 200 KB as bytes (a warning when missed). */
+export const targetWasmBytes = 200_000;
 /** Hard ceiling: the build fails above it (the tests check it too). */
 export const maxWasmBytes = 300 * 1024;
 
@@ -62,12 +62,16 @@ export async function buildPackage({ force = false } = {}) {
     log('npm/dist is up to date');
     return;
   }
-  // Wasm SIMD (128-bit vectors: Chrome 91, Firefox 89, Safari 16.4, Node 16.4):
-  // for this one invocation only, so that native builds and the wasm tests keep
-  // their flags (CARGO_ENCODED_RUSTFLAGS replaces RUSTFLAGS, which stays unset here).
-  log('cargo build --release --lib --target wasm32-unknown-unknown (+simd128)');
+  // Wasm SIMD (128-bit vectors: Chrome 91, Firefox 89, Safari 16.4, Node 16.4), and
+  // LLVM's inlining threshold at 100 instead of -O3's 225: 4.6 KB smaller, the same
+  // speed in in-process A/Bs of all three methods (inlining keeps the arithmetic, so
+  // the results are bit for bit the same). For this one invocation only, so that
+  // native builds and the wasm tests keep their flags (CARGO_ENCODED_RUSTFLAGS,
+  // \x1f-separated, replaces RUSTFLAGS, which stays unset here).
+  const rustflags = ['-Ctarget-feature=+simd128', '-Cllvm-args=-inline-threshold=100'];
+  log(`cargo build --release --lib --target wasm32-unknown-unknown (${rustflags.join(' ')})`);
   run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown'], {
-    env: { ...process.env, CARGO_ENCODED_RUSTFLAGS: '-Ctarget-feature=+simd128' },
+    env: { ...process.env, CARGO_ENCODED_RUSTFLAGS: rustflags.join('\x1f') },
   });
   const raw = join(targetDir, 'wasm32-unknown-unknown', 'release', 'se3_motion.wasm');
   rmSync(distDir, { recursive: true, force: true });
@@ -76,7 +80,7 @@ export async function buildPackage({ force = false } = {}) {
   run('wasm-bindgen', [raw, '--target', 'web', '--out-dir', distDir, '--out-name', 'se3_motion', '--no-typescript']);
   // -Os: 1.4 KB smaller than -O3 at the same speed (within 1% for the projection and the
   // closed form, 2.5% slower for a 101-sample relaxation; tested with scripts/bench.mjs cases),
-  // which keeps the .wasm within 200 KiB. -Oz is no smaller here.
+  // which keeps the .wasm within 200,000 bytes. -Oz is no smaller here.
   log('wasm-opt -Os --converge');
   const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
   // Rust's wasm32 layout leaves low memory unused and a fresh instance's memory is zeroed.
@@ -84,9 +88,9 @@ export async function buildPackage({ force = false } = {}) {
   const flags = ['-Os', '--converge', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
   run(wasmOpt, [wasmFile, ...flags, ...wasmFeatures, '-o', wasmFile]);
   const size = statSync(wasmFile).size;
-  log(`se3_motion_bg.wasm: ${(size / 1024).toFixed(1)} KiB`);
+  log(`se3_motion_bg.wasm: ${size} bytes (${(size / 1024).toFixed(1)} KiB)`);
   if (size > targetWasmBytes) {
-    log(`WARNING: over the ${targetWasmBytes / 1024} KiB target (look for what links core::fmt float printing or serde error formatting)`);
+    log(`WARNING: over the ${targetWasmBytes}-byte target (look for what links core::fmt float printing or serde error formatting)`);
   }
   if (size > maxWasmBytes) {
     throw new Error(`se3_motion_bg.wasm is ${size} bytes, over the ${maxWasmBytes}-byte ceiling`);

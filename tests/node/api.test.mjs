@@ -42,9 +42,8 @@ test('the installed package ships only what users need, with its types and licen
   assert.ok(!existsSync(join(installed, 'src')), 'no Rust sources in the package');
   assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
   const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;
-  // The issue's target: ≤ 200 KB, as 200 KiB (the build's reading too; since the axisymmetric
-  // closed form of session 9 the .wasm is 2.3 KB over 200,000 bytes).
-  assert.ok(wasmBytes <= 200 * 1024, `.wasm is ${wasmBytes} bytes`);
+  // The issue's target: ≤ 200 KB, read as 200,000 bytes (the stricter reading; 200 KiB is 204,800).
+  assert.ok(wasmBytes <= 200_000, `.wasm is ${wasmBytes} bytes`);
   // Every runtime export is declared in the types.
   const types = readFileSync(join(installed, manifest.types), 'utf8');
   for (const name of Object.keys(pkg)) {
