@@ -209,3 +209,24 @@ test('branch: "long" takes the other way round, from JS as from JSON', () => {
   }
   assert.throws(() => solve({ ...problem, branch: 'Long' }), { field: 'branch', message: /did you mean "long"/ });
 });
+
+test('auto returns the cheapest motion found where the relaxation cannot converge', () => {
+  // ‖ω‖ ≈ 1,700 rad/s at the ends: the relaxation leaves its exponential chart either way round.
+  const spins = {
+    start: { rotation: [0, 0, 0], position: [0, 0, 0], angularVelocity: [1000, -1000, 1000], velocity: [1, 1, 1] },
+    end: { rotation: [0.5, 1, 1.5], position: [8, 10, 12], angularVelocity: [-1000, 1000, 1000], velocity: [1, 5, 3] },
+  };
+  const problem = cubeProblem({ ...spins, samples: 21 });
+  assert.throws(() => solve({ ...problem, method: 'relaxation' }), { name: 'Se3MotionError', code: 'not-converged' });
+  const motion = solve(problem);
+  assert.equal(motion.method, 'projection');
+  assert.ok(Number.isFinite(motion.energy) && motion.energy > 0, `${motion.energy}`);
+  assert.deepEqual(motion.poses, solve({ ...problem, method: 'projection' }).poses);
+  // It meets the end conditions: ω(1) and the final position.
+  const last = motion.samples - 1;
+  assert.deepEqual([...motion.positions.subarray(3 * last)].map((x) => Math.round(x * 1e9) / 1e9), [8, 10, 12]);
+  const w1 = motion.angularVelocities.subarray(3 * last);
+  assert.ok(Math.hypot(w1[0] + 1000, w1[1] - 1000, w1[2] - 1000) < 1e-6 * 1732, `${w1}`);
+  // A way round asked for is the relaxation's alone.
+  assert.throws(() => solve({ ...problem, branch: 'short' }), { code: 'not-converged' });
+});
