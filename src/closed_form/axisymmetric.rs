@@ -352,8 +352,10 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
             }
         }
         for seed in seeds {
-            let k = golden_section(&|k| family.energy(m, k), seed - STEP, seed + STEP, 1e-9);
-            let k = polish(family, m, k);
+            let k = seed_root(family, m, seed).unwrap_or_else(|| {
+                let k = golden_section(&|k| family.energy(m, k), seed - STEP, seed + STEP, 1e-9);
+                polish(family, m, k)
+            });
             let energy = probe(m, k, &mut least);
             if energy < best.2 {
                 best = (m, k, energy);
@@ -361,6 +363,22 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
         }
     }
     best.2.is_finite().then_some((best.0, best.1))
+}
+
+/// The geodesic at a local minimum of the grid straight away: the root of the
+/// consistency condition between the seed's neighbours, when they bracket one
+/// no dearer than the seed (E′ and the condition change sign together where E
+/// is smooth). `None` sends the seed to the golden-section search instead.
+#[inline(never)]
+fn seed_root(family: &Family, m: i32, seed: f64) -> Option<f64> {
+    let (lo, hi) = (seed - STEP, seed + STEP);
+    let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
+    let product = g_lo * g_hi;
+    if product.is_nan() || product >= 0.0 {
+        return None;
+    }
+    let root = bracketed_root(&|k| family.consistency(m, k), (lo, g_lo), (hi, g_hi));
+    (family.energy(m, root) <= family.energy(m, seed)).then_some(root)
 }
 
 /// The minimum of E is found only to about √ε, and where E is nearly flat along
@@ -373,29 +391,66 @@ fn polish(family: &Family, m: i32, k: f64) -> f64 {
     let limit = family.energy(m, k) * (1.0 + 1e-9);
     for width in [1e-6, 1e-5, 1e-4, 1e-3] {
         let delta = width * (1.0 + k.abs());
-        let (mut lo, mut hi) = (k - delta, k + delta);
+        let (lo, hi) = (k - delta, k + delta);
         let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
         let product = g_lo * g_hi;
         if product.is_nan() || product >= 0.0 {
             continue;
         }
-        let negative_at_lo = g_lo < 0.0;
-        loop {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if (family.consistency(m, mid) < 0.0) == negative_at_lo {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        let root = 0.5 * (lo + hi);
+        let root = bracketed_root(&|k| family.consistency(m, k), (lo, g_lo), (hi, g_hi));
         // A wider bracket than a narrow feature's may hold a root elsewhere, or a pole.
         if family.energy(m, root) <= limit {
             return root;
         }
     }
     k
+}
+
+/// The root of g in a bracket (lo, g(lo)), (hi, g(hi)) of opposite signs, to
+/// rounding: false position with the Illinois modification (superlinear, about
+/// ten evaluations where bisection takes fifty), which keeps the bracket, and
+/// bisects where the interpolated point falls outside it. A pole in the
+/// bracket is converged on too; the caller tells it by its energy.
+#[inline(never)]
+fn bracketed_root(g: &dyn Fn(f64) -> f64, lo: (f64, f64), hi: (f64, f64)) -> f64 {
+    let ((mut a, mut g_a), (mut b, mut g_b)) = (lo, hi);
+    let mut best = if g_a.abs() <= g_b.abs() {
+        (a, g_a)
+    } else {
+        (b, g_b)
+    };
+    let mut kept = 0; // which end stayed put last: −1 a, 1 b
+    for _ in 0..200 {
+        let mut x = (a * g_b - b * g_a) / (g_b - g_a);
+        if !(x > a && x < b) {
+            x = 0.5 * (a + b);
+            if !(x > a && x < b) {
+                break; // a and b are neighbouring doubles
+            }
+        }
+        let g_x = g(x);
+        if g_x.is_nan() {
+            break;
+        }
+        if g_x.abs() < best.1.abs() {
+            best = (x, g_x);
+        }
+        if g_x == 0.0 {
+            break;
+        }
+        if (g_x < 0.0) == (g_a < 0.0) {
+            (a, g_a) = (x, g_x);
+            if kept == 1 {
+                g_b *= 0.5; // b stayed twice: pull the next point towards it
+            }
+            kept = 1;
+        } else {
+            (b, g_b) = (x, g_x);
+            if kept == -1 {
+                g_a *= 0.5;
+            }
+            kept = -1;
+        }
+    }
+    best.0
 }
