@@ -310,8 +310,9 @@ impl Trajectory for AxisymmetricGeodesic {
 /// The (m, k) of least E: a grid in k outwards from 2φ₀ on each logarithm,
 /// until E's lower bound a(|k| − P)² + bψ² (P ≥ |w·e|, ψ the angle that e
 /// turns through, which |w|² − (w·e)² ≥ ψ² bounds) passes the least E found;
-/// then a golden-section search around each local minimum of the grid, and the
-/// root of the consistency condition there.
+/// then at each local minimum of the grid the root of the consistency condition
+/// between its neighbours ([`seed_root`]), or where they bracket none a
+/// golden-section search and the root near its point ([`polish`]).
 #[inline(never)]
 fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
     let turn = 2.0 * family.normal2.sqrt().atan2(family.rho);
