@@ -415,11 +415,8 @@ fn polish(family: &Family, m: i32, k: f64) -> f64 {
 #[inline(never)]
 fn bracketed_root(g: &dyn Fn(f64) -> f64, lo: (f64, f64), hi: (f64, f64)) -> f64 {
     let ((mut a, mut g_a), (mut b, mut g_b)) = (lo, hi);
-    let mut best = if g_a.abs() <= g_b.abs() {
-        (a, g_a)
-    } else {
-        (b, g_b)
-    };
+    // The values at a and b; g_a and g_b are the Illinois-scaled ones.
+    let (mut at_a, mut at_b) = (g_a, g_b);
     let mut kept = 0; // which end stayed put last: −1 a, 1 b
     for _ in 0..200 {
         let mut x = (a * g_b - b * g_a) / (g_b - g_a);
@@ -430,28 +427,66 @@ fn bracketed_root(g: &dyn Fn(f64) -> f64, lo: (f64, f64), hi: (f64, f64)) -> f64
             }
         }
         let g_x = g(x);
+        if g_x == 0.0 {
+            return x;
+        }
         if g_x.is_nan() {
             break;
         }
-        if g_x.abs() < best.1.abs() {
-            best = (x, g_x);
-        }
-        if g_x == 0.0 {
-            break;
-        }
         if (g_x < 0.0) == (g_a < 0.0) {
-            (a, g_a) = (x, g_x);
+            (a, g_a, at_a) = (x, g_x, g_x);
             if kept == 1 {
                 g_b *= 0.5; // b stayed twice: pull the next point towards it
             }
             kept = 1;
         } else {
-            (b, g_b) = (x, g_x);
+            (b, g_b, at_b) = (x, g_x, g_x);
             if kept == -1 {
                 g_a *= 0.5;
             }
             kept = -1;
         }
     }
-    best.0
+    // The end of the final bracket nearer the root (at a pole, both are at the pole).
+    if at_a.abs() <= at_b.abs() {
+        a
+    } else {
+        b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::bracketed_root;
+
+    /// Evaluations of `g` that `bracketed_root` makes, and its root.
+    fn root_of(g: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, usize) {
+        let calls = std::cell::Cell::new(0);
+        let counted = |x: f64| {
+            calls.set(calls.get() + 1);
+            g(x)
+        };
+        let root = bracketed_root(&counted, (lo, g(lo)), (hi, g(hi)));
+        (root, calls.get())
+    }
+
+    #[test]
+    fn bracketed_root_converges_to_rounding_in_few_evaluations() {
+        // cos x = x at 0.739085133215160641655312087673873404...
+        let (x, calls) = root_of(|x| x.cos() - x, 0.0, 1.0);
+        assert!((x - 0.739_085_133_215_160_6).abs() <= 2e-16, "{x}");
+        assert!(calls <= 12, "{calls} evaluations");
+        // A root near one end, where plain false position would creep.
+        let (x, calls) = root_of(|x| x.powi(9) - 1e-9, 0.0, 1.0);
+        assert!((x - 0.1).abs() <= 1e-16, "{x}");
+        assert!(calls <= 80, "{calls} evaluations");
+        // A sign change at a pole is converged on as well (the caller rejects it by its energy).
+        let (x, _) = root_of(|x| 1.0 / (x - 0.3), 0.0, 1.0);
+        assert!((x - 0.3).abs() <= 1e-15, "{x}");
+        // Decreasing functions and exact zeros.
+        let (x, _) = root_of(|x| 2.0 - x * x, 1.0, 2.0);
+        assert!((x - std::f64::consts::SQRT_2).abs() <= 3e-16, "{x}");
+        let (x, calls) = root_of(|x| 0.5 - x, 0.0, 1.0);
+        assert_eq!((x, calls), (0.5, 1));
+    }
 }
