@@ -84,9 +84,8 @@ export interface Problem {
   kinematics?: 'exact' | 'truncated-series' | Absent;
   /**
    * The way round from R(0) to R(1): only that homotopy class. Absent: the cheaper of the two
-   * (relaxation; closed form of two equal principal moments), the short one (closed form of
-   * G = αI, projection). The isotropic closed form and the projection do not turn the long way
-   * (`auto` then picks the relaxation for isotropic geodesics).
+   * (relaxation, closed form; for G = αI the short one), the short one (projection). The
+   * projection does not turn the long way.
    */
   branch?: Branch | Absent;
 }

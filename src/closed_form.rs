@@ -21,8 +21,10 @@ pub use axisymmetric::AxisymmetricGeodesic;
 pub struct ClosedFormGeodesic {
     start_rotation: Matrix3<f64>,
     start_position: Vector3<f64>,
-    /// ω₀ of (18), the principal logarithm, ‖ω₀‖ < π.
+    /// ω₀ of (18): the principal logarithm, ‖ω₀‖ < π, or on the long way round
+    /// the other one-parameter subgroup's, (θ − 2π)n.
     omega: Vector3<f64>,
+    branch: Branch,
     /// d(1) − d(0), the constant ḋ.
     displacement: Vector3<f64>,
     inertia: Vector3<f64>,
@@ -54,6 +56,30 @@ impl ClosedFormGeodesic {
         Self::bi_invariant(body, boundary)
     }
 
+    /// The geodesic of an isotropic body on the given way round: the long one
+    /// is the other one-parameter subgroup, R(t) = R(0) exp(t(θ − 2π)n̂) for
+    /// R(0)ᵀR(1) = exp(θn̂), with the energy (2π − θ)²α + m‖Δd‖².
+    ///
+    /// Errors: those of [`ClosedFormGeodesic::new`], and `InvalidInput` on
+    /// `branch` for the long way between end rotations that coincide (within
+    /// 1e-6 rad): every full turn is then one, and none is the cheapest.
+    pub fn on_branch(body: &Body, boundary: &BoundaryConditions, branch: Branch) -> Result<Self> {
+        let mut geodesic = Self::new(body, boundary)?;
+        if branch == Branch::Long {
+            let theta = geodesic.omega.norm();
+            if theta < 1e-6 {
+                return Err(Error::invalid(
+                    "branch",
+                    "no long way round: the end rotations coincide (within 1e-6 rad), so every \
+                     full turn is one and none is the cheapest",
+                ));
+            }
+            geodesic.omega *= (theta - 2.0 * std::f64::consts::PI) / theta;
+            geodesic.branch = Branch::Long;
+        }
+        Ok(geodesic)
+    }
+
     /// The same bi-invariant interpolant for any body. For G ≠ αI it is not a
     /// geodesic of metric (8); its energy is still evaluated under the body's metric.
     pub fn bi_invariant(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
@@ -63,6 +89,7 @@ impl ClosedFormGeodesic {
             start_rotation: boundary.start.rotation,
             start_position: boundary.start.position,
             omega: so3::log(&relative),
+            branch: Branch::Short,
             displacement: boundary.end.position - boundary.start.position,
             inertia: body.inertia(),
             mass: body.mass(),
@@ -79,9 +106,9 @@ impl ClosedFormGeodesic {
         self.displacement
     }
 
-    /// The closed form turns the short way, ‖ω₀‖ < π.
+    /// The way round: short (‖ω₀‖ < π) unless made by [`ClosedFormGeodesic::on_branch`].
     pub fn branch(&self) -> Branch {
-        Branch::Short
+        self.branch
     }
 
     /// E, eq. (11), exactly: ω₀ᵀGω₀ + m‖d(1) − d(0)‖².

@@ -293,14 +293,13 @@ impl Problem {
     /// The same problem with the way round fixed: `Some(branch)` solves that
     /// homotopy class only (π₁(SO(3)) = ℤ₂: short, or long, the other way
     /// round), `None` (the default) takes the cheaper class (relaxation, and the
-    /// closed form of two equal moments) or the short one (isotropic closed
-    /// form, projection). The relaxation and the closed form of two equal
-    /// moments turn the long way (`auto` then picks the relaxation for
-    /// isotropic geodesics): `Unsupported` on field `branch` for the isotropic
-    /// closed form and the projection. When solved by the relaxation, also
+    /// closed forms: for G = αI the short way is never dearer) or the short one
+    /// (projection). The relaxation and the closed form turn the long way:
+    /// `Unsupported` on field `branch` for the projection. When solved, also
     /// `InvalidInput` on `branch` where there is no long way to solve:
     /// coinciding end rotations (within 1e-6 rad) with nothing spinning at the
-    /// ends, and the truncated series (25).
+    /// ends (the relaxation, the isotropic closed form), and the truncated
+    /// series (25).
     pub fn with_branch(self, branch: Option<Branch>) -> Result<Problem> {
         let problem = Problem { branch, ..self };
         problem.check_method()?;
@@ -424,8 +423,6 @@ impl Problem {
             MethodChoice::Projection => Method::Projection,
             MethodChoice::Relaxation => Method::Relaxation,
             MethodChoice::Auto => match (self.kind, self.body.is_isotropic()) {
-                // The isotropic closed form turns the short way only.
-                (Kind::Geodesic, true) if self.branch == Some(Branch::Long) => Method::Relaxation,
                 (Kind::Geodesic, true) => Method::ClosedForm,
                 // The paper's truncated series asks for its relaxation, as before the
                 // closed form of two equal moments existed.
@@ -498,12 +495,11 @@ impl Problem {
         }
         // Where there is no long way at all (coinciding end rotations, the
         // truncated series) the relaxation says so, on `branch`, when it runs.
-        let precession = method == Method::ClosedForm && self.body.symmetry_axis().is_some();
-        if self.branch == Some(Branch::Long) && method != Method::Relaxation && !precession {
+        if self.branch == Some(Branch::Long) && method == Method::Projection {
             return Err(Error::unsupported(
                 "branch",
-                "only the relaxation (for minimum acceleration, G = αI) and the closed form of \
-                 two equal principal moments turn the long way round",
+                "only the relaxation (for minimum acceleration, G = αI) and the closed form \
+                 turn the long way round",
             ));
         }
         Ok(())

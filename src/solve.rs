@@ -7,7 +7,7 @@
 
 use crate::closed_form::{AxisymmetricGeodesic, ClosedFormGeodesic};
 use crate::error::{Error, Result};
-use crate::motion::{self, Kind, Method, Motion, MotionSummary, State, Trajectory};
+use crate::motion::{self, Branch, Kind, Method, Motion, MotionSummary, State, Trajectory};
 use crate::problem::{MethodChoice, Problem};
 use crate::projection::Projection;
 use crate::relaxation::{self, RelaxedMotion};
@@ -32,7 +32,11 @@ impl Solved {
                     boundary,
                     problem.branch(),
                 )?),
-                None => Solved::ClosedForm(ClosedFormGeodesic::new(body, boundary)?),
+                None => Solved::ClosedForm(ClosedFormGeodesic::on_branch(
+                    body,
+                    boundary,
+                    problem.branch().unwrap_or(Branch::Short),
+                )?),
             },
             (Method::ClosedForm, Kind::MinimumAcceleration) => {
                 // Problem rejects this combination; kept total rather than trusting it.

@@ -70,7 +70,7 @@ fn an_isotropic_bodys_long_way_round_is_the_other_one_parameter_subgroup() {
         let axis = rng.unit();
         let start = rodrigues(&r0);
         let r1 = log(&(start * rodrigues(&(axis * angle))));
-        // `auto` takes the relaxation for the long way (the closed form turns the short way).
+        // `auto` takes the closed form, the relaxation its own way; both against the subgroup.
         let json = problem(
             "geodesic",
             [4.0, 4.0, 4.0],
@@ -78,27 +78,44 @@ fn an_isotropic_bodys_long_way_round_is_the_other_one_parameter_subgroup() {
             &r1,
             r#", "branch": "long""#,
         );
-        let motion = solved(&json);
+        let relaxed = solved(&json.replace(r#""branch""#, r#""method": "relaxation", "branch""#));
+        let closed = solved(&json);
         assert_eq!(
-            (motion.method, motion.branch),
+            (closed.method, closed.branch),
+            (Method::ClosedForm, Some(Branch::Long))
+        );
+        assert_eq!(
+            (relaxed.method, relaxed.branch),
             (Method::Relaxation, Some(Branch::Long))
         );
         // For G = αI the geodesics are the one-parameter subgroups, one per logarithm:
         // R(t) = R(0) exp(t(θ − 2π)n̂) on the long way, written here.
         let omega = axis * (angle - 2.0 * PI);
-        for k in 0..motion.samples() {
-            let t = k as f64 / (motion.samples() - 1) as f64;
-            let expected = start * rodrigues(&(omega * t));
-            let error = angle_between(&rotation_at(&motion, k), &expected);
-            assert!(error < 1e-6, "θ {angle}, sample {k}: {error:e}");
-            assert!((vector_at(&motion.angular_velocities, k) - omega).norm() < 1e-5);
-        }
         // E (11) = ω₀ᵀGω₀ + m‖Δd‖², G = 4I, m = 2, Δd = (1, 2, 3).
         let energy = 4.0 * (2.0 * PI - angle).powi(2) + 2.0 * 14.0;
+        // The closed form is exact up to the ends' rounding, which the long way
+        // amplifies by about 2π/θ near coinciding ends.
+        let exact = 1e-15 * (1.0 + 2.0 * PI / angle);
+        for (motion, tolerance) in [(&closed, exact), (&relaxed, 1e-6)] {
+            for k in 0..motion.samples() {
+                let t = k as f64 / (motion.samples() - 1) as f64;
+                let expected = start * rodrigues(&(omega * t));
+                let error = angle_between(&rotation_at(motion, k), &expected);
+                assert!(error < tolerance, "θ {angle}, sample {k}: {error:e}");
+                let w = vector_at(&motion.angular_velocities, k);
+                assert!((w - omega).norm() < 10.0 * tolerance, "θ {angle}: ω {w}");
+            }
+            assert!(
+                (motion.energy - energy).abs() < 1e-8 * energy,
+                "θ {angle}: {} vs {energy}",
+                motion.energy
+            );
+        }
+        let motion = &closed;
         assert!(
-            (motion.energy - energy).abs() < 1e-8 * energy,
-            "θ {angle}: {} vs {energy}",
-            motion.energy
+            (closed.energy - energy).abs() <= 1e-14 * energy,
+            "{}",
+            closed.energy
         );
         // Unrestricted, the closed form's short way.
         let short = solved(&json.replace(r#", "branch": "long""#, ""));
@@ -203,7 +220,7 @@ fn a_branch_that_cannot_be_solved_is_an_error_on_field_branch() {
     let (slab, cube) = ([52.0, 4.0, 52.0], [4.0, 4.0, 4.0]);
     const ONLY: &str =
         "only the relaxation (for minimum acceleration, G = αI) and the closed form \
-                         of two equal principal moments turn the long way round";
+                         turn the long way round";
     const NONE: &str = "no long way round: the end rotations coincide";
     // (kind, inertia, end rotation, extra fields, code, part of the reason)
     let cases = [
@@ -223,20 +240,20 @@ fn a_branch_that_cannot_be_solved_is_an_error_on_field_branch() {
             "unsupported",
             ONLY,
         ),
-        (
-            "geodesic",
-            cube,
-            r1,
-            r#", "method": "closed-form", "branch": "long""#,
-            "unsupported",
-            ONLY,
-        ),
-        // No axis to turn about.
+        // No axis to turn about: the isotropic closed form (auto), and the relaxation.
         (
             "geodesic",
             cube,
             r0,
             r#", "branch": "long""#,
+            "invalid-input",
+            NONE,
+        ),
+        (
+            "geodesic",
+            cube,
+            r0,
+            r#", "method": "relaxation", "branch": "long""#,
             "invalid-input",
             NONE,
         ),

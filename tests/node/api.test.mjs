@@ -192,21 +192,21 @@ test('branch: "long" takes the other way round, from JS as from JSON', () => {
   const problem = cubeProblem({ kind: 'geodesic', samples: 5 });
   const theta = Math.hypot(...problem.end.rotation);
   const long = solve({ ...problem, branch: 'long' });
-  assert.equal(long.branch, 'long');
-  assert.equal(long.method, 'relaxation'); // auto: the closed form turns the short way only
+  assert.deepEqual([long.branch, long.method], ['long', 'closed-form']);
   // The long one-parameter subgroup: E (11) = ω₀ᵀGω₀ + m‖Δd‖² with ω₀ = (θ − 2π)n, G = 4I,
-  // m = 12, Δd = (8, 10, 12).
+  // m = 12, Δd = (8, 10, 12); the relaxation's to its tolerance.
   const energy = 4 * (2 * Math.PI - theta) ** 2 + 12 * 308;
-  assert.ok(Math.abs(long.energy - energy) < 1e-8 * energy, `${long.energy} vs ${energy}`);
+  assert.ok(Math.abs(long.energy - energy) < 1e-13 * energy, `${long.energy} vs ${energy}`);
+  const relaxed = solve({ ...problem, method: 'relaxation', branch: 'long' });
+  assert.deepEqual([relaxed.branch, relaxed.method], ['long', 'relaxation']);
+  assert.ok(Math.abs(relaxed.energy - energy) < 1e-8 * energy, `${relaxed.energy} vs ${energy}`);
   const short = solve({ ...problem, branch: null });
   assert.deepEqual([short.branch, short.method], ['short', 'closed-form']);
-  for (const method of ['projection', 'closed-form']) {
-    assert.throws(() => solve({ ...problem, method, branch: 'long' }), {
-      name: 'Se3MotionError',
-      field: 'branch',
-      code: 'unsupported',
-    });
-  }
+  assert.throws(() => solve({ ...problem, method: 'projection', branch: 'long' }), {
+    name: 'Se3MotionError',
+    field: 'branch',
+    code: 'unsupported',
+  });
   assert.throws(() => solve({ ...problem, branch: 'Long' }), { field: 'branch', message: /did you mean "long"/ });
 });
 

@@ -15,11 +15,12 @@ const METHODS = [
   ['closed-form', 'closed form (G = αI or two equal moments)'],
   ['auto', 'auto'],
 ];
-// The problem's `branch`: absent (the relaxation's cheaper way round), or one way only.
+// The problem's `branch`: absent (the cheaper way round), or one way only (the projection
+// turns the short way only).
 const BRANCHES = [
   ['cheaper', 'the cheaper'],
   ['short', 'short'],
-  ['long', 'long (relaxation)'],
+  ['long', 'long (not the projection)'],
 ];
 const BODY_MODES = [
   ['box-physical', 'box, m/12 (physical)'],
