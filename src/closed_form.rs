@@ -16,6 +16,21 @@ use nalgebra::{Matrix3, Vector3};
 mod axisymmetric;
 pub use axisymmetric::AxisymmetricGeodesic;
 
+/// End rotations closer than this (rad) coincide for the long way round: its
+/// cheapest full turns are then many (about every axis for G = αI, about a
+/// circle of axes or both ways about the symmetry axis for two equal moments),
+/// and a closed form cannot choose one. The relaxation's threshold too.
+pub(crate) const COINCIDING_ENDS: f64 = 1e-6;
+
+/// `InvalidInput` on `branch`: the long way round between coinciding end rotations.
+pub(crate) fn coinciding_ends() -> Error {
+    Error::invalid(
+        "branch",
+        "no long way round: the end rotations coincide (within 1e-6 rad), and the cheapest \
+         full turns are many, with none to choose",
+    )
+}
+
 /// The geodesic R(t) = R(0) exp(t ω̂₀), d(t) = d(0) + t (d(1) − d(0)), eqs. (15)–(18).
 #[derive(Debug, Clone)]
 pub struct ClosedFormGeodesic {
@@ -67,12 +82,8 @@ impl ClosedFormGeodesic {
         let mut geodesic = Self::new(body, boundary)?;
         if branch == Branch::Long {
             let theta = geodesic.omega.norm();
-            if theta < 1e-6 {
-                return Err(Error::invalid(
-                    "branch",
-                    "no long way round: the end rotations coincide (within 1e-6 rad), so every \
-                     full turn is one and none is the cheapest",
-                ));
+            if theta < COINCIDING_ENDS {
+                return Err(coinciding_ends());
             }
             geodesic.omega *= (theta - 2.0 * std::f64::consts::PI) / theta;
             geodesic.branch = Branch::Long;

@@ -298,8 +298,8 @@ impl Problem {
     /// `Unsupported` on field `branch` for the projection. When solved, also
     /// `InvalidInput` on `branch` where there is no long way to solve:
     /// coinciding end rotations (within 1e-6 rad) with nothing spinning at the
-    /// ends (the relaxation, the isotropic closed form), and the truncated
-    /// series (25).
+    /// ends (the cheapest full turns are then many), and the truncated series
+    /// (25).
     pub fn with_branch(self, branch: Option<Branch>) -> Result<Problem> {
         let problem = Problem { branch, ..self };
         problem.check_method()?;

@@ -717,11 +717,36 @@ fn an_oblate_body_loops_the_long_way_partly_about_a_transverse_axis() {
         b: 1.0,
     };
     let s0 = Vector3::new(0.3, -0.2, 0.5);
+    // Between coinciding ends (within 1e-6 rad) every full turn about a transverse axis
+    // is a cheapest long way round: none to choose, an error on `branch`.
+    for delta in [0.0, 1e-9, 5e-7] {
+        let s1 = so3::log(&(so3::exp(&s0) * so3::exp(&(Vector3::new(0.0, 0.6, 0.8) * delta))));
+        let g = disc.inertia();
+        let body = Body::from_inertia([g.x, g.y, g.z], 1.0).expect("a body");
+        let bc = BoundaryConditions {
+            start: Endpoint::at_rest(so3::exp(&s0), Vector3::zeros()),
+            end: Endpoint::at_rest(so3::exp(&s1), Vector3::zeros()),
+        };
+        let error =
+            AxisymmetricGeodesic::new(&body, &bc, Some(Branch::Long)).expect_err("coinciding");
+        assert_eq!(error.field(), "branch", "{error}");
+        assert!(error.to_string().contains("no long way round"), "{error}");
+    }
     for kappa in [0.0, 1.0, -2.5] {
         // Exactly a turn about e, then off it by δ about a transverse axis: the
         // loop's axis is then fixed by the ends, and its energy within about δ.
-        let mut exact = f64::NAN;
-        for delta in [0.0, 1e-9, 1e-6, 1e-3] {
+        // For κ = 0 the exact loop is a full turn about a transverse axis, E = b(2π)².
+        let mut exact = if kappa == 0.0 {
+            disc.b * TAU * TAU
+        } else {
+            f64::NAN
+        };
+        let deltas: &[f64] = if kappa == 0.0 {
+            &[1e-5, 1e-3]
+        } else {
+            &[0.0, 1e-9, 1e-6, 1e-3]
+        };
+        for &delta in deltas {
             let tilt = so3::exp(&(Vector3::new(0.0, 0.6, 0.8) * delta));
             let s1 = so3::log(&(so3::exp(&s0) * so3::exp(&(disc.e() * kappa)) * tilt));
             let case = format!("κ {kappa}, δ {delta}");
@@ -735,11 +760,6 @@ fn an_oblate_body_loops_the_long_way_partly_about_a_transverse_axis() {
             );
             if delta == 0.0 {
                 exact = energy;
-                if kappa == 0.0 {
-                    // A full turn about a transverse axis: ω = 2π n⊥, E = b(2π)².
-                    let turn = disc.b * TAU * TAU;
-                    assert!((energy - turn).abs() < 1e-12 * energy, "{energy}");
-                }
             } else {
                 assert!(
                     (energy - exact).abs() < 100.0 * delta * exact,

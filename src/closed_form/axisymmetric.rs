@@ -169,9 +169,11 @@ impl AxisymmetricGeodesic {
     /// The minimizing geodesic, or with `branch` the cheapest one that way round.
     ///
     /// Errors: `Unsupported` (field `method`) unless exactly two principal
-    /// moments are equal; `InvalidInput` for bad boundary data (field of the end)
-    /// and, on field `end.rotation`, when no geodesic is found (not expected; a
-    /// bug report is welcome).
+    /// moments are equal; `InvalidInput` for bad boundary data (field of the end),
+    /// on field `branch` for the long way between coinciding end rotations
+    /// (within 1e-6 rad: the cheapest full turns are many), and on field
+    /// `end.rotation` when no geodesic is found (not expected; a bug report is
+    /// welcome).
     pub fn new(body: &Body, boundary: &BoundaryConditions, branch: Option<Branch>) -> Result<Self> {
         boundary.validate(true)?;
         let Some(axis) = body.symmetry_axis() else {
@@ -185,6 +187,9 @@ impl AxisymmetricGeodesic {
         let (j, l) = ((axis + 1) % 3, (axis + 2) % 3);
         let (a, b) = (g[axis], 0.5 * (g[j] + g[l]));
         let relative = boundary.start.rotation.transpose() * boundary.end.rotation;
+        if branch == Some(Branch::Long) && so3::log(&relative).norm() < super::COINCIDING_ENDS {
+            return Err(super::coinciding_ends());
+        }
         let q = so3::to_quaternion(&relative);
         let (alpha, cv) = (q[3], Vector3::new(q[0], q[1], q[2]));
         let gamma = cv[axis];
