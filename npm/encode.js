@@ -12,7 +12,8 @@
 //
 // This is the package's only reader of JS values (tests/node/encode.test.mjs):
 // `undefined` properties are left out, `undefined` elsewhere is an error,
-// typed arrays read as arrays, and getters that throw, Proxy traps, BigInts,
+// typed arrays read as arrays, three.js Vector3 and Quaternion objects as
+// [x, y, z] and [x, y, z, w], and getters that throw, Proxy traps, BigInts,
 // symbols, functions, cycles and oversized values are errors naming the field
 // (`field: reason`, as the core's messages). All user code (getters, Proxy
 // traps) runs here, before wasm is entered, and the problem crosses the
@@ -161,7 +162,26 @@ class Encoder {
       throw this.unreadable(exception);
     }
     if (array || (ArrayBuffer.isView(value) && !(value instanceof DataView))) this.array(value, depth, array);
-    else this.object(value, depth);
+    else {
+      const components = this.threeComponents(value);
+      if (components !== undefined) this.array(components, depth, true);
+      else this.object(value, depth);
+    }
+  }
+
+  /**
+   * A three.js `Vector3` as [x, y, z] and a `Quaternion` as [x, y, z, w] (its
+   * components are prototype getters, not own keys), so that `mesh.position` and
+   * `mesh.quaternion` can be given as they are; `undefined` for anything else.
+   */
+  threeComponents(value) {
+    try {
+      if (value.isVector3 === true) return [value.x, value.y, value.z];
+      if (value.isQuaternion === true) return [value.x, value.y, value.z, value.w];
+    } catch (exception) {
+      throw this.unreadable(exception);
+    }
+    return undefined;
   }
 
   array(value, depth, array) {

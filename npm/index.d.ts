@@ -12,13 +12,32 @@ export type NumberArray =
   | Int8Array
   | Uint8Array
   | Uint8ClampedArray;
+/** A three.js `Vector3` (or any object with `isVector3: true`), read as [x, y, z]. */
+export interface Vector3Like {
+  readonly isVector3: true;
+  readonly x: number;
+  readonly y: number;
+  readonly z: number;
+}
+/** A three.js `Quaternion` (or any object with `isQuaternion: true`), read as [x, y, z, w]. */
+export interface QuaternionLike {
+  readonly isQuaternion: true;
+  readonly x: number;
+  readonly y: number;
+  readonly z: number;
+  readonly w: number;
+}
 /**
- * Three numbers: a plain array (a tuple or any `number[]`) or a typed array; the length is
- * checked at run time, so that computed arrays need no cast.
+ * Three numbers: a plain array (a tuple or any `number[]`), a typed array, or a three.js
+ * `Vector3`; the length is checked at run time, so that computed arrays need no cast.
  */
-export type Vector3 = readonly [number, number, number] | readonly number[] | NumberArray;
-/** A quaternion [x, y, z, w] (four numbers, as {@link Vector3}). */
-export type Quaternion = readonly [number, number, number, number] | readonly number[] | NumberArray;
+export type Vector3 = readonly [number, number, number] | readonly number[] | NumberArray | Vector3Like;
+/** A quaternion [x, y, z, w]: four numbers, as {@link Vector3}, or a three.js `Quaternion`. */
+export type Quaternion =
+  | readonly [number, number, number, number]
+  | readonly number[]
+  | NumberArray
+  | QuaternionLike;
 /** An optional field may also be given as `null` or `undefined`: both mean absent. */
 type Absent = null | undefined;
 

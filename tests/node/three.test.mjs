@@ -90,3 +90,54 @@ test("the README's buffers recipe: an Object3D fed quaternions and positions by 
     assert.ok(worst < 1e-14, `sample ${k}: ${worst}`);
   }
 });
+
+test('three.js Vector3 and Quaternion objects are read as the arrays they hold', () => {
+  // An Object3D's own pose as the ends, and its velocities as Vector3s.
+  const start = new THREE.Object3D();
+  start.position.set(0.5, -1, 2);
+  start.quaternion.setFromAxisAngle(new THREE.Vector3(1, 2, 2).normalize(), 0.7);
+  const end = new THREE.Object3D();
+  end.position.set(8, 10, 12);
+  end.quaternion.setFromEuler(new THREE.Euler(0.3, -1.1, 2.0));
+  const spin = new THREE.Vector3(1, 2, 3);
+  const given = {
+    kind: 'minimum-acceleration',
+    body: { inertia: [4, 4, 4], mass: 12 },
+    start: { quaternion: start.quaternion, position: start.position, angularVelocity: spin, velocity: new THREE.Vector3(1, 1, 1) },
+    end: { quaternion: end.quaternion, position: end.position, angularVelocity: [2, 1, 1], velocity: [1, 5, 3] },
+    samples: 21,
+  };
+  const arrays = {
+    ...given,
+    start: { quaternion: start.quaternion.toArray(), position: start.position.toArray(), angularVelocity: [1, 2, 3], velocity: [1, 1, 1] },
+    end: { ...given.end, quaternion: end.quaternion.toArray(), position: end.position.toArray() },
+  };
+  const motion = solve(given);
+  assert.deepEqual(motion.poses, solve(arrays).poses);
+  // The motion starts and ends at the objects' poses.
+  const matrix = new THREE.Matrix4();
+  start.updateMatrix();
+  end.updateMatrix();
+  for (const [k, object] of [[0, start], [20, end]]) {
+    matrix.fromArray(motion.poses, 16 * k);
+    const worst = Math.max(...matrix.elements.map((x, i) => Math.abs(x - object.matrix.elements[i])));
+    assert.ok(worst < 1e-12, `sample ${k}: ${worst}`);
+  }
+  // Still checked as what they hold: a quaternion is not a rotation vector.
+  assert.throws(() => solve({ ...given, start: { ...given.start, quaternion: undefined, rotation: start.quaternion } }), {
+    name: 'Se3MotionError',
+    field: 'start.rotation',
+    message: /start\.rotation: expected 3 finite numbers, got an array of 4/,
+  });
+  // A getter that throws is named, as for any other value.
+  const broken = new THREE.Vector3();
+  Object.defineProperty(broken, 'x', {
+    get() {
+      throw new Error('no x');
+    },
+  });
+  assert.throws(() => solve({ ...given, end: { ...given.end, position: broken } }), {
+    field: 'end.position',
+    message: /end\.position: cannot be read \(it threw: no x\)/,
+  });
+});

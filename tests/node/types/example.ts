@@ -56,6 +56,12 @@ const both: Problem = { ...problem, start: { rotation: [0, 0, 0], quaternion: [0
 const twoBodies: Problem = { ...problem, body: { inertia: [1, 1, 1], box: [1, 1, 1], mass: 1 } };
 // @ts-expect-error: numbers, not strings
 const shortVector: Problem = { ...problem, start: { rotation: ['0', '0', '0'], position: [0, 0, 0] } };
+// three.js objects as they are (structurally: a Vector3 and a Quaternion of three.js).
+const vector3 = { isVector3: true, x: 1, y: 2, z: 3 } as const;
+const quaternion = { isQuaternion: true, x: 0, y: 0, z: 0, w: 1 } as const;
+const fromThree: Problem = { ...problem, start: { quaternion, position: vector3 } };
+// @ts-expect-error: a Quaternion is not a Vector3
+const quaternionAsPosition: Problem = { ...problem, start: { quaternion, position: quaternion } };
 // Computed arrays need no cast (their length is checked at run time), and the unused
 // alternative may be given as null.
 const computed: number[] = [8, 10, 12].map((x) => 2 * x);
@@ -85,4 +91,4 @@ solveInto(problem, new Array<number>(1616));
 // @ts-expect-error: the summary has no buffers
 summary.poses;
 
-console.log(sources, poses, method, kind, branch, sigma, energy, fromBuffers, longWay, sideways, badKind, badMethod, both, twoBodies, shortVector, own);
+console.log(sources, poses, method, kind, branch, sigma, energy, fromBuffers, longWay, sideways, badKind, badMethod, both, twoBodies, shortVector, own, fromThree, quaternionAsPosition);
