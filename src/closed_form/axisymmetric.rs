@@ -168,6 +168,11 @@ const STEP: f64 = TAU / 32.0;
 impl AxisymmetricGeodesic {
     /// The minimizing geodesic, or with `branch` the cheapest one that way round.
     ///
+    /// Where the minimizer is not unique the one returned is the search's first:
+    /// for an oblate body (moment about e the larger) whose ends differ by exactly
+    /// a turn about e, the cheapest long loops form a circle (each one's
+    /// conjugate by a turn about e is another).
+    ///
     /// Errors: `Unsupported` (field `method`) unless exactly two principal
     /// moments are equal; `InvalidInput` for bad boundary data (field of the end),
     /// on field `branch` for the long way between coinciding end rotations
