@@ -382,39 +382,42 @@ fn minimizer(family: &Family, logarithms: &[i32]) -> Option<(i32, f64)> {
 /// is smooth). `None` sends the seed to the golden-section search instead.
 #[inline(never)]
 fn seed_root(family: &Family, m: i32, seed: f64) -> Option<f64> {
-    let (lo, hi) = (seed - STEP, seed + STEP);
-    let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
-    let product = g_lo * g_hi;
-    if product.is_nan() || product >= 0.0 {
-        return None;
-    }
-    let root = bracketed_root(&|k| family.consistency(m, k), (lo, g_lo), (hi, g_hi));
-    (family.energy(m, root) <= family.energy(m, seed)).then_some(root)
+    consistency_root(family, m, seed - STEP, seed + STEP)
+        .filter(|&root| family.energy(m, root) <= family.energy(m, seed))
 }
 
 /// The minimum of E is found only to about √ε, and where E is nearly flat along
 /// the family (near a turn about e) much less finely; the geodesic there is the
 /// root of the consistency condition, to full precision. Brackets of growing
-/// width around the search's point, each bisected where it brackets a root that
-/// is no dearer than that point (it is then the same geodesic, or one as cheap).
+/// width around the search's point, each solved where it brackets a root that
+/// is no dearer than that point (it is then the same geodesic, or one as cheap;
+/// a wider bracket than a narrow feature's may hold a root elsewhere, or a pole).
 #[inline(never)]
 fn polish(family: &Family, m: i32, k: f64) -> f64 {
     let limit = family.energy(m, k) * (1.0 + 1e-9);
-    for width in [1e-6, 1e-5, 1e-4, 1e-3] {
-        let delta = width * (1.0 + k.abs());
-        let (lo, hi) = (k - delta, k + delta);
-        let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
-        let product = g_lo * g_hi;
-        if product.is_nan() || product >= 0.0 {
-            continue;
-        }
-        let root = bracketed_root(&|k| family.consistency(m, k), (lo, g_lo), (hi, g_hi));
-        // A wider bracket than a narrow feature's may hold a root elsewhere, or a pole.
-        if family.energy(m, root) <= limit {
-            return root;
-        }
+    [1e-6, 1e-5, 1e-4, 1e-3]
+        .into_iter()
+        .find_map(|width| {
+            let delta = width * (1.0 + k.abs());
+            consistency_root(family, m, k - delta, k + delta)
+                .filter(|&root| family.energy(m, root) <= limit)
+        })
+        .unwrap_or(k)
+}
+
+/// The root of the consistency condition on logarithm m in [lo, hi], if its
+/// values there have opposite signs ([`bracketed_root`]).
+fn consistency_root(family: &Family, m: i32, lo: f64, hi: f64) -> Option<f64> {
+    let (g_lo, g_hi) = (family.consistency(m, lo), family.consistency(m, hi));
+    let product = g_lo * g_hi;
+    if product.is_nan() || product >= 0.0 {
+        return None;
     }
-    k
+    Some(bracketed_root(
+        &|k| family.consistency(m, k),
+        (lo, g_lo),
+        (hi, g_hi),
+    ))
 }
 
 /// The root of g in a bracket (lo, g(lo)), (hi, g(hi)) of opposite signs, to
