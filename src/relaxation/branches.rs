@@ -55,8 +55,9 @@ pub(crate) const SCREEN_MARGIN: f64 = 1e-2;
 
 /// Below this relative angle the relative rotation defines no axis for the
 /// long class (a full turn). A geodesic then has no long class; a
-/// minimum-acceleration motion turns about its boundary spin's axis.
-pub(crate) const LONG_MIN_ANGLE: f64 = 1e-6;
+/// minimum-acceleration motion turns about its boundary spin's axis. The
+/// closed forms' threshold for coinciding ends, so that every method agrees.
+pub(crate) const LONG_MIN_ANGLE: f64 = crate::closed_form::COINCIDING_ENDS;
 
 /// Below this relative angle a minimum-acceleration motion's long class is also
 /// tried as a full turn about the boundary spin's axis: about the nearly
