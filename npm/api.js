@@ -179,7 +179,7 @@ function describe(value, stride) {
     // described as an object
   }
   if (array) return `an Array (use new Float64Array(${stride} * samples))`;
-  if (ArrayBuffer.isView(value)) return 'another kind of typed array or view';
+  if (ArrayBuffer.isView(value)) return `a ${typedArrayName.call(value) ?? 'DataView'}`;
   if (typeof value === 'object') return 'an object';
   return `a ${typeof value === 'bigint' ? 'BigInt' : typeof value}`;
 }

@@ -14,8 +14,10 @@
 // `undefined` properties are left out, `undefined` elsewhere is an error,
 // typed arrays read as arrays, three.js Vector3 and Quaternion objects as
 // [x, y, z] and [x, y, z, w], and getters that throw, Proxy traps, BigInts,
-// symbols, functions, cycles and oversized values are errors naming the field
-// (`field: reason`, as the core's messages). All user code (getters, Proxy
+// symbols, functions, cycles, built-ins such as Map, Set and Promise, and
+// oversized values are errors naming the field (`field: reason`, as the core's
+// messages). The value of a key outside the vocabulary is not read: the core
+// rejects the key itself as an unknown field. All user code (getters, Proxy
 // traps) runs here, before wasm is entered, and the problem crosses the
 // boundary in one call instead of one call per value read.
 
@@ -36,6 +38,9 @@ const ARRAY = 4;
 const OBJECT = 5;
 const WORD = 6;
 const TEXT = 7;
+
+// Built-ins with no own properties to read (see Encoder#opaque).
+const OPAQUE = new Set(['WeakMap', 'WeakSet', 'WeakRef', 'Date', 'RegExp', 'ArrayBuffer', 'SharedArrayBuffer', 'DataView']);
 
 class Failure {
   constructor(field, reason) {
@@ -136,8 +141,9 @@ class Encoder {
         return;
       case 'undefined':
         // An undefined property is left out (absent) before it gets here; the
-        // problem itself or an array element undefined is an error as it is.
-        throw this.fail(this.path.length === 0 ? 'expected an object, got undefined' : 'got undefined (use null, or leave the field out)');
+        // problem itself or an array element undefined (a hole, or a missing
+        // component of a vector-like object) is an error as it is.
+        throw this.fail(this.path.length === 0 ? 'expected an object, got undefined' : 'expected a value, got undefined (an array element cannot be left out)');
       case 'bigint':
         throw this.fail('expected a number, got a BigInt');
       case 'symbol':
@@ -163,10 +169,32 @@ class Encoder {
     }
     if (array || (ArrayBuffer.isView(value) && !(value instanceof DataView))) this.array(value, depth, array);
     else {
+      const opaque = this.opaque(value);
+      if (opaque !== undefined) throw this.fail(opaque);
       const components = this.threeComponents(value);
       if (components !== undefined) this.array(components, depth, true);
       else this.object(value, depth);
     }
+  }
+
+  /**
+   * Why `value` cannot stand for an object of the format, for the built-ins
+   * whose contents are not own properties (a Map would otherwise read as {}
+   * and be reported as missing every field); `undefined` for anything else,
+   * class instances with their fields as own properties included.
+   */
+  opaque(value) {
+    let tag;
+    try {
+      tag = Object.prototype.toString.call(value).slice(8, -1);
+    } catch (exception) {
+      throw this.unreadable(exception);
+    }
+    if (tag === 'Map') return 'expected a plain object, got a Map (Object.fromEntries(map) makes one)';
+    if (tag === 'Set') return 'expected an array, got a Set ([...set] makes one)';
+    if (tag === 'Promise') return 'expected plain data, got a Promise (await it first)';
+    if (OPAQUE.has(tag)) return `expected plain data, got ${/^[AEIOU]/.test(tag) ? 'an' : 'a'} ${tag}`;
+    return undefined;
   }
 
   /**
@@ -244,7 +272,15 @@ class Encoder {
       }
       if (element !== undefined) {
         this.string(key);
-        this.value(element, depth + 1);
+        // A key outside the vocabulary is no field of the format, and the core
+        // rejects it by name ("unknown field", with a suggestion), whatever it
+        // holds: its value is not read, so that a back-reference or anything
+        // else unreadable there cannot hide that message.
+        if (this.words.has(key)) this.value(element, depth + 1);
+        else {
+          this.reserve(1);
+          this.tape[this.count++] = NULL;
+        }
         entries++;
       }
       path.pop();

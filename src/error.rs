@@ -26,15 +26,16 @@ pub enum Error {
     },
     /// Newton iteration of the relaxation did not reach the tolerance.
     #[error(
-        "{field}: relaxation did not converge after {iterations} iteration{} \
-         (residual {}); {hint}",
+        "{field}: relaxation did not converge ({iterations} Newton iteration{} \
+         in all its solves, residual {}); {hint}",
         if *.iterations == 1 { "" } else { "s" },
         crate::value::format_significant(*.residual, 3)
     )]
     NotConverged {
         /// The field to change, usually `maxIterations` or the boundary velocities.
         field: String,
-        /// Newton iterations performed.
+        /// Newton iterations performed, over every Newton solve (meshes,
+        /// branches, continuation steps); `maxIterations` bounds each solve.
         iterations: usize,
         /// Final max-norm of the collocation residual.
         residual: f64,

@@ -406,6 +406,32 @@ fn geodesic_failure_hints_do_not_mention_velocities() {
     }
 }
 
+/// Regression: with `"maxIterations": 1` the message read "did not converge
+/// after 6 iterations", which looked like the limit had been ignored: the
+/// count is over every Newton solve (the automatic mesh's levels, both ways
+/// round), the limit is per solve. The message now says so, and the count is
+/// more than the limit here, so the wording is what tells them apart.
+#[test]
+fn regression_not_converged_iterations_read_as_a_total_over_all_solves() {
+    let json = r#"{ "kind": "geodesic", "method": "relaxation",
+      "body": { "inertia": [50, 4, 52], "mass": 12 },
+      "start": { "rotation": [0, 0, 0], "position": [0, 0, 0] },
+      "end": { "rotation": [0.5235987755982988, 1.0471975511965976, 1.5707963267948966],
+               "position": [8, 10, 12] },
+      "tolerance": 1e-14, "maxIterations": 1 }"#;
+    match solve(&Problem::from_json(json).expect("valid problem")) {
+        Err(e @ Error::NotConverged { iterations, .. }) => {
+            let text = e.to_string();
+            assert!(iterations > 1, "{text}");
+            let count = format!("({iterations} Newton iterations in all its solves, residual ");
+            assert!(text.contains(&count), "{text}");
+            assert!(text.contains("(the limit of each Newton solve)"), "{text}");
+            assert!(!text.contains("after"), "{text}");
+        }
+        other => panic!("expected NotConverged, got {other:?}"),
+    }
+}
+
 #[test]
 fn problem_validation_reports_the_solvers_own_errors() {
     // Problem rejects requests a method cannot serve with the message the

@@ -136,13 +136,13 @@ test('undefined properties are absent; typed arrays read as arrays; undefined el
     'Uint8Array',
   );
   assertRejected(withEnd({ position: new BigInt64Array(3) }), 'end.position[0]: expected a number, got a BigInt');
-  assertRejected(withEnd({ position: [8, undefined, 12] }), 'end.position[1]: got undefined (use null, or leave the field out)');
-  assertRejected(withEnd({ position: holes }), 'end.position[1]: got undefined (use null, or leave the field out)');
-  assertRejected(slab({ body: [undefined] }), 'body[0]: got undefined (use null, or leave the field out)');
+  assertRejected(withEnd({ position: [8, undefined, 12] }), 'end.position[1]: expected a value, got undefined (an array element cannot be left out)');
+  assertRejected(withEnd({ position: holes }), 'end.position[1]: expected a value, got undefined (an array element cannot be left out)');
+  assertRejected(slab({ body: [undefined] }), 'body[0]: expected a value, got undefined (an array element cannot be left out)');
   assertRejected(withEnd({ position: [8, null, 12] }), 'end.position[1]: expected a finite number, got null');
   assertRejected(undefined, 'problem: expected an object, got undefined');
   assertRejected(null, 'problem: expected an object, got null');
-  assertRejected(withEnd({ position: new DataView(new ArrayBuffer(24)) }), 'end.position: expected 3 finite numbers, got an object');
+  assertRejected(withEnd({ position: new DataView(new ArrayBuffer(24)) }), 'end.position: expected plain data, got a DataView');
 });
 
 test('a typed array whose buffer was transferred away is reported as possibly detached', () => {
@@ -159,8 +159,8 @@ test('a typed array whose buffer was transferred away is reported as possibly de
 test('getters that throw, proxies, cycles, depth and size: errors naming the field', () => {
   const revocable = Proxy.revocable({}, {});
   revocable.revoke();
-  const cyclic = slab();
-  cyclic.body.self = cyclic;
+  const cyclicThroughAField = slab();
+  cyclicThroughAField.end.position = cyclicThroughAField;
   let deep = [1];
   for (let i = 0; i < 20; i++) deep = [deep];
   const cases = [
@@ -172,12 +172,12 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
     [withEnd({ position: Object.defineProperty(new Float64Array(0), 'buffer', { get() { throw new Error('no buffer'); } }) }), 'end.position: cannot be read (it threw: no buffer)'],
     [withEnd({ position: revocable.proxy }), "end.position: cannot be read (it threw: Cannot perform 'IsArray' on a proxy that has been revoked)"],
     [new Proxy(slab(), { ownKeys() { throw new Error('keys'); } }), 'problem: cannot be read (it threw: keys)'],
-    [cyclic, 'body.self.body.self.body.self.body.inertia: nested more than 8 levels deep (a cycle?)'],
-    [slab({ deep }), 'deep[0][0][0][0][0][0][0]: nested more than 8 levels deep (a cycle?)'],
-    [slab({ big: new Array(70000).fill(0) }), 'big: too long: 70000 elements'],
-    [slab({ many: Array.from({ length: 300 }, () => new Array(300).fill(0)) }), 'problem: too large: more than 65536 values'],
+    [cyclicThroughAField, 'end.position.end.position.end.position.body.inertia: nested more than 8 levels deep (a cycle?)'],
+    [withEnd({ position: deep }), 'end.position[0][0][0][0][0][0]: nested more than 8 levels deep (a cycle?)'],
+    [withEnd({ position: new Array(70000).fill(0) }), 'end.position: too long: 70000 elements'],
+    [withEnd({ position: Array.from({ length: 300 }, () => new Array(300).fill(0)) }), 'problem: too large: more than 65536 values'],
     // 20,000 strings of 256 code units or more: more tape entries than the bound.
-    [slab({ many: new Array(20_000).fill('y'.repeat(300)) }), 'problem: too large: more than 4194304 entries encoded'],
+    [withEnd({ position: new Array(20_000).fill('y'.repeat(300)) }), 'problem: too large: more than 4194304 entries encoded'],
     [slab({ samples: 10n }), 'samples: expected a number, got a BigInt'],
     [slab({ samples: Symbol('s') }), 'samples: expected plain data, got a symbol'],
     [slab({ samples: () => 9 }), 'samples: expected plain data, got a function'],
@@ -191,6 +191,40 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
   for (const [problem, message] of cases) assertRejected(problem, message);
   // A transparent Proxy is read like its target.
   assertSameAs(new Proxy(slab(), {}), slab(), 'Proxy');
+});
+
+// Regression (a fresh-eyes review, session 12): a back-reference under an unknown
+// key (body.self = problem) was walked until the depth bound and reported as
+// "body.self.body.self…: nested more than 8 levels deep", never as the unknown
+// field it is; a Map read as {} ("body.mass: missing"); a DataView as an object.
+test('unknown fields are rejected by name whatever they hold; Maps, Sets and Promises are named', () => {
+  const cyclic = slab();
+  cyclic.body.self = cyclic;
+  const unknownBody = 'body.self: unknown field; expected one of "inertia", "box", "mass"';
+  assert.equal(outcome(() => solve(cyclic)).error?.message, unknownBody);
+  for (const held of [() => 1, 10n, Symbol('s'), { get x() { throw new Error('not read'); } }, new Array(70000).fill(0), new Map()]) {
+    const problem = slab();
+    problem.body.self = held;
+    assert.equal(outcome(() => solve(problem)).error?.message, unknownBody, String(typeof held));
+  }
+  // Its getter still runs (an undefined value is absent, as for every key).
+  const absent = slab();
+  Object.defineProperty(absent.body, 'self', { enumerable: true, get: () => undefined });
+  assertSameAs(absent, slab(), 'an unknown key holding undefined');
+  const body = slab().body;
+  assertRejected(slab({ body: new Map(Object.entries(body)) }), 'body: expected a plain object, got a Map (Object.fromEntries(map) makes one)');
+  assertRejected(withEnd({ position: new Set([8, 10, 12]) }), 'end.position: expected an array, got a Set ([...set] makes one)');
+  assertRejected(slab({ body: Promise.resolve(body) }), 'body: expected plain data, got a Promise (await it first)');
+  assertRejected(slab({ start: new Date(0) }), 'start: expected plain data, got a Date');
+  assertRejected(withEnd({ position: new ArrayBuffer(24) }), 'end.position: expected plain data, got an ArrayBuffer');
+  assertRejected(new Map(Object.entries(slab())), 'problem: expected a plain object, got a Map (Object.fromEntries(map) makes one)');
+  // Class instances with their fields as own properties are plain data.
+  class Body {
+    constructor() {
+      Object.assign(this, body);
+    }
+  }
+  assertSameAs(slab({ body: new Body() }), slab(), 'a class instance');
 });
 
 // Regression (review of the tape, session 7): a string of 2.1 million characters

@@ -137,7 +137,9 @@ test('bad buffers throw a Se3MotionError on the buffer field, after the problem 
   const cases = [
     [{ quaternion: new Float64Array(20) }, 'quaternion', /^quaternion: unknown buffer; expected one of times, poses, positions/],
     [{ quaternions: [0, 0, 0, 1] }, 'quaternions', /^quaternions: expected a Float64Array of length 4 × samples = 20, got an Array/],
-    [{ quaternions: new Float32Array(20) }, 'quaternions', /got another kind of typed array or view$/],
+    // Regression (session 12's review): these were "another kind of typed array or view".
+    [{ quaternions: new Float32Array(20) }, 'quaternions', /got a Float32Array$/],
+    [{ quaternions: new DataView(new ArrayBuffer(160)) }, 'quaternions', /got a DataView$/],
     [{ quaternions: new Float64Array(19) }, 'quaternions', /got a Float64Array of length 19$/],
     [{ velocities: new Proxy(new Float64Array(15), {}) }, 'velocities', /got an object$/],
     [{ times: Object.create(Float64Array.prototype) }, 'times', /got an object$/],

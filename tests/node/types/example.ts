@@ -1,9 +1,13 @@
 // Type-checked against the installed package by types.test.mjs (tsc --noEmit, strict).
 // Each @ts-expect-error line must be an error, or tsc fails: the types are not too loose.
 import { init, solve, solveInto, Se3MotionError } from 'se3-motion';
+// The .wasm subpath, as esbuild's file loader gives it (README, "Quick start: browser").
+import wasmUrl from 'se3-motion/se3_motion_bg.wasm';
 import type { InitInput, Motion, MotionBuffers, MotionSummary, Problem, Method, Kind, Branch, ErrorCode } from 'se3-motion';
 
 await init();
+const wasmHref: string = new URL(wasmUrl, import.meta.url).href;
+void wasmHref;
 
 const problem: Problem = {
   kind: 'geodesic',
