@@ -8,26 +8,18 @@
 //! start and an end), so each method is checked against a second solve of
 //! another problem, on random bodies, ends and spins, by every method.
 
+mod relaxation_support;
+
 use nalgebra::{Matrix3, Vector3};
+use relaxation_support::{angle_between, Rng};
 use se3_motion::{solve, Motion, Problem};
 
-/// xorshift64, deterministic.
-struct Stream(u64);
-
-impl Stream {
-    fn unit(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in the ball of radius `r`.
-    fn ball(&mut self, r: f64) -> [f64; 3] {
-        loop {
-            let v = [0, 1, 2].map(|_| 2.0 * self.unit() - 1.0);
-            if v.iter().map(|x| x * x).sum::<f64>() <= 1.0 {
-                return v.map(|x| x * r);
-            }
+/// Uniform in the ball of radius `r`.
+fn ball(rng: &mut Rng, r: f64) -> [f64; 3] {
+    loop {
+        let v = [0, 1, 2].map(|_| 2.0 * rng.next_f64() - 1.0);
+        if v.iter().map(|x| x * x).sum::<f64>() <= 1.0 {
+            return v.map(|x| x * r);
         }
     }
 }
@@ -39,13 +31,6 @@ fn rotation(m: &Motion, k: usize) -> Matrix3<f64> {
 
 fn position(m: &Motion, k: usize) -> Vector3<f64> {
     Vector3::from_column_slice(&m.positions[3 * k..3 * k + 3])
-}
-
-/// The angle of aᵀb, from its cosine and sine (not the crate's log).
-fn angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    let r = a.transpose() * b;
-    let sine = (r - r.transpose()).norm() / 8f64.sqrt();
-    sine.atan2((r.trace() - 1.0) / 2.0)
 }
 
 const SAMPLES: usize = 21;
@@ -78,13 +63,13 @@ fn problem(
 
 #[test]
 fn every_method_run_backwards_is_the_reversed_problems_motion() {
-    let mut rng = Stream(0x7E5E_2026_1217);
+    let mut rng = Rng(0x7E5E_2026_1217);
     let mut solved = [0usize; 3];
     for case in 0..1200 {
         let kind = ["geodesic", "minimum-acceleration"][case % 2];
         let method = ["auto", "relaxation", "projection", "closed-form"][(case / 2) % 4];
         // Box-like principal moments over four decades: isotropic, two equal, three different.
-        let mut size = || 10f64.powf(4.0 * rng.unit() - 2.0);
+        let mut size = || 10f64.powf(4.0 * rng.next_f64() - 2.0);
         let (x, y, z) = (size(), size(), size());
         let (x, y, z) = match case % 5 {
             0 => (x, x, x),
@@ -92,9 +77,19 @@ fn every_method_run_backwards_is_the_reversed_problems_motion() {
             _ => (x, y, z),
         };
         let g = [y + z, x + z, x + y];
-        let mass = 0.1 + 10.0 * rng.unit();
-        let a = [rng.ball(3.1), rng.ball(5.0), rng.ball(15.0), rng.ball(5.0)];
-        let b = [rng.ball(3.1), rng.ball(10.0), rng.ball(15.0), rng.ball(5.0)];
+        let mass = 0.1 + 10.0 * rng.next_f64();
+        let a = [
+            ball(&mut rng, 3.1),
+            ball(&mut rng, 5.0),
+            ball(&mut rng, 15.0),
+            ball(&mut rng, 5.0),
+        ];
+        let b = [
+            ball(&mut rng, 3.1),
+            ball(&mut rng, 10.0),
+            ball(&mut rng, 15.0),
+            ball(&mut rng, 5.0),
+        ];
         let reversed = |[s, d, w, v]: [[f64; 3]; 4]| [s, d, w.map(|x| -x), v.map(|x| -x)];
         let run = |json: String| Problem::from_json(&json).and_then(|p| solve(&p));
         let forward = run(problem(kind, method, g, mass, a, b));
