@@ -230,6 +230,9 @@ test('an invalid value shows a message beside the field and in the status line, 
       ['samples', '1', 'message-samples', /samples: must be at least 2/],
       ['box-b', '0', 'message-box-b', /body\.box\[1\]: must be positive/],
       ['box-b', '1e999', 'message-box-b', /body\.box/],
+      // Regression (session 12's review): G comes from the box here, and an error on G_xx was put under a.
+      ['box-b', '1e300', 'message-box-b', /Gxx = m\/24·\(b² \+ c²\) from b and c: body\.inertia\[0\]: expected a finite number, got Infinity/],
+      ['box-c', '1e10', 'message-box-b', /Gxx = m\/24·\(b² \+ c²\) from b and c: body\.inertia\[0\]: magnitude must be at most 1e15/],
       ['kind', 'minimum-acceleration', 'message-method', /projection/, 'method'],
     ]);
   });
@@ -244,6 +247,68 @@ test('an invalid value shows a message beside the field and in the status line, 
     ]);
     await choose(page, 'body-mode', 'inertia');
     await checkInvalid(page, [['inertia-x', '1000', 'message-inertia-x', /body\.inertia: .*triangle/]]);
+  });
+});
+
+/** The bounding boxes of two test ids overlap. */
+async function overlap(page, a, b) {
+  const [p, q] = await Promise.all([a, b].map((id) => page.locator(id).boundingBox()));
+  return p.x < q.x + q.width && q.x < p.x + p.width && p.y < q.y + q.height && q.y < p.y + p.height;
+}
+
+// Regressions (session 12's review): the frame button sat on the legend's second line in compare mode; on a
+// phone the readout covered most of the view and the plots were wider than their hosts (the right axis cut off);
+// there, a method change while paused sent the plot cursors to t = 0; the strip's frame count clamped silently;
+// and 24 number fields were described by message ids that did not exist.
+test('layout: nothing covers the legend or the view, on a desktop and on a phone', async () => {
+  await onPage({ hash: 'paper-fig-3', viewport: { width: 1280, height: 800 } }, async (page) => {
+    await choose(page, 'method', 'compare');
+    assert.equal(await overlap(page, '#frame', '#legend'), false, 'frame button on the legend');
+    assert.equal(await overlap(page, '#frame', '#readout'), false, 'frame button on the readout');
+    // The strip's frame count shows what it draws once left: 2 to 24.
+    await page.getByTestId('strip').check();
+    for (const [typed, used] of [['100', '24'], ['-3', '2'], ['7', '7']]) {
+      await page.getByTestId('strip-frames').fill(typed);
+      await page.getByTestId('strip-frames').blur();
+      assert.equal(await page.getByTestId('strip-frames').inputValue(), used, `typed ${typed}`);
+    }
+    await page.getByTestId('strip').uncheck();
+    // Every described-by id exists.
+    const missing = await page.evaluate(() =>
+      [...document.querySelectorAll('[aria-describedby]')].filter((n) => !document.getElementById(n.getAttribute('aria-describedby'))).map((n) => n.id),
+    );
+    assert.deepEqual(missing, []);
+  });
+  await onPage({ hash: 'paper-fig-3', viewport: { width: 390, height: 844 } }, async (page) => {
+    await choose(page, 'method', 'compare');
+    const view = await page.getByTestId('viewport').boundingBox();
+    const readout = await page.getByTestId('readout').boundingBox();
+    assert.ok(readout.height * readout.width < 0.35 * view.height * view.width, `readout ${JSON.stringify(readout)} over view ${JSON.stringify(view)}`);
+    // The energies and the largest angle stay; "more" shows the rest, "less" hides it again.
+    assert.ok(await page.getByTestId('readout-energy-relaxation').isVisible());
+    assert.ok(await page.getByTestId('readout-largest-angle').isVisible());
+    assert.equal(await page.getByTestId('readout-iterations').isVisible(), false);
+    await page.getByTestId('readout-more').click();
+    assert.ok(await page.getByTestId('readout-iterations').isVisible());
+    assert.equal(await page.getByTestId('readout-more').getAttribute('aria-expanded'), 'true');
+    await page.getByTestId('readout-more').click();
+    assert.equal(await page.getByTestId('readout-iterations').isVisible(), false);
+    const scroll = await page.getByTestId('readout').evaluate((n) => n.scrollWidth - n.clientWidth);
+    assert.ok(scroll <= 0, `readout overflows by ${scroll} px`);
+    const plots = await page.evaluate(() =>
+      [...document.querySelectorAll('.plot-host')].map((host) => [host.clientWidth, host.querySelector('.uplot').offsetWidth]),
+    );
+    for (const [host, chart] of plots) assert.ok(chart <= host, `plot ${chart} px in a host of ${host} px`);
+    // Paused at t = 0.5, a new method rebuilds the plots; their cursors stay at t = 0.5.
+    await choose(page, 'method', 'relaxation');
+    const cursors = await page.evaluate(() =>
+      [...document.querySelectorAll('.plot-cursor')].map((line) => {
+        const over = line.parentElement;
+        return new DOMMatrix(getComputedStyle(line).transform).m41 / over.clientWidth;
+      }),
+    );
+    assert.equal(cursors.length, 2);
+    for (const at of cursors) assert.ok(Math.abs(at - 0.5) < 0.01, `cursor at ${at}`);
   });
 });
 

@@ -17,6 +17,10 @@ test('without WebGL the page explains it and still solves, plots and validates',
   try {
     assert.equal(await page.evaluate(() => Boolean(document.createElement('canvas').getContext('webgl2'))), false, 'WebGL was not disabled');
     assert.match(await text(page, 'no-webgl'), /WebGL is not available/);
+    // Regression (session 12's review): the readout covered the notice. No view, no frame button either.
+    const [notice, readout] = await Promise.all(['no-webgl', 'readout'].map((id) => page.getByTestId(id).boundingBox()));
+    assert.ok(notice.y >= readout.y + readout.height || notice.x >= readout.x + readout.width, `${JSON.stringify(notice)} under ${JSON.stringify(readout)}`);
+    assert.equal(await page.locator('#frame').count(), 0);
     assert.equal(await page.getByTestId('status').getAttribute('data-state'), 'ok', await text(page, 'status'));
     assert.ok(Number(await text(page, 'readout-largest-angle').then((s) => s.split(' ')[0])) > 0);
     assert.equal(await page.locator('#plots canvas').count(), 2);

@@ -135,7 +135,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     return el('div', { class: 'field' }, [el('label', { for: id, text: label }), input, message(id)]);
   }
 
-  function numberInput(id, path, step, aria) {
+  function numberInput(id, path, step, aria, describedBy = `${id}-message`) {
     const input = el('input', {
       id,
       name: id,
@@ -146,7 +146,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
       'data-testid': id,
       'data-step': String(step),
       'aria-label': aria,
-      'aria-describedby': `${id}-message`,
+      'aria-describedby': describedBy,
     });
     scrubbable(input, step);
     inputs.set(id, input);
@@ -180,7 +180,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
   function vector(prefix, key, label, unit, step) {
     const id = `${prefix}-${key}`;
     const path = `${prefix}.${key}`;
-    const parts = ['x', 'y', 'z'].map((axis, i) => numberInput(`${id}-${i}`, path, step, `${prefix} ${label} ${axis}`));
+    const parts = ['x', 'y', 'z'].map((axis, i) => numberInput(`${id}-${i}`, path, step, `${prefix} ${label} ${axis}`, `${id}-message`));
     // One message per vector: the library reports errors per vector (e.g. "end.rotation: ...").
     for (let i = 0; i < 3; i++) messages.set(`${id}-${i}`, null);
     const msg = message(id);
@@ -421,8 +421,15 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     }
     if (path.startsWith('body.mass')) return { id: 'mass', message: text };
     const boxIds = ['box-a', 'box-b', 'box-c'];
-    if (path.startsWith('body.box') || (path.startsWith('body.inertia') && params.bodyMode !== 'inertia')) {
-      // In the paper-convention mode the inertia is computed from the box, so its errors belong to a, b, c.
+    if (path.startsWith('body.inertia') && params.bodyMode === 'box-paper') {
+      // The panel computes G from the box (m/24): G_ii comes from the two other sides, so its error is theirs.
+      const sides = index >= 0 && index < 3 ? [0, 1, 2].filter((i) => i !== index) : [0, 1, 2];
+      const names = sides.map((i) => 'abc'[i]);
+      const axis = 'xyz'[index];
+      const from = sides.length === 2 ? `G${axis}${axis} = m/24·(${names[0]}² + ${names[1]}²) from ${names.join(' and ')}` : 'G from a, b, c';
+      return { id: boxIds[sides[0]], inputs: sides.map((i) => boxIds[i]), message: `${from}: ${text}` };
+    }
+    if (path.startsWith('body.box')) {
       const inputsHit = pick(boxIds);
       return { id: inputsHit.length === 1 ? inputsHit[0] : 'box-a', inputs: inputsHit, message: text };
     }

@@ -35,7 +35,7 @@ function usedInertia(params) {
 function createScene(host) {
   try {
     const stage = createStage(host);
-    return { stage, view: createMotionView(stage) };
+    return { stage, view: createMotionView(stage), webgl: true };
   } catch (error) {
     const notice = document.createElement('p');
     notice.className = 'no-webgl';
@@ -44,7 +44,7 @@ function createScene(host) {
     host.append(notice);
     const stage = { invalidate() {}, renderIfNeeded: () => false, layout() {}, frame() {}, onResize() {} };
     const view = { setMotions() {}, setTime() {}, setStrip() {}, bounds: () => null };
-    return { stage, view };
+    return { stage, view, webgl: false };
   }
 }
 
@@ -68,7 +68,7 @@ async function main() {
     }
   }
 
-  const { stage, view } = createScene(document.getElementById('viewport'));
+  const { stage, view, webgl } = createScene(document.getElementById('viewport'));
   const readout = createReadout(document.getElementById('readout'));
   const legend = document.getElementById('legend');
   const plots = createPlots(document.getElementById('plot-sigma'), document.getElementById('plot-energy'), {
@@ -127,9 +127,11 @@ async function main() {
         entries.push({ problem, ...timedSolve(problem) });
       } catch (error) {
         const { field, message, known } = describeError(error);
-        const shown = methods.length > 1 ? `${method}: ${message}` : message;
-        controls.showErrors([controls.errorFor(field, shown, params)]);
-        status.error(`${shown} — showing the last good motion`);
+        // In compare mode, say which method failed, unless the input itself is at fault (both would say so).
+        const shown = methods.length > 1 && error.code !== 'invalid-input' ? `${method}: ${message}` : message;
+        const placed = controls.errorFor(field, shown, params);
+        controls.showErrors([placed]);
+        status.error(`${placed.message} — showing the last good motion`);
         stats.rejected++;
         // An error without a field path is not a validation message but a bug: let it be seen.
         if (!known) console.error(error);
@@ -212,7 +214,8 @@ async function main() {
   frameButton.title = 'frame the motion (F)';
   frameButton.textContent = '⤢ frame';
   frameButton.addEventListener('click', fit);
-  document.getElementById('stage').append(frameButton);
+  // In the view's bottom-left corner, clear of the legend (top left) and the readout (top right); no view, no button.
+  if (webgl) document.getElementById('viewport').append(frameButton);
   window.addEventListener('keydown', (event) => {
     if ((event.key === 'f' || event.key === 'F') && !event.target.closest?.('input, select, textarea')) fit();
   });

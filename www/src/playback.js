@@ -44,10 +44,15 @@ export function createPlayback(host, { onTime, onStrip }) {
   scrubber.addEventListener('input', () => setTime(parseFloat(scrubber.value), true));
   const emitStrip = () => {
     const n = Math.round(Math.min(Math.max(parseFloat(frames.value) || 6, 2), 24));
+    // Out of 2..24 (or not a number) the field shows what is drawn, once it is left.
+    frames.dataset.used = String(n);
     onStrip(strip.checked ? n : 0);
   };
   strip.addEventListener('change', emitStrip);
   frames.addEventListener('input', emitStrip);
+  frames.addEventListener('change', () => {
+    if (frames.dataset.used !== undefined && frames.value !== frames.dataset.used) frames.value = frames.dataset.used;
+  });
   window.addEventListener('keydown', (event) => {
     if (event.code !== 'Space' || event.target.closest?.('input, select, textarea, button')) return;
     event.preventDefault();

@@ -18,7 +18,8 @@ function axisStyle(extra = {}) {
   };
 }
 
-const fromZero = (u, min, max) => [0, max > 0 ? max * 1.15 : 1];
+// ‖ω‖ and T get different headroom: both constant (a geodesic of an axisymmetric body) would otherwise be one line.
+const fromZero = (headroom) => (u, min, max) => [0, max > 0 ? max * headroom : 1];
 const caption = (host) => host.closest('figure').querySelector('figcaption');
 
 export function createPlots(sigmaHost, energyHost, { onSeek }) {
@@ -40,8 +41,10 @@ export function createPlots(sigmaHost, energyHost, { onSeek }) {
 
   function placeCursors() {
     charts.forEach((chart, i) => {
-      const x = chart.valToPos(time, 'x');
-      cursors[i].style.transform = `translateX(${x}px)`;
+      // x spans exactly [0, 1] over the plot area, so the cursor needs no uPlot scale: right after a rebuild
+      // (a new method while paused) valToPos could still be NaN, which left the cursor at t = 0.
+      const x = time * chart.over.clientWidth;
+      if (cursors[i]) cursors[i].style.transform = `translateX(${x}px)`;
     });
   }
 
@@ -64,12 +67,14 @@ export function createPlots(sigmaHost, energyHost, { onSeek }) {
       energySeries.push({ label: `T ${method}`, stroke: '#c7b7ff', width: 1.2, dash: dash(i), scale: 'T', points: { show: false } });
     });
     const common = (host) => ({
-      width: Math.max(200, host.clientWidth),
+      width: Math.max(120, host.clientWidth), // no wider than the host, which would clip the right axis
       height: Math.max(80, host.clientHeight),
       legend: { show: false },
       cursor: { drag: { x: false, y: false }, points: { show: false } },
+      // After each redraw, whose size uPlot may only have settled then (a rebuilt chart on a phone).
+      hooks: { draw: [() => placeCursors()] },
       // Magnitudes from zero, so that a constant ‖ω‖ or T (a geodesic of an axisymmetric body) reads as such.
-      scales: { x: { time: false, range: [0, 1] }, w: { range: fromZero }, T: { range: fromZero } },
+      scales: { x: { time: false, range: [0, 1] }, w: { range: fromZero(1.15) }, T: { range: fromZero(1.4) } },
     });
     charts.push(
       new uPlot(
@@ -101,7 +106,7 @@ export function createPlots(sigmaHost, energyHost, { onSeek }) {
   const resize = () => {
     const hosts = [sigmaHost, energyHost];
     charts.forEach((chart, i) => {
-      chart.setSize({ width: Math.max(200, hosts[i].clientWidth), height: Math.max(80, hosts[i].clientHeight) });
+      chart.setSize({ width: Math.max(120, hosts[i].clientWidth), height: Math.max(80, hosts[i].clientHeight) });
     });
     placeCursors();
   };

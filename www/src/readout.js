@@ -15,16 +15,33 @@ const ms = (value) => (value === null || value === undefined ? '—' : `${value 
 export const functionalLabel = (kind) => (kind === 'minimum-acceleration' ? 'accel. L<sub>a</sub> (19)' : 'energy E (11)');
 const functionalTitle = (kind) => (kind === 'minimum-acceleration' ? '∫ aᵀGa + m‖d̈‖² dt, a the covariant acceleration' : '∫ ωᵀGω + m‖ḋ‖² dt');
 
-function row(label, value, id, title) {
-  return `<tr${title ? ` title="${title}"` : ''}><th>${label}</th><td data-testid="readout-${id}">${value}</td></tr>`;
+// Rows marked minor are hidden on a narrow screen until the readout's "more" button shows them (style.css).
+function row(label, value, id, title, minor = true) {
+  const attributes = `${title ? ` title="${title}"` : ''}${minor ? ' class="minor"' : ''}`;
+  return `<tr${attributes}><th>${label}</th><td data-testid="readout-${id}">${value}</td></tr>`;
 }
+
+const moreButton = '<button type="button" class="more" data-testid="readout-more" aria-expanded="false">more</button>';
 
 export function createReadout(node) {
   let frameCell = null;
   let measureCell = null;
 
+  let expanded = false;
+  node.addEventListener('click', (event) => {
+    const more = event.target.closest('[data-testid="readout-more"]');
+    if (!more) return;
+    expanded = !expanded;
+    node.classList.toggle('expanded', expanded);
+    more.setAttribute('aria-expanded', String(expanded));
+    more.textContent = expanded ? 'less' : 'more';
+  });
+
   function render(html) {
     node.innerHTML = html;
+    const more = node.querySelector('[data-testid="readout-more"]');
+    more?.setAttribute('aria-expanded', String(expanded));
+    if (more && expanded) more.textContent = 'less';
     frameCell = node.querySelector('[data-testid="readout-frame-ms"]');
     measureCell = node.querySelector('[data-testid="readout-measured"]');
   }
@@ -34,17 +51,17 @@ export function createReadout(node) {
       const { motion, ms: solveMs } = entry;
       const swatch = `<span class="swatch" style="background:${cssColourOf(motion.method)}"></span>`;
       render(`<table>
-        ${row('method', `${swatch}${motion.method}`, 'method')}
+        ${row('method', `${swatch}${motion.method}`, 'method', '', false)}
         ${row('kind', motion.kind, 'kind')}
-        ${row(functionalLabel(motion.kind), fmt(motion.energy, 6), 'energy', functionalTitle(motion.kind))}
+        ${row(functionalLabel(motion.kind), fmt(motion.energy, 6), 'energy', functionalTitle(motion.kind), false)}
         ${row('branch', motion.branch ?? '—', 'branch', 'short or long way round to the end rotation')}
         ${motion.method === 'relaxation' ? row('iterations', fmt(motion.iterations), 'iterations') + row('residual', fmt(motion.residual), 'residual') + row('mesh', fmt(motion.mesh), 'mesh') : ''}
         ${motion.method === 'projection' ? row('σ<sub>min</sub>(M W)', fmt(motion.minSingularValue), 'min-singular', 'nearness to singular: smallest singular value of M(t)W over the motion') : ''}
         ${row('samples', motion.times.length, 'samples')}
-        ${row('solve', ms(solveMs), 'solve-ms', 'one solve() call, timed in this page')}
+        ${row('solve', ms(solveMs), 'solve-ms', 'one solve() call, timed in this page', false)}
         ${row('solve + redraw', '—', 'frame-ms', 'solve, scene and plot update, and render submission')}
         ${row('measured', '<button type="button" data-testid="measure">measure</button>', 'measured', 'median of many solves of this problem')}
-      </table>`);
+      </table>${moreButton}`);
     },
     compare({ relaxation, projection, largest }) {
       const head = (m) => `<span class="swatch${m === 'projection' ? ' translucent' : ''}" style="background:${cssColourOf(m)}"></span>${m}`;
@@ -52,16 +69,16 @@ export function createReadout(node) {
         <tr><th></th><th>${head('relaxation')}</th><th>${head('projection')}</th></tr>
         <tr title="${functionalTitle(relaxation.motion.kind)}"><th>${functionalLabel(relaxation.motion.kind)}</th><td data-testid="readout-energy-relaxation">${fmt(relaxation.motion.energy, 6)}</td><td data-testid="readout-energy-projection">${fmt(projection.motion.energy, 6)}</td></tr>
         <tr><th>solve</th><td data-testid="readout-solve-relaxation">${ms(relaxation.ms)}</td><td data-testid="readout-solve-projection">${ms(projection.ms)}</td></tr>
-        <tr><th>iterations</th><td data-testid="readout-iterations">${fmt(relaxation.motion.iterations)}</td><td>—</td></tr>
-        <tr title="nearness to singular: smallest singular value of M(t)W over the motion"><th>σ<sub>min</sub>(M W)</th><td>—</td><td data-testid="readout-min-singular">${fmt(projection.motion.minSingularValue)}</td></tr>
-        <tr><th>branch</th><td data-testid="readout-branch">${relaxation.motion.branch ?? '—'}</td><td>${projection.motion.branch ?? '—'}</td></tr>
+        <tr class="minor"><th>iterations</th><td data-testid="readout-iterations">${fmt(relaxation.motion.iterations)}</td><td>—</td></tr>
+        <tr class="minor" title="nearness to singular: smallest singular value of M(t)W over the motion"><th>σ<sub>min</sub>(M W)</th><td>—</td><td data-testid="readout-min-singular">${fmt(projection.motion.minSingularValue)}</td></tr>
+        <tr class="minor"><th>branch</th><td data-testid="readout-branch">${relaxation.motion.branch ?? '—'}</td><td>${projection.motion.branch ?? '—'}</td></tr>
       </table>
       <table>
-        ${row('largest angle', `<b>${fmt(largest.angle, 3)} rad</b> = ${fmt((largest.angle * 180) / Math.PI, 3)}° at t = ${largest.at.toFixed(3)}`, 'largest-angle', 'max over the samples of the angle of R_relaxationᵀ R_projection')}
+        ${row('largest angle', `<b>${fmt(largest.angle, 3)} rad</b> = ${fmt((largest.angle * 180) / Math.PI, 3)}° at t = ${largest.at.toFixed(3)}`, 'largest-angle', 'max over the samples of the angle of R_relaxationᵀ R_projection', false)}
         ${row('kind', relaxation.motion.kind, 'kind')}
         ${row('solve + redraw', '—', 'frame-ms', 'both solves, scene and plot update, and render submission')}
         ${row('measured', '<button type="button" data-testid="measure">measure</button>', 'measured', 'median of many solves of this problem')}
-      </table>`);
+      </table>${moreButton}`);
     },
     frame(value, median, count) {
       if (frameCell) frameCell.textContent = count > 1 ? `${ms(value)} (median ${ms(median)} of ${count})` : ms(value);
