@@ -224,7 +224,6 @@ test('an invalid value shows a message beside the field and in the status line, 
     // [field, value, message beside, expected text]: rejected by the panel (not a number) or by the package; the last element, when given, is the field marked.
     await checkInvalid(page, [
       ['end-rotation-0', 'abc', 'message-end-rotation', /end\.rotation/],
-      ['start-velocity-2', '', 'message-start-velocity', /start\.velocity/],
       ['mass', '-1', 'message-mass', /body\.mass: must be positive/],
       ['samples', '3.5', 'message-samples', /samples: expected an integer/],
       ['samples', '1', 'message-samples', /samples: must be at least 2/],
@@ -247,6 +246,14 @@ test('an invalid value shows a message beside the field and in the status line, 
     ]);
     await choose(page, 'body-mode', 'inertia');
     await checkInvalid(page, [['inertia-x', '1000', 'message-inertia-x', /body\.inertia: .*triangle/]]);
+  });
+  await onPage({ hash: 'paper-fig-2' }, async (page) => {
+    // Minimum acceleration takes the boundary velocities; a geodesic has their fields disabled, and sends none.
+    await checkInvalid(page, [['start-velocity-2', '', 'message-start-velocity', /start\.velocity/]]);
+    assert.equal(await page.getByTestId('start-velocity-2').isDisabled(), false);
+    await choose(page, 'kind', 'geodesic');
+    assert.equal(await page.getByTestId('start-velocity-2').isDisabled(), true);
+    assert.equal(await page.getByTestId('end-angularVelocity-0').isDisabled(), true);
   });
 });
 

@@ -295,9 +295,26 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     syncBodyMode();
   }
 
+  // A geodesic is fixed by its end poses: the boundary velocities are minimum acceleration's alone, so their
+  // fields are disabled (and neither checked nor sent) for a geodesic.
+  const VELOCITY_KEYS = ['angularVelocity', 'velocity'];
+  function syncKind() {
+    const geodesic = inputs.get('kind').value === 'geodesic';
+    for (const prefix of ['start', 'end']) {
+      for (const key of VELOCITY_KEYS) {
+        for (let i = 0; i < 3; i++) {
+          const input = inputs.get(`${prefix}-${key}-${i}`);
+          input.disabled = geodesic;
+          input.title = geodesic ? 'used by minimum-acceleration motions only: a geodesic is fixed by its end poses' : '';
+        }
+      }
+    }
+  }
+
   form.addEventListener('input', (event) => {
     if (event.target === presetSelect) return;
     if (event.target === bodyMode) switchBodyMode();
+    if (event.target === inputs.get('kind')) syncKind();
     presetSelect.value = '';
     presetNote.textContent = '';
     onChange();
@@ -339,6 +356,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     check(['samples'], 'samples', 'samples');
     for (const prefix of ['start', 'end']) {
       for (const [key] of VECTORS) {
+        if (params.kind === 'geodesic' && VELOCITY_KEYS.includes(key)) continue;
         const id = `${prefix}-${key}`;
         check([0, 1, 2].map((i) => `${id}-${i}`), id, `${prefix}.${key}`);
       }
@@ -378,6 +396,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     }
     previousMode = bodyMode.value;
     syncBodyMode();
+    syncKind();
   }
 
   function selectPreset(p) {
@@ -463,5 +482,6 @@ export function createControls(form, { onChange, onPreset, onAction }) {
   }
 
   syncBodyMode();
+  syncKind();
   return { read, write, selectPreset, showErrors, clearErrors, errorFor, showInertia, inputs };
 }

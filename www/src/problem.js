@@ -12,12 +12,11 @@ export function buildProblem(params, method) {
     const [a, b, c] = box;
     body = { inertia: [k * (b * b + c * c), k * (a * a + c * c), k * (a * a + b * b)], mass };
   } else body = { inertia: [...inertia], mass };
-  const endpoint = (e) => ({
-    rotation: [...e.rotation],
-    position: [...e.position],
-    angularVelocity: [...e.angularVelocity],
-    velocity: [...e.velocity],
-  });
+  // A geodesic is fixed by its end poses; only minimum acceleration takes boundary velocities.
+  const endpoint = (e) =>
+    kind === 'geodesic'
+      ? { rotation: [...e.rotation], position: [...e.position] }
+      : { rotation: [...e.rotation], position: [...e.position], angularVelocity: [...e.angularVelocity], velocity: [...e.velocity] };
   const problem = { kind, method, body, start: endpoint(start), end: endpoint(end), samples };
   // "cheaper" is the default: the field left out.
   if (branch === 'short' || branch === 'long') problem.branch = branch;
