@@ -3,6 +3,28 @@
 //! With a bi-invariant rotational metric the geodesics of SO(3) are the
 //! one-parameter subgroups, so R(t) = R(0) exp(t ω̂₀) with ω̂₀ = log(R(0)ᵀR(1))
 //! (16), (18), and d(t) is linear (17). The body angular velocity ω₀ is constant.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use se3_motion::closed_form::ClosedFormGeodesic;
+//! use se3_motion::motion::Trajectory;
+//! use se3_motion::{so3, Body, BoundaryConditions, Endpoint};
+//!
+//! let body = Body::from_inertia([4.0, 4.0, 4.0], 12.0)?; // the paper's cube, G = 4I
+//! let (r0, r1) = (so3::exp(&Vector3::new(0.1, 0.2, 0.3)), so3::exp(&Vector3::new(1.0, -0.5, 0.8)));
+//! let boundary = BoundaryConditions {
+//!     start: Endpoint::at_rest(r0, Vector3::zeros()),
+//!     end: Endpoint::at_rest(r1, Vector3::new(8.0, 10.0, 12.0)),
+//! };
+//! let mut geodesic = ClosedFormGeodesic::new(&body, &boundary)?;
+//! // It reaches R(1) with constant ω, so E (11) is ωᵀGω + m‖d(1) − d(0)‖².
+//! assert!(so3::angle_between(&geodesic.state(1.0).rotation, &r1) < 1e-14);
+//! let w = geodesic.angular_velocity();
+//! assert!((geodesic.state(0.4).angular_velocity - w).norm() < 1e-14);
+//! let expected = 4.0 * w.norm_squared() + 12.0 * (8.0f64 * 8.0 + 10.0 * 10.0 + 12.0 * 12.0);
+//! assert!((geodesic.energy() - expected).abs() < 1e-12 * expected);
+//! # Ok::<(), se3_motion::Error>(())
+//! ```
 
 use crate::body::Body;
 use crate::boundary::BoundaryConditions;

@@ -290,6 +290,19 @@ fn bisect(
 /// ωᵀGω + m‖ḋ‖². `angular_velocities` (body frame) and `velocities` are flat,
 /// stride 3, one triple per entry of `times`. Needs at least 2 samples (with 2,
 /// the trapezoid rule).
+///
+/// ```
+/// use se3_motion::{functionals, paper, solve, Problem};
+///
+/// // The cube's geodesic has constant ω and ḋ, so Simpson's rule is exact on it.
+/// let problem = Problem::geodesic(paper::cube(), paper::boundary())?.with_samples(21)?;
+/// let m = solve(&problem)?;
+/// let sampled = functionals::energy_of_samples(problem.body(), &m.times, &m.angular_velocities, &m.velocities)?;
+/// assert!((sampled - m.energy).abs() < 1e-12 * m.energy);
+/// // Mismatched lengths are an error, not a panic.
+/// assert!(functionals::energy_of_samples(problem.body(), &m.times, &m.angular_velocities[3..], &m.velocities).is_err());
+/// # Ok::<(), se3_motion::Error>(())
+/// ```
 pub fn energy_of_samples(
     body: &Body,
     times: &[f64],

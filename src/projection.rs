@@ -29,6 +29,35 @@
 //! independent of the samples: Clenshaw–Curtis with 33 (or 65) nodes, adaptive
 //! Gauss–Kronrod where that does not resolve the integrand.
 //!
+//! ```
+//! use se3_motion::motion::{State, Trajectory};
+//! use se3_motion::projection::Projection;
+//! use se3_motion::{functionals, paper, so3};
+//!
+//! // The paper's slab between the section-5 end poses (the geodesic ignores their velocities).
+//! let (body, boundary) = (paper::slab(), paper::boundary());
+//! let mut projection = Projection::geodesic(&body, &boundary)?;
+//! // The two sweeps visit the samples from both ends: k says where each goes.
+//! let (mut times, mut rotations) = (vec![0.0; 201], vec![nalgebra::Matrix3::zeros(); 201]);
+//! let (mut omegas, mut velocities) = (vec![0.0; 3 * 201], vec![0.0; 3 * 201]);
+//! projection.sample_uniform(201, &mut |k, t, state: &State| {
+//!     times[k] = t;
+//!     rotations[k] = state.rotation;
+//!     omegas[3 * k..3 * k + 3].copy_from_slice(state.angular_velocity.as_slice());
+//!     velocities[3 * k..3 * k + 3].copy_from_slice(state.velocity.as_slice());
+//! });
+//! // Every pose is a rotation, the ends are met, and M(t)W stayed far from singular.
+//! for r in &rotations {
+//!     assert!((r.transpose() * r).is_identity(1e-13) && r.determinant() > 0.0);
+//! }
+//! assert!(so3::angle_between(&rotations[200], &boundary.end.rotation) < 1e-13);
+//! assert!(projection.min_singular_value() > 0.1);
+//! // Its energy (quadrature of the exact ω) and Simpson's rule over the samples agree.
+//! let sampled = functionals::energy_of_samples(&body, &times, &omegas, &velocities)?;
+//! assert!((projection.energy() - sampled).abs() < 1e-6 * sampled);
+//! # Ok::<(), se3_motion::Error>(())
+//! ```
+//!
 //! Internals, one concern per file: `curve` (A(t) = M(t)W and d(t)), `polar`
 //! (the Procrustes maximizer by Newton, and H = tr(P)I − P), `warm_start` (the
 //! predictor from the previous poses), `smallest_eigenpair` (λ_min(P), the
