@@ -42,6 +42,8 @@
 //! # Ok::<(), se3_motion::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod body;
 pub mod boundary;
 pub mod closed_form;
