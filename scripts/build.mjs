@@ -63,12 +63,13 @@ export async function buildPackage({ force = false } = {}) {
     return;
   }
   // Wasm SIMD (128-bit vectors: Chrome 91, Firefox 89, Safari 16.4, Node 16.4), and
-  // LLVM's inlining threshold at 100 instead of -O3's 225: 4.6 KB smaller, the same
+  // LLVM's inlining threshold at 95 instead of -O3's 225: 4.6 KB smaller at 100, and
+  // 0.5 KB more at 95 (session 12, for the moving frame of the relaxation); the same
   // speed in in-process A/Bs of all three methods (inlining keeps the arithmetic, so
   // the results are bit for bit the same). For this one invocation only, so that
   // native builds and the wasm tests keep their flags (CARGO_ENCODED_RUSTFLAGS,
   // \x1f-separated, replaces RUSTFLAGS, which stays unset here).
-  const rustflags = ['-Ctarget-feature=+simd128', '-Cllvm-args=-inline-threshold=100'];
+  const rustflags = ['-Ctarget-feature=+simd128', '-Cllvm-args=-inline-threshold=95'];
   log(`cargo build --release --lib --target wasm32-unknown-unknown (${rustflags.join(' ')})`);
   run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown'], {
     env: { ...process.env, CARGO_ENCODED_RUSTFLAGS: rustflags.join('\x1f') },

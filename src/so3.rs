@@ -50,6 +50,30 @@ fn rodrigues_coefficients(theta: f64) -> (f64, f64) {
     }
 }
 
+/// exp(−σ̂)v and the right Jacobian of exp, J(σ) = I − ((1 − cos θ)/θ²) σ̂ +
+/// ((θ − sin θ)/θ³) σ̂² (ω = J(σ)σ̇ for R = exp(σ̂), so J = B(σ)⁻¹ of eq. (7)),
+/// from one sine and cosine.
+#[inline(never)]
+pub(crate) fn rotate_back_and_right_jacobian(
+    sigma: &Vector3<f64>,
+    v: &Vector3<f64>,
+) -> (Vector3<f64>, Matrix3<f64>) {
+    let theta = sigma.norm();
+    let (a, b) = rodrigues_coefficients(theta);
+    // (1 − sin θ/θ)/θ², by its series where the difference cancels.
+    let c = if theta < 1e-3 {
+        1.0 / 6.0 - theta * theta / 120.0
+    } else {
+        (1.0 - a) / (theta * theta)
+    };
+    let k = hat(sigma);
+    let sv = sigma.cross(v);
+    (
+        v - sv * a + sigma.cross(&sv) * b,
+        Matrix3::identity() - k * b + k * k * c,
+    )
+}
+
 /// exp(σ̂) by Rodrigues' formula: I + (sin θ/θ) σ̂ + ((1 − cos θ)/θ²) σ̂², θ = ‖σ‖.
 pub fn exp(sigma: &Vector3<f64>) -> Matrix3<f64> {
     let theta = sigma.norm();

@@ -501,3 +501,70 @@ fn left_invariance_of_minimum_acceleration() {
         }
     }
 }
+
+/// Regression: boundary spins of 17 and 11 rad/s. The search in the centred
+/// chart returned the short class's extremal, L_a = 2556; the long class has one
+/// costing 817, which Newton reaches only from the moving frame's guess (R(0)
+/// exp(tŝ) and the deviation from it). Both are checked as extremals of (20)
+/// by RK4 shooting from their initial states and meet every boundary condition;
+/// the search must return the cheaper, and each class alone what it found.
+#[test]
+fn regression_fast_spins_take_the_cheaper_extremal_of_the_moving_frame() {
+    let body = Body::from_inertia([1.4524663388854115; 3], 1.0).unwrap();
+    let boundary = BoundaryConditions {
+        start: Endpoint {
+            rotation: rodrigues(&Vector3::new(
+                0.44044465758016876,
+                -0.20549823002489878,
+                1.1943585185803716,
+            )),
+            position: Vector3::zeros(),
+            angular_velocity: Vector3::new(
+                9.02405223263619,
+                -7.381015618186676,
+                -12.911719870537283,
+            ),
+            velocity: Vector3::new(2.6363156513332093, -0.3598381855686834, 0.7739981968276526),
+        },
+        end: Endpoint {
+            rotation: rodrigues(&Vector3::new(
+                2.8380495273350896,
+                -0.9261733596197822,
+                -0.8270455910515024,
+            )),
+            position: Vector3::new(-0.42050647589853773, 0.8702621109497632, 4.478158175313566),
+            angular_velocity: Vector3::new(
+                1.9470150062018865,
+                -10.540826282684307,
+                -2.437628896102915,
+            ),
+            velocity: Vector3::new(1.6269998479962984, 1.1323907586658952, 2.1980683766351063),
+        },
+    };
+    let options = RelaxationOptions::default();
+    let class = |branch| {
+        relaxation::solve_branch(
+            Kind::MinimumAcceleration,
+            &body,
+            &boundary,
+            &options,
+            branch,
+        )
+        .unwrap()
+    };
+    let (mut short, mut long) = (class(Branch::Short), class(Branch::Long));
+    for motion in [&mut short, &mut long] {
+        assert_boundary_met(motion, &boundary);
+        assert_matches_shooting(motion, &boundary, 101);
+    }
+    assert!(
+        long.energy < 0.5 * short.energy,
+        "long {} short {}",
+        long.energy,
+        short.energy
+    );
+    let mut cheapest = solve(&body, &boundary);
+    assert_eq!(cheapest.branch, Branch::Long);
+    assert!((cheapest.energy - long.energy).abs() < 1e-9 * long.energy);
+    assert_matches_shooting(&mut cheapest, &boundary, 101);
+}

@@ -65,6 +65,10 @@ pub(crate) const LONG_MIN_ANGLE: f64 = crate::closed_form::COINCIDING_ENDS;
 /// where the turn about the spin converges.
 pub(crate) const SPIN_TURN_ANGLE: f64 = 1e-2;
 
+/// From this boundary spin (rad per unit time) on, a minimum-acceleration
+/// motion's windings are also solved in the moving frame (see [`super::chart`]).
+pub(crate) const FAST_SPIN: f64 = 2.0 * PI;
+
 /// The failure of a candidate that was not solved (no iterate, no residual).
 const UNSOLVED: BranchFailure = BranchFailure {
     reason: super::mesh::BranchFailureReason::Newton(super::newton::FailureReason::Stalled),
@@ -80,11 +84,13 @@ const NO_CANDIDATE: BranchFailure = BranchFailure {
 };
 
 /// A candidate of the branch search: winding k about the relative rotation's
-/// axis, or k full turns about the boundary spin's axis.
+/// axis (in the centred chart, or with `moving`, in the moving frame), or k
+/// full turns about the boundary spin's axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct Candidate {
     winding: i32,
     about_spin: bool,
+    moving: bool,
 }
 
 impl Candidate {
@@ -92,6 +98,7 @@ impl Candidate {
         Candidate {
             winding,
             about_spin: false,
+            moving: false,
         }
     }
 
@@ -123,7 +130,13 @@ impl BranchRequest<'_> {
             Some(axis) if c.about_spin => {
                 ChartedProblem::full_turn(self.boundary, &axis, c.winding, self.kinematics)
             }
-            _ => ChartedProblem::new(self.boundary, &self.short, c.winding, self.kinematics),
+            _ => ChartedProblem::new(
+                self.boundary,
+                &self.short,
+                c.winding,
+                self.kinematics,
+                c.moving,
+            ),
         }
     }
 
@@ -152,10 +165,14 @@ impl BranchRequest<'_> {
     }
 
     /// The candidates to consider for a class (`None`: both classes).
-    fn candidates(&self, class: Option<Branch>) -> Vec<Candidate> {
+    fn candidates(&self, class: Option<Branch>, moving: bool) -> Vec<Candidate> {
+        let about_relative_axis = |winding| Candidate {
+            moving,
+            ..Candidate::about_relative_axis(winding)
+        };
         let mut out = Vec::new();
         if class != Some(Branch::Long) {
-            out.push(Candidate::about_relative_axis(0));
+            out.push(about_relative_axis(0));
         }
         // The paper's truncated series (25) is kept only to reproduce the
         // paper, which solved the short branch alone.
@@ -168,15 +185,33 @@ impl BranchRequest<'_> {
         };
         // Below LONG_MIN_ANGLE the relative rotation has no axis.
         if self.short.norm() >= LONG_MIN_ANGLE {
-            out.extend(long.iter().map(|&k| Candidate::about_relative_axis(k)));
+            out.extend(long.iter().map(|&k| about_relative_axis(k)));
         }
-        if self.spin_axis().is_some() {
+        // The full turns about the spin axis have no moving-frame twin.
+        if self.spin_axis().is_some() && !moving {
             out.extend(long.iter().map(|&winding| Candidate {
                 winding,
                 about_spin: true,
+                moving: false,
             }));
         }
         out
+    }
+
+    /// A minimum-acceleration problem whose faster boundary spin is at least
+    /// [`FAST_SPIN`]: a turn per unit time or more, where the boundary-value
+    /// problem (20) has several extremals per class and the centred chart's
+    /// Newton iteration finds one of them, not always the cheapest.
+    fn spins_fast(&self) -> bool {
+        matches!(self.ode, Ode::MinimumAcceleration(_))
+            && self.kinematics == Kinematics::Exact
+            && self
+                .boundary
+                .start
+                .angular_velocity
+                .norm()
+                .max(self.boundary.end.angular_velocity.norm())
+                >= FAST_SPIN
     }
 
     /// A lower bound of the rotational functional over the whole long class.
@@ -267,7 +302,42 @@ impl BranchRequest<'_> {
         }
     }
 
-    /// The cheapest candidate of `class` (`None`: of both classes).
+    /// The cheapest candidate of `class` (`None`: of both classes): the search
+    /// in the centred chart, and where the boundary spins are fast
+    /// ([`FAST_SPIN`]) the same windings about the relative axis searched again
+    /// in the moving frame. The cheapest converged motion wins, and a class the
+    /// centred search failed on is represented by the moving frame's. A
+    /// moving-frame failure is no error: the centred result stands.
+    ///
+    /// Regression: with boundary spins of 17 and 11 rad/s, the centred search
+    /// returned L_a = 2556 (short class), where the moving frame finds 817
+    /// (long class).
+    pub(crate) fn solve(&self, class: Option<Branch>) -> Result<BranchSolution, BranchesFailure> {
+        let centred = self.search(class, false);
+        if !self.spins_fast() {
+            return centred;
+        }
+        let (moving, complete) = match self.search(class, true) {
+            Ok(e) => (Some(e), true),
+            Err((_, _, other)) => (other.map(|o| *o), false),
+        };
+        let centred = match centred {
+            Ok(b) => Some(b),
+            // A complete moving-frame search represents (or excludes) every class
+            // asked for, the one the centred search failed on too.
+            Err((_, _, other)) if complete => other.map(|o| *o),
+            Err(e) => return Err(e),
+        };
+        [centred, moving]
+            .into_iter()
+            .flatten()
+            .min_by(|a, b| a.rotational.total_cmp(&b.rotational))
+            .ok_or((class.unwrap_or(Branch::Short), UNSOLVED, None))
+    }
+
+    /// The cheapest candidate of `class` (`None`: of both classes) in the
+    /// centred chart, or with `moving` in the moving frame (there without the
+    /// continuation and k = −2 passes, which cost much and found little more).
     ///
     /// Newton from the guess is tried on every candidate first; the (costly)
     /// continuation only on failed candidates whose class is neither
@@ -276,17 +346,22 @@ impl BranchRequest<'_> {
     /// class with no candidate at all (the long one of a geodesic between
     /// coinciding rotations, or of the truncated series) fails with
     /// [`BranchFailureReason::NoCandidate`].
-    pub(crate) fn solve(&self, class: Option<Branch>) -> Result<BranchSolution, BranchesFailure> {
+    #[inline(never)]
+    fn search(
+        &self,
+        class: Option<Branch>,
+        moving: bool,
+    ) -> Result<BranchSolution, BranchesFailure> {
         let mut best: Option<BranchSolution> = None;
         let mut converged = [false; 2];
         let mut failures: Vec<(Branch, BranchFailure)> = Vec::new();
         let class_index = |b: Branch| usize::from(b == Branch::Long);
         let mut pending: Vec<(Candidate, BranchFailure)> = Vec::new();
-        let candidates = self.candidates(class);
+        let candidates = self.candidates(class, moving);
         if candidates.is_empty() {
             return Err((Branch::Long, NO_CANDIDATE, None));
         }
-        for pass in 0..3 {
+        for pass in 0..if moving { 1 } else { 3 } {
             let todo: Vec<(Candidate, Option<BranchFailure>)> = match pass {
                 0 => candidates.iter().map(|&c| (c, None)).collect(),
                 1 => std::mem::take(&mut pending)
@@ -328,7 +403,9 @@ impl BranchRequest<'_> {
                 let coarse = match attempt {
                     Ok(c) => c,
                     Err(e) => {
-                        if pass == 0 {
+                        // Without the later passes (the moving frame's search), a
+                        // candidate that failed in the first is a failure of its class.
+                        if pass == 0 && !moving {
                             pending.push((candidate, e));
                         } else {
                             failures.push((branch, e));

@@ -6,6 +6,13 @@
 //! of (7) at ‖τ‖ = 2π, whatever R(0) is. Left translation by R_c leaves the
 //! body angular velocity unchanged, so the ODEs (12), (20) are the same.
 //!
+//! Fast boundary spins can also be solved in a moving frame, R(t) =
+//! R_c exp((t − ½)ŝ) exp(τ̂(t)): τ is then the deviation from the
+//! one-parameter subgroup R(0)exp(tŝ), which reaches R(1) at t = 1, so
+//! τ(0) = τ(1) = 0 and the kinematics gain the frame's spin,
+//! τ̇ = B(τ)(ω − exp(−τ̂)s). Newton from that chart's guess can reach another
+//! extremal of the boundary-value problem (20) than from the centred one's.
+//!
 //! The paper's truncated series (25) is used with the paper's chart instead
 //! (centre R(0), σ(0) = 0, σ(1) = s), since reproducing the paper is its only purpose.
 
@@ -30,6 +37,9 @@ pub(crate) struct ChartedProblem {
     pub(crate) omega0: Vector3<f64>,
     pub(crate) omega1: Vector3<f64>,
     pub(crate) kinematics: Kinematics,
+    /// The spin s of the moving frame R(t) = R_c exp((t − ½)ŝ) exp(τ̂(t)); zero
+    /// for the fixed chart R(t) = R_c exp(τ̂(t)).
+    pub(crate) frame: Vector3<f64>,
 }
 
 /// The relative rotation vector s = (θ + 2πk)n of winding k, for the principal
@@ -57,11 +67,17 @@ pub(crate) fn branch_of(winding: i32) -> Branch {
 }
 
 impl ChartedProblem {
+    /// Winding k in the centred chart, or with `moving` (exact kinematics) in
+    /// the moving frame of spin s: the same centre R_c = R(0)exp(ŝ/2), so that
+    /// the frame is R(0) at t = 0 and R(0)exp(ŝ) = R(1) at t = 1 (to rounding, a
+    /// few ε·‖s‖), and τ(0) = τ(1) = 0: τ is then the deviation from the
+    /// one-parameter subgroup, not the whole turn.
     pub(crate) fn new(
         boundary: &BoundaryConditions,
         short: &Vector3<f64>,
         winding: i32,
         kinematics: Kinematics,
+        moving: bool,
     ) -> Self {
         let s = branch_vector(short, winding);
         let r0 = boundary.start.rotation;
@@ -69,7 +85,13 @@ impl ChartedProblem {
             Kinematics::Exact => (r0 * so3::exp(&(s * 0.5)), -s * 0.5, s * 0.5),
             Kinematics::TruncatedSeries => (r0, Vector3::zeros(), s),
         };
-        Self::in_chart(boundary, winding, centre, [tau0, tau1], kinematics)
+        let mut p = Self::in_chart(boundary, winding, centre, [tau0, tau1], kinematics);
+        if moving {
+            p.tau0 = Vector3::zeros();
+            p.tau1 = Vector3::zeros();
+            p.frame = s;
+        }
+        p
     }
 
     /// Winding k ≠ 0 as k full turns about the unit `axis`, for ends whose
@@ -109,10 +131,16 @@ impl ChartedProblem {
             omega0: boundary.start.angular_velocity,
             omega1: boundary.end.angular_velocity,
             kinematics,
+            frame: Vector3::zeros(),
         }
     }
 
-    /// ω = B(τ)⁻¹τ̇, or `fallback` where B is (numerically) singular.
+    /// exp(−τ̂)s: the frame's spin seen from the body at τ.
+    fn frame_spin_at(&self, tau: &Vector3<f64>) -> Vector3<f64> {
+        so3::rotate_back_and_right_jacobian(tau, &self.frame).0
+    }
+
+    /// ω = B(τ)⁻¹τ̇ + exp(−τ̂)s, or `fallback` where B is (numerically) singular.
     fn omega_of(
         &self,
         tau: &Vector3<f64>,
@@ -123,7 +151,7 @@ impl ChartedProblem {
             .lu()
             .solve(tau_dot)
             .filter(|w| w.iter().all(|v| v.is_finite()))
-            .unwrap_or(fallback)
+            .map_or(fallback, |w| w + self.frame_spin_at(tau))
     }
 
     /// Geodesic guess on nodes `t`: τ linear from τ(0) to τ(1), ω = B(τ)⁻¹(τ(1) − τ(0)).
@@ -133,7 +161,7 @@ impl ChartedProblem {
         let mut y = Vec::with_capacity(6 * t.len());
         for &tk in t {
             let tau = self.tau0 + d * tk;
-            let w = self.omega_of(&tau, &d, d);
+            let w = self.omega_of(&tau, &d, d + self.frame);
             y.extend_from_slice(tau.as_slice());
             y.extend_from_slice(w.as_slice());
         }
@@ -143,8 +171,10 @@ impl ChartedProblem {
     /// Minimum-acceleration guess: τ the cubic Hermite matching τ and
     /// τ̇ = B(τ)ω at both ends, ω = B(τ)⁻¹τ̇, and ω̇, ω̈ from central differences of that ω(t).
     pub(crate) fn minimum_acceleration_guess(&self, t: &[f64]) -> Vec<f64> {
-        let v0 = b_matrix(self.kinematics, &self.tau0) * self.omega0;
-        let v1 = b_matrix(self.kinematics, &self.tau1) * self.omega1;
+        let v0 =
+            b_matrix(self.kinematics, &self.tau0) * (self.omega0 - self.frame_spin_at(&self.tau0));
+        let v1 =
+            b_matrix(self.kinematics, &self.tau1) * (self.omega1 - self.frame_spin_at(&self.tau1));
         let omega = |t: f64| {
             let (t2, t3) = (t * t, t * t * t);
             let tau = self.tau0 * (2.0 * t3 - 3.0 * t2 + 1.0)

@@ -84,6 +84,7 @@ pub(crate) fn solve_on_mesh(
     settings: &Settings,
 ) -> Result<BranchSolution, BranchFailure> {
     let n = ode.dim();
+    let ode = &ode.in_frame(problem.frame);
     problem.impose_boundary(&mut y, n);
     let mut colloc = Collocation::new(n, t, settings.solver == LinearSolver::Dense);
     let report = newton(

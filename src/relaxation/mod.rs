@@ -132,14 +132,23 @@ pub struct RelaxedMotion {
     pub error_estimate: Option<f64>,
     solution: MeshSolution,
     centre: Matrix3<f64>,
+    frame: Vector3<f64>,
     translation: Translation,
     cursor: usize,
 }
 
 impl RelaxedMotion {
-    /// The chart centre R_c: R(t) = R_c exp(τ̂(t)).
+    /// The chart centre R_c: R(t) = R_c exp((t − ½)ŝ) exp(τ̂(t)), with s the
+    /// spin of the moving frame ([`RelaxedMotion::frame_spin`]).
     pub fn chart_centre(&self) -> Matrix3<f64> {
         self.centre
+    }
+
+    /// The spin s of the moving frame R_c exp((t − ½)ŝ) in which τ is solved:
+    /// the branch's relative rotation vector (zero for the paper's truncated
+    /// series, whose chart is fixed).
+    pub fn frame_spin(&self) -> Vector3<f64> {
+        self.frame
     }
 
     /// The mesh nodes t_k.
@@ -393,6 +402,7 @@ fn solve_with(
             }
             Ode::MinimumAcceleration(MinimumAccelerationOde {
                 kinematics: options.kinematics,
+                frame: Vector3::zeros(),
             })
         }
     };
@@ -441,6 +451,7 @@ fn relaxed_motion(
         branch: solved.problem.branch,
         error_estimate: solved.error_estimate,
         centre: solved.problem.centre,
+        frame: solved.problem.frame,
         solution: solved.solution,
         translation,
         cursor: 0,
@@ -453,11 +464,12 @@ impl Trajectory for RelaxedMotion {
         let n = self.solution.n.min(12);
         self.solution.eval(t, &mut self.cursor, &mut x[..n]);
         let tau = Vector3::new(x[0], x[1], x[2]);
-        let (position, velocity) =
-            self.translation
-                .at(if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) });
+        let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+        let (position, velocity) = self.translation.at(t);
+        // exp of zero is exactly I: the fixed chart needs no branch.
+        let frame = self.centre * so3::exp(&(self.frame * (t - 0.5)));
         State {
-            rotation: self.centre * so3::exp(&tau),
+            rotation: frame * so3::exp(&tau),
             angular_velocity: Vector3::new(x[3], x[4], x[5]),
             position,
             velocity,

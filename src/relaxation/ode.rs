@@ -2,6 +2,7 @@
 
 use super::geodesic::GeodesicOde;
 use super::minimum_acceleration::MinimumAccelerationOde;
+use nalgebra::Vector3;
 use std::f64::consts::PI;
 
 /// Inside Newton, states with ‖σ‖ beyond this are refused (B of (7) is
@@ -18,6 +19,15 @@ pub(crate) enum Ode {
 }
 
 impl Ode {
+    /// The same system in the moving frame of spin `frame` (see [`super::chart`]);
+    /// only minimum-acceleration problems are solved in one.
+    pub(crate) fn in_frame(mut self, frame: Vector3<f64>) -> Ode {
+        if let Ode::MinimumAcceleration(o) = &mut self {
+            o.frame = frame;
+        }
+        self
+    }
+
     /// N, the number of first-order equations.
     #[inline]
     pub(crate) fn dim(&self) -> usize {
