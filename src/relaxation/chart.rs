@@ -86,6 +86,8 @@ impl ChartedProblem {
             Kinematics::TruncatedSeries => (r0, Vector3::zeros(), s),
         };
         let mut p = Self::in_chart(boundary, winding, centre, [tau0, tau1], kinematics);
+        // Only with the exact kinematics (the caller's check, `spins_fast`): the
+        // truncated series keeps the paper's chart, whose centre is R(0).
         if moving {
             p.tau0 = Vector3::zeros();
             p.tau1 = Vector3::zeros();
@@ -169,7 +171,8 @@ impl ChartedProblem {
     }
 
     /// Minimum-acceleration guess: τ the cubic Hermite matching τ and
-    /// τ̇ = B(τ)ω at both ends, ω = B(τ)⁻¹τ̇, and ω̇, ω̈ from central differences of that ω(t).
+    /// τ̇ = B(τ)(ω − exp(−τ̂)s) at both ends (s = 0 in the fixed chart),
+    /// ω = B(τ)⁻¹τ̇ + exp(−τ̂)s, and ω̇, ω̈ from central differences of that ω(t).
     pub(crate) fn minimum_acceleration_guess(&self, t: &[f64]) -> Vec<f64> {
         let v0 =
             b_matrix(self.kinematics, &self.tau0) * (self.omega0 - self.frame_spin_at(&self.tau0));
