@@ -58,17 +58,21 @@ const H_HAS_MIN_SINGULAR_VALUE = 9;
 const H_ARRAYS = 10;
 
 let names; // [kinds, methods, branches], the core's names of the header's indices
-let words; // the tape's vocabulary: Map word → index (src/value/tape.rs)
+let vocabulary; // the tape's: { words: Map word → index (src/value/tape.rs), fields: [problem, body, end] Sets }
 
 function readNames() {
-  const [kinds, methods, branches, vocabulary] = wasm.resultNames().split(';').map((group) => group.split(','));
+  const [kinds, methods, branches, top, body, end, values] = wasm
+    .resultNames()
+    .split(';')
+    .map((group) => group.split(','));
   names = [kinds, methods, branches];
-  words = new Map(vocabulary.map((word, index) => [word, index]));
+  const words = new Map([...top, ...body, ...end, ...values].map((word, index) => [word, index]));
+  vocabulary = { words, fields: [new Set(top), new Set(body), new Set(end)] };
 }
 
 function encodeProblem(problem) {
-  if (words === undefined) readNames();
-  return encode(problem, words);
+  if (vocabulary === undefined) readNames();
+  return encode(problem, vocabulary);
 }
 
 /** The scalar fields, in the order and with the presence rules of the raw bindings. */
@@ -172,6 +176,7 @@ function readBuffers(target) {
 
 /** What a value that is not a Float64Array is, for the message. */
 function describe(value, stride) {
+  if (value === undefined || value === null) return String(value);
   let array = false;
   try {
     array = Array.isArray(value); // throws on a revoked Proxy
@@ -181,22 +186,34 @@ function describe(value, stride) {
   if (array) return `an Array (use new Float64Array(${stride} * samples))`;
   if (ArrayBuffer.isView(value)) return `a ${typedArrayName.call(value) ?? 'DataView'}`;
   if (typeof value === 'object') return 'an object';
+  if (typeof value === 'function') return 'a function';
   return `a ${typeof value === 'bigint' ? 'BigInt' : typeof value}`;
+}
+
+/**
+ * The length of a genuine Float64Array of any realm (read through the intrinsics:
+ * no getter of the caller's runs), or -1 for anything else.
+ */
+function float64Length(array) {
+  return typedArrayName.call(array) === 'Float64Array' ? typedArrayLength.call(array) : -1;
+}
+
+/** The error for a buffer that is not a Float64Array of length stride · n, or undefined. */
+function bufferMismatch(name, stride, n, array) {
+  const length = float64Length(array);
+  if (length === stride * n) return undefined;
+  const expected = `expected a Float64Array of length ${stride} × samples = ${stride * n}`;
+  if (length < 0) return bufferError(name, `${expected}, got ${describe(array, stride)}`);
+  const detached = length === 0 ? ' (is its buffer detached, e.g. transferred to a worker?)' : '';
+  return bufferError(name, `${expected}, got a Float64Array of length ${length}${detached}`);
 }
 
 /** Checks every buffer against the solved motion's samples, then copies each field into its buffer. */
 function writeBuffers(h, buffers) {
   const n = h[H_SAMPLES];
   for (const [, stride, name, array] of buffers) {
-    const expected = `expected a Float64Array of length ${stride} × samples = ${stride * n}`;
-    if (typedArrayName.call(array) !== 'Float64Array') {
-      throw bufferError(name, `${expected}, got ${describe(array, stride)}`);
-    }
-    const length = typedArrayLength.call(array);
-    if (length !== stride * n) {
-      const detached = length === 0 ? ' (is its buffer detached, e.g. transferred to a worker?)' : '';
-      throw bufferError(name, `${expected}, got a Float64Array of length ${length}${detached}`);
-    }
+    const mismatch = bufferMismatch(name, stride, n, array);
+    if (mismatch !== undefined) throw mismatch;
   }
   for (const [index, stride, , array] of buffers) {
     typedArraySet.call(array, new Float64Array(h.buffer, h[H_ARRAYS + index], stride * n));
@@ -228,16 +245,24 @@ export function solveInto(problem, target) {
   const read = isPlainObject(target) ? readBuffers(target) : undefined;
   const { tape, emptyViews } = encodeProblem(problem);
   const buffers = read?.buffers;
-  // The poses alone need no other array: the solver then writes them straight into the buffer
-  // (and checks it, with the messages of the poses form).
+  // The poses alone need no other array: the solver then writes them only, and
+  // checks the buffer's length (after the problem, before solving).
   const posesOnly = read === undefined || (buffers?.length === 1 && buffers[0][2] === 'poses');
+  const poses = read === undefined ? target : buffers?.[0]?.[3];
   let header;
   try {
-    header = posesOnly ? wasm.solveIntoTape(tape, read === undefined ? target : buffers[0][3]) : wasm.solveTape(tape);
+    header = posesOnly ? wasm.solveIntoTape(tape, float64Length(poses)) : wasm.solveTape(tape);
   } catch (error) {
     return rethrow(error, emptyViews); // the problem's errors come first
   }
   if (read?.failure !== undefined) throw read.failure;
-  if (!posesOnly) writeBuffers(header, buffers);
+  if (!posesOnly) {
+    writeBuffers(header, buffers);
+  } else {
+    const n = header[H_SAMPLES];
+    const offset = header[H_ARRAYS + 1]; // 0: the buffer did not fit, nothing was solved
+    if (offset === 0) throw bufferMismatch('poses', 16, n, poses);
+    typedArraySet.call(poses, new Float64Array(header.buffer, offset, 16 * n));
+  }
   return scalars(header);
 }

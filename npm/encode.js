@@ -17,7 +17,8 @@
 // symbols, functions, cycles, built-ins such as Map, Set and Promise, and
 // oversized values are errors naming the field (`field: reason`, as the core's
 // messages). The value of a key outside the vocabulary is not read: the core
-// rejects the key itself as an unknown field. All user code (getters, Proxy
+// rejects the key itself as an unknown field; so is the value of a key that is a
+// field of another object of the format (`start.mass`). All user code (getters, Proxy
 // traps) runs here, before wasm is entered, and the problem crosses the
 // boundary in one call instead of one call per value read.
 
@@ -41,6 +42,13 @@ const TEXT = 7;
 
 // Built-ins with no own properties to read (see Encoder#opaque).
 const OPAQUE = new Set(['WeakMap', 'WeakSet', 'WeakRef', 'Date', 'RegExp', 'ArrayBuffer', 'SharedArrayBuffer', 'DataView']);
+
+/** For a key that is not read: `undefined` if its value is undefined (absent), else `null`; no getter runs. */
+function presence(object, key) {
+  const descriptor = Object.getOwnPropertyDescriptor(object, key);
+  if (descriptor === undefined || ('value' in descriptor && descriptor.value === undefined)) return undefined;
+  return null;
+}
 
 class Failure {
   constructor(field, reason) {
@@ -68,8 +76,9 @@ function describe(exception) {
 let spare = new Float64Array(256);
 
 class Encoder {
-  constructor(words) {
+  constructor({ words, fields }) {
     this.words = words; // Map: vocabulary word → index
+    this.fields = fields; // the field names of the problem, of its body and of an end (Sets)
     this.tape = spare ?? new Float64Array(256);
     spare = null;
     this.count = 0; // entries written
@@ -200,13 +209,19 @@ class Encoder {
   /**
    * A three.js `Vector3` as [x, y, z] and a `Quaternion` as [x, y, z, w] (its
    * components are prototype getters, not own keys), so that `mesh.position` and
-   * `mesh.quaternion` can be given as they are; `undefined` for anything else.
+   * `mesh.quaternion` can be given as they are; an `Euler` is an error that says
+   * to give the quaternion; `undefined` for anything else.
    */
   threeComponents(value) {
     try {
       if (value.isVector3 === true) return [value.x, value.y, value.z];
       if (value.isQuaternion === true) return [value.x, value.y, value.z, value.w];
+      // Euler angles are no rotation vector: read as [x, y, z], they would be a wrong rotation.
+      if (value.isEuler === true) {
+        throw this.fail("expected 3 finite numbers, got a three.js Euler (Euler angles are not a rotation vector: give the object's quaternion instead, as quaternion: object.quaternion)");
+      }
     } catch (exception) {
+      if (exception instanceof Failure) throw exception;
       throw this.unreadable(exception);
     }
     return undefined;
@@ -250,6 +265,15 @@ class Encoder {
     }
   }
 
+  /** The fields of the object at this path: the problem, its body or an end; none elsewhere. */
+  fieldsHere() {
+    const path = this.path;
+    if (path.length === 0) return this.fields[0];
+    if (path.length !== 1) return undefined;
+    if (path[0] === 'body') return this.fields[1];
+    return path[0] === 'start' || path[0] === 'end' ? this.fields[2] : undefined;
+  }
+
   object(value, depth) {
     let keys;
     try {
@@ -259,24 +283,28 @@ class Encoder {
     }
     this.pair(OBJECT, 0);
     const at = this.count - 1; // the entry count, known at the end
+    const fields = this.fieldsHere();
     let entries = 0;
     const path = this.path;
     for (const key of keys) {
       if (typeof key !== 'string') continue;
       path.push(key);
+      const field = fields?.has(key) === true;
       let element;
       try {
-        element = value[key];
+        // A key that is no field of this object (misspelt, or a field of another
+        // object of the format, as `start.mass`) is rejected by the core by name
+        // ("unknown field", with a suggestion), whatever it holds. Its value is
+        // not read beyond whether it is undefined (absent): a getter there is
+        // not run, and a back-reference or anything else unreadable cannot hide
+        // that message.
+        element = field ? value[key] : presence(value, key);
       } catch (exception) {
         throw this.unreadable(exception);
       }
       if (element !== undefined) {
         this.string(key);
-        // A key outside the vocabulary is no field of the format, and the core
-        // rejects it by name ("unknown field", with a suggestion), whatever it
-        // holds: its value is not read, so that a back-reference or anything
-        // else unreadable there cannot hide that message.
-        if (this.words.has(key)) this.value(element, depth + 1);
+        if (field) this.value(element, depth + 1);
         else {
           this.reserve(1);
           this.tape[this.count++] = NULL;
@@ -291,14 +319,16 @@ class Encoder {
 
 /**
  * `value` as the `{ tape, emptyViews }` that `solveTape` reads (see the top of
- * this file), with `words` the vocabulary (word → index); `tape` is a view of
+ * this file), with `vocabulary.words` the vocabulary (word → index) and
+ * `vocabulary.fields` the field names of the problem, of its body and of an
+ * end (three Sets); `tape` is a view of
  * a reused array, valid until the next call. `emptyViews` lists the fields that
  * were empty typed arrays over an empty (likely detached) buffer, if any.
  * Throws the bindings' error (field path, reason) for anything that is not
  * plain data.
  */
-export function encode(value, words) {
-  const encoder = new Encoder(words);
+export function encode(value, vocabulary) {
+  const encoder = new Encoder(vocabulary);
   try {
     encoder.value(value, 0);
   } catch (failure) {

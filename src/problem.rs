@@ -208,6 +208,12 @@ const fn names(from: usize, to: usize) -> &'static [&'static str] {
 const TOP_FIELDS: &[&str] = names(0, 11);
 const BODY_FIELDS: &[&str] = names(11, 14);
 const END_FIELDS: &[&str] = names(14, 19);
+/// [`NAMES`] in consecutive groups: the fields of the problem, of its body and
+/// of an end, then the enumerated values (npm/encode.js reads a field's value
+/// only inside the object it belongs to; tests/wasm_tape.rs checks the groups).
+#[cfg(target_arch = "wasm32")]
+pub(crate) const NAME_GROUPS: [&[&str]; 4] =
+    [TOP_FIELDS, BODY_FIELDS, END_FIELDS, names(19, NAMES.len())];
 const KINDS: &[&str] = names(19, 21);
 const METHODS: &[&str] = names(21, 25);
 const KINEMATICS: &[&str] = names(25, 27);

@@ -9,12 +9,10 @@
 
 mod wasm_support;
 
-use js_sys::Float64Array;
 use se3_motion::{Error, Problem, Value};
-use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
 use wasm_support::{
-    js, solve_into_value, solve_json, solve_value, thrown, unpack, value, with, CUBE, SLAB,
+    solve_into_value, solve_json, solve_value, thrown, unpack, value, with, CUBE, SLAB,
 };
 
 /// The core's error for a value tree (parse, then solve).
@@ -249,13 +247,11 @@ fn buffer_layouts() {
 fn solve_into_writes_the_poses_and_returns_the_scalars() {
     let cube = value(CUBE);
     let full = unpack(&solve_value(&cube).expect("solves"), true);
-    let poses = Float64Array::new_with_length(16 * 21);
-    poses.fill(f64::NAN, 0, 16 * 21);
     let summary = unpack(
-        &solve_into_value(&cube, &poses.clone().into()).expect("solves"),
+        &solve_into_value(&cube, (16 * 21) as f64).expect("solves"),
         false,
     );
-    assert_eq!(poses.to_vec(), full.array("poses"));
+    assert_eq!(summary.array("poses"), full.array("poses"));
     assert_eq!(
         (
             summary.kind.as_str(),
@@ -268,38 +264,19 @@ fn solve_into_writes_the_poses_and_returns_the_scalars() {
     assert_eq!(summary.iterations, full.iterations);
     assert_eq!(summary.residual.to_bits(), full.residual.to_bits());
     assert_eq!(summary.min_singular_value, full.min_singular_value);
-    assert!(summary.arrays.is_empty());
+    assert_eq!(summary.arrays.len(), 1);
 
-    for (bad, gist) in [
-        (JsValue::UNDEFINED, "undefined"),
-        (js("new Array(336).fill(0)"), "Array"),
-        (js("new Float32Array(336)"), "typed array"),
-        (js("new Float64Array(335)"), "length 335"),
-        (js("Object.create(Float64Array.prototype)"), "object"),
-        (js("new Proxy(new Float64Array(336), {})"), "object"),
-        (
-            js("(() => { const r = Proxy.revocable({}, {}); r.revoke(); return r.proxy; })()"),
-            "object",
-        ),
-        (
-            js("Object.defineProperty(new Float64Array(336), 'length', { get() { throw 1; } })"),
-            "length",
-        ),
-        (
-            js("Object.assign(new Float64Array(336), { set() { throw new Error('no'); } })"),
-            "could not be written",
-        ),
-    ] {
-        let (message, field, code) = thrown(solve_into_value(&cube, &bad));
-        assert_eq!((field.as_str(), code.as_str()), ("poses", "invalid-input"));
-        assert!(message.contains(gist), "`{message}` lacks `{gist}`");
-        if gist != "could not be written" {
-            assert!(message.contains("16 × samples = 336"), "{message}");
-        }
+    // A buffer of another length (or none, -1) is not solved for: the header
+    // then holds the samples only, and npm/api.js describes the buffer
+    // (tests/node/solve-into.test.mjs).
+    for length in [-1.0, 0.0, 335.0, 337.0, f64::NAN] {
+        let rejected = unpack(&solve_into_value(&cube, length).expect("a header"), false);
+        assert_eq!(rejected.samples, 21);
+        assert!(rejected.arrays.is_empty(), "length {length}");
     }
     // A bad problem is reported before the buffer is looked at.
     let bad_problem = value(&with(CUBE, r#""samples": 21"#, r#""samples": 3.5"#));
-    let (_, field, _) = thrown(solve_into_value(&bad_problem, &JsValue::UNDEFINED));
+    let (_, field, _) = thrown(solve_into_value(&bad_problem, -1.0));
     assert_eq!(field, "samples");
 }
 

@@ -8,14 +8,13 @@
 
 mod wasm_support;
 
-use js_sys::Float64Array;
 use se3_motion::value::{encode, VOCABULARY};
 use se3_motion::wasm::{self, packed};
 use se3_motion::{Problem, Value};
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::wasm_bindgen_test;
 use wasm_support::{
-    assert_is_motion, error_of, solve_value, thrown, unpack, value, with, CUBE, SLAB,
+    assert_is_motion, error_of, solve_value, thrown, unpack, value, with, Unpacked, CUBE, SLAB,
 };
 
 /// [`CUBE`] by the relaxation.
@@ -46,11 +45,18 @@ fn assert_tree_as_core(tree: &Value) {
         (a, b) => panic!("{label}: bindings ok {}, core ok {}", a.is_ok(), b.is_ok()),
     }
     let samples = core.as_ref().map_or(21, |(p, _)| p.samples());
-    let poses = Float64Array::new_with_length(16 * samples as u32);
-    match (wasm::solve_into_tape(&tape, poses.clone().into()), &core) {
+    match (wasm::solve_into_tape(&tape, (16 * samples) as f64), &core) {
         (Ok(header), Ok((_, motion))) => {
-            assert_is_motion(&unpack(&header, false), motion, &label);
-            assert_eq!(poses.to_vec(), motion.poses, "{label}: poses");
+            let into = unpack(&header, false);
+            assert_eq!(into.array("poses"), &motion.poses[..], "{label}: poses");
+            assert_is_motion(
+                &Unpacked {
+                    arrays: vec![],
+                    ..into
+                },
+                motion,
+                &label,
+            );
         }
         (Err(error), Err(expected)) => assert_eq!(error_of(&error).0, expected.to_string()),
         (a, b) => panic!(
@@ -83,7 +89,23 @@ fn names_are_the_cores() {
     let branches: Vec<&str> = packed::BRANCHES.iter().map(|b| b.as_str()).collect();
     assert_eq!(groups, vec![kinds, methods, branches]);
     let names = wasm::result_names().as_string().expect("a string");
-    assert_eq!(names, format!("{};{}", packed::NAMES, VOCABULARY.join(",")));
+    let groups: Vec<&str> = names.splitn(4, ';').collect();
+    assert_eq!(groups[..3].join(";"), packed::NAMES);
+    // The vocabulary in four groups (problem, body and end fields, then values), in tape order.
+    let vocabulary: Vec<&str> = groups[3].split(';').collect();
+    assert_eq!(vocabulary.len(), 4);
+    assert_eq!(
+        vocabulary.join(",").split(',').collect::<Vec<_>>(),
+        VOCABULARY
+    );
+    assert!(vocabulary[1].split(',').eq(["inertia", "box", "mass"]));
+    assert!(vocabulary[2].split(',').eq([
+        "rotation",
+        "quaternion",
+        "position",
+        "angularVelocity",
+        "velocity"
+    ]));
 }
 
 /// Every key and enumerated value of the problem format is a word of the
@@ -303,7 +325,7 @@ fn malformed_tapes_are_a_clean_error_and_the_module_keeps_working() {
             message.starts_with("problem: invalid encoding: "),
             "{message}"
         );
-        let into = wasm::solve_into_tape(tape, Float64Array::new_with_length(16).into());
+        let into = wasm::solve_into_tape(tape, 16.0);
         assert_eq!(error_of(&into.expect_err("malformed")).1, "problem");
     }
     // Truncations of a valid tape: every one an error, none a trap.

@@ -9,8 +9,8 @@
 //! api.js turns into the result object. One boundary crossing per call
 //! instead of one per value read, and no decimal conversion of numbers.
 //! Errors become a thrown JS `Error` ([`error`]). Nothing here unwraps what JS
-//! controls, and the one import that can run user code (the pose buffer's
-//! `set`, [`buffer`]) catches, so bad input never traps or poisons the module.
+//! controls, and no user code runs here (api.js reads and writes the caller's
+//! buffers itself), so bad input never traps or poisons the module.
 
 pub mod buffer;
 pub mod error;
@@ -65,39 +65,40 @@ pub fn solve_tape(tape: &[f64]) -> Result<Float64Array, JsValue> {
     Ok(packed::motion(motion))
 }
 
-/// `solveIntoTape(tape, poses)`: writes the poses (16 per sample,
-/// column-major) of an encoded problem (see [`solve_tape`]) into `poses`, a
-/// `Float64Array` of length 16·samples, and returns the scalars as a
-/// [`packed`] header. The problem is checked first, then the buffer (in full:
-/// it is never copied on the JS side), before any solving. Internal to the
-/// npm package; safe for any `poses` value.
+/// `solveIntoTape(tape, length)`: the poses (16 per sample, column-major)
+/// of an encoded problem (see [`solve_tape`]) for the caller's `Float64Array`
+/// of `length` numbers (−1 when it is not a `Float64Array`). The problem is
+/// checked first; then, when `length` is 16·samples, the poses are solved into
+/// wasm memory ([`buffer`]) and the header ([`packed::poses`]) gives their
+/// offset; otherwise nothing is solved and that offset is 0, and npm/api.js
+/// reports the buffer (it alone sees it). Internal to the npm package.
 #[doc(hidden)]
 #[wasm_bindgen(js_name = solveIntoTape)]
-pub fn solve_into_tape(tape: &[f64], poses: JsValue) -> Result<Float64Array, JsValue> {
+pub fn solve_into_tape(tape: &[f64], length: f64) -> Result<Float64Array, JsValue> {
     packed::release();
     let problem = problem_from_tape(tape).map_err(thrown)?;
-    let (summary, samples) = into(&problem, &poses)?;
-    Ok(packed::summary(&summary, samples))
+    let samples = problem.samples();
+    if length != (16 * samples) as f64 {
+        return Ok(packed::poses(None, samples));
+    }
+    let solved = buffer::solve_poses(&problem).map_err(thrown)?;
+    Ok(packed::poses(Some(solved), samples))
 }
 
 /// `resultNames()`: the names of the [`packed`] header's kind, method and
 /// branch indices (see [`packed::NAMES`]), then after another `;` the tape's
-/// [`crate::value::VOCABULARY`], `,`-separated. Internal to the npm package.
+/// [`crate::value::VOCABULARY`] in four `;`-separated groups (the fields of the
+/// problem, of its body and of an end, then the enumerated values), names
+/// `,`-separated. Internal to the npm package.
 #[doc(hidden)]
 #[wasm_bindgen(js_name = resultNames)]
 pub fn result_names() -> JsValue {
-    let vocabulary = crate::value::VOCABULARY.join(",");
-    JsValue::from_str(&format!("{};{vocabulary}", packed::NAMES))
-}
-
-fn into(
-    problem: &crate::Problem,
-    poses: &JsValue,
-) -> Result<(crate::MotionSummary, usize), JsValue> {
-    let length = 16 * problem.samples();
-    let target = buffer::PoseBuffer::check(poses, length).map_err(thrown)?;
-    let summary = target
-        .write_with(length, |out| crate::solve_poses_into(problem, out))
-        .map_err(thrown)?;
-    Ok((summary, problem.samples()))
+    let mut names = String::from(packed::NAMES);
+    for group in crate::problem::NAME_GROUPS {
+        for (i, word) in group.iter().enumerate() {
+            names.push(if i == 0 { ';' } else { ',' });
+            names.push_str(word);
+        }
+    }
+    JsValue::from_str(&names)
 }

@@ -41,8 +41,8 @@ pub const H_MIN_SINGULAR_VALUE: usize = 8;
 /// 1 when [`H_MIN_SINGULAR_VALUE`] holds a value, else 0.
 pub const H_HAS_MIN_SINGULAR_VALUE: usize = 9;
 /// Byte offsets in wasm memory of times, poses, positions, quaternions,
-/// rotationVectors, angularVelocities and velocities (7 entries); 0 for
-/// `solveIntoTape`, which returns no arrays.
+/// rotationVectors, angularVelocities and velocities (7 entries); for
+/// `solveIntoTape` only the poses' ([`poses`]).
 pub const H_ARRAYS: usize = 10;
 /// Header length.
 pub const HEADER_LEN: usize = H_ARRAYS + 7;
@@ -159,7 +159,17 @@ pub fn motion(motion: Motion) -> Float64Array {
     write(&summary, samples, arrays)
 }
 
-/// The header of `solveIntoTape`: the scalars only.
-pub fn summary(summary: &MotionSummary, samples: usize) -> Float64Array {
-    write(summary, samples, [0; 7])
+/// The header of `solveIntoTape`: the scalars and the byte offset of the
+/// poses (the second of the seven offsets; the others 0), or, for `None` (the
+/// caller's buffer did not fit, nothing was solved), only the samples, every
+/// offset 0.
+pub fn poses(solved: Option<(MotionSummary, usize)>, samples: usize) -> Float64Array {
+    match solved {
+        Some((summary, offset)) => write(&summary, samples, [0, offset, 0, 0, 0, 0, 0]),
+        None => write(
+            &MotionSummary::new(Kind::Geodesic, Method::ClosedForm),
+            samples,
+            [0; 7],
+        ),
+    }
 }

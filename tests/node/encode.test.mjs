@@ -161,6 +161,8 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
   revocable.revoke();
   const cyclicThroughAField = slab();
   cyclicThroughAField.end.position = cyclicThroughAField;
+  const cyclicArray = [1, 2];
+  cyclicArray.push(cyclicArray);
   let deep = [1];
   for (let i = 0; i < 20; i++) deep = [deep];
   const cases = [
@@ -172,7 +174,9 @@ test('getters that throw, proxies, cycles, depth and size: errors naming the fie
     [withEnd({ position: Object.defineProperty(new Float64Array(0), 'buffer', { get() { throw new Error('no buffer'); } }) }), 'end.position: cannot be read (it threw: no buffer)'],
     [withEnd({ position: revocable.proxy }), "end.position: cannot be read (it threw: Cannot perform 'IsArray' on a proxy that has been revoked)"],
     [new Proxy(slab(), { ownKeys() { throw new Error('keys'); } }), 'problem: cannot be read (it threw: keys)'],
-    [cyclicThroughAField, 'end.position.end.position.end.position.body.inertia: nested more than 8 levels deep (a cycle?)'],
+    // An object where numbers belong has no fields, so the cycle stops there.
+    [cyclicThroughAField, 'end.position: expected 3 finite numbers, got an object'],
+    [withEnd({ position: cyclicArray }), 'end.position[2][2][2][2][2][2]: nested more than 8 levels deep (a cycle?)'],
     [withEnd({ position: deep }), 'end.position[0][0][0][0][0][0]: nested more than 8 levels deep (a cycle?)'],
     [withEnd({ position: new Array(70000).fill(0) }), 'end.position: too long: 70000 elements'],
     [withEnd({ position: Array.from({ length: 300 }, () => new Array(300).fill(0)) }), 'problem: too large: more than 65536 values'],
@@ -207,10 +211,15 @@ test('unknown fields are rejected by name whatever they hold; Maps, Sets and Pro
     problem.body.self = held;
     assert.equal(outcome(() => solve(problem)).error?.message, unknownBody, String(typeof held));
   }
-  // Its getter still runs (an undefined value is absent, as for every key).
+  // Undefined is absent, as for every key; but its getter is not run, so an accessor is an unknown field.
   const absent = slab();
-  Object.defineProperty(absent.body, 'self', { enumerable: true, get: () => undefined });
+  absent.body.self = undefined;
   assertSameAs(absent, slab(), 'an unknown key holding undefined');
+  let runs = 0;
+  const accessor = slab();
+  Object.defineProperty(accessor.body, 'self', { enumerable: true, get: () => (runs++, undefined) });
+  assert.equal(outcome(() => solve(accessor)).error?.message, unknownBody);
+  assert.equal(runs, 0, 'the getter of an unknown key must not run');
   const body = slab().body;
   assertRejected(slab({ body: new Map(Object.entries(body)) }), 'body: expected a plain object, got a Map (Object.fromEntries(map) makes one)');
   assertRejected(withEnd({ position: new Set([8, 10, 12]) }), 'end.position: expected an array, got a Set ([...set] makes one)');
@@ -225,6 +234,22 @@ test('unknown fields are rejected by name whatever they hold; Maps, Sets and Pro
     }
   }
   assertSameAs(slab({ body: new Body() }), slab(), 'a class instance');
+});
+
+// Regression (review of the package, session 13): a key that is a field of another object of
+// the format (`start.mass`, a top-level `position`) had its value read like a field's, so a getter
+// there ran and a Map there was described, instead of the key being named as unknown.
+test('regression: a field of another object is an unknown field here, and its value is not read', () => {
+  let runs = 0;
+  const start = { ...slab().start };
+  Object.defineProperty(start, 'mass', { enumerable: true, get: () => { runs++; throw new Error('read'); } });
+  assertRejected(slab({ start }), 'start.mass: unknown field; expected one of "rotation", "quaternion", "position", "angularVelocity", "velocity"');
+  assert.equal(runs, 0);
+  assertRejected(slab({ position: new Map() }), 'position: unknown field; expected one of "kind", "method", "body", "start", "end", "samples", "mesh", "tolerance", "maxIterations", "kinematics", "branch"');
+  assertRejected(slab({ body: { ...slab().body, rotation: { get x() { throw new Error('read'); } } } }), 'body.rotation: unknown field; expected one of "inertia", "box", "mass"');
+  assertRejected(withEnd({ kind: 'geodesic' }), 'end.kind: unknown field; expected one of "rotation", "quaternion", "position", "angularVelocity", "velocity"');
+  // Inside a value (an object where numbers belong), no key is a field: the value is described.
+  assertRejected(withEnd({ rotation: { x: 1, y: 2, z: { get w() { throw new Error('read'); } } } }), 'end.rotation: expected 3 finite numbers, got an object');
 });
 
 // Regression (review of the tape, session 7): a string of 2.1 million characters

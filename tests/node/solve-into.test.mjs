@@ -1,5 +1,6 @@
 // solveInto: the animation-loop entry that writes poses into the caller's buffer.
 import assert from 'node:assert/strict';
+import vm from 'node:vm';
 import { test } from 'node:test';
 import { Se3MotionError, solve, solveInto } from 'se3-motion';
 import { cubeProblem, paperProblems, slabProblem, strides } from './helpers.mjs';
@@ -61,13 +62,60 @@ test('a wrong buffer throws a Se3MotionError on field poses and writes nothing',
       `bad buffer ${index}`,
     );
   }
-  const shadowed = new Float64Array(80).fill(3);
-  Object.defineProperty(shadowed, 'length', { get() { throw new Error('hostile length'); } });
-  assert.throws(() => solveInto(problem, shadowed), Se3MotionError);
+  const expected = 'poses: expected a Float64Array of length 16 × samples = 80, got';
+  for (const [poses, got] of [
+    [undefined, 'undefined'],
+    [null, 'null'],
+    [80, 'a number'],
+    ['poses', 'a string'],
+    [() => 0, 'a function'],
+    [[], 'an Array (use new Float64Array(16 * samples))'],
+    [new Float32Array(80), 'a Float32Array'],
+    [new DataView(new ArrayBuffer(640)), 'a DataView'],
+    [new Proxy(new Float64Array(80), {}), 'an object'],
+    [new Float64Array(79), 'a Float64Array of length 79'],
+  ]) {
+    assert.throws(() => solveInto(problem, poses), { message: `${expected} ${got}` });
+  }
   // A bad problem is reported before the buffer is touched.
   const untouched = new Float64Array(80).fill(5);
   assert.throws(() => solveInto({ ...problem, samples: 0 }, untouched), { field: 'samples' });
   assert.ok(untouched.every((x) => x === 5));
+});
+
+// Regression (review of the package, session 13): the poses form checked its buffer with
+// `instanceof` in the bindings, so a Float64Array from a vm context or an iframe was refused
+// ("got another kind of typed array or view") where the buffers form accepted it.
+test('regression: a Float64Array of another realm is accepted for poses, in both forms', () => {
+  const problem = slabProblem({ samples: 9 });
+  const expected = solve(problem).poses;
+  for (const form of ['poses', 'buffers']) {
+    const poses = vm.runInNewContext('new Float64Array(16 * 9)');
+    const summary = solveInto(problem, form === 'poses' ? poses : { poses });
+    assert.deepEqual([...poses], [...expected], form);
+    assert.equal(summary.samples, 9);
+  }
+});
+
+// Regression (review of the package, session 13): a Float32Array given as poses was described
+// as "another kind of typed array or view", while every other buffer named its type.
+test('regression: the poses form names a wrong typed array as the buffers form does', () => {
+  const problem = slabProblem({ samples: 5 });
+  for (const target of [(a) => a, (a) => ({ poses: a })]) {
+    assert.throws(() => solveInto(problem, target(new Float32Array(80))), {
+      field: 'poses',
+      message: 'poses: expected a Float64Array of length 16 × samples = 80, got a Float32Array',
+    });
+  }
+});
+
+test('the caller\'s own length and set properties are not run: the intrinsics read and write the buffer', () => {
+  const problem = slabProblem({ samples: 5 });
+  const poses = new Float64Array(80).fill(3);
+  Object.defineProperty(poses, 'length', { get() { throw new Error('hostile length'); } });
+  poses.set = () => { throw new Error('hostile set'); };
+  solveInto(problem, poses);
+  assert.deepEqual(Float64Array.from(poses.subarray(0, 80)), solve(problem).poses);
 });
 
 test('a detached buffer (transferred to a worker) is reported as possibly detached', () => {

@@ -91,6 +91,20 @@ test("the README's buffers recipe: an Object3D fed quaternions and positions by 
   }
 });
 
+// Regression (review of the package, session 13): `rotation: object.rotation` (an Euler) was
+// "expected 3 finite numbers, got an object", with no word of the quaternion that works.
+test('regression: a three.js Euler given as a rotation says to give the quaternion instead', () => {
+  const object = new THREE.Object3D();
+  object.rotation.set(0.3, -1.1, 2.0);
+  assert.throws(
+    () => solve({ kind: 'geodesic', body: { inertia: [4, 4, 4], mass: 12 }, start: { rotation: object.rotation, position: [0, 0, 0] }, end: { rotation: [0, 0, 0], position: [1, 2, 3] } }),
+    {
+      field: 'start.rotation',
+      message: "start.rotation: expected 3 finite numbers, got a three.js Euler (Euler angles are not a rotation vector: give the object's quaternion instead, as quaternion: object.quaternion)",
+    },
+  );
+});
+
 test('three.js Vector3 and Quaternion objects are read as the arrays they hold', () => {
   // An Object3D's own pose as the ends, and its velocities as Vector3s.
   const start = new THREE.Object3D();

@@ -39,9 +39,10 @@ pub fn solve_json(json: &str) -> Result<Float64Array, JsValue> {
     solve_value(&value(json))
 }
 
-/// `solveIntoTape` of a value tree.
-pub fn solve_into_value(value: &Value, poses: &JsValue) -> Result<Float64Array, JsValue> {
-    wasm::solve_into_tape(&se3_motion::value::encode(value), poses.clone())
+/// `solveIntoTape` of a value tree, for a caller's `Float64Array` of `length`
+/// numbers (−1: not a `Float64Array`).
+pub fn solve_into_value(value: &Value, length: f64) -> Result<Float64Array, JsValue> {
+    wasm::solve_into_tape(&se3_motion::value::encode(value), length)
 }
 
 /// A JS value built by JS code.
@@ -81,7 +82,8 @@ pub fn with(json: &str, replace: &str, by: &str) -> String {
 }
 
 /// A result header read back: the scalar fields as `solve()` names them
-/// (absent ones `None`), and the seven arrays (empty for `solveIntoTape`).
+/// (absent ones `None`), and the seven arrays (for `solveIntoTape`, the poses
+/// when the buffer fitted, else none).
 pub struct Unpacked {
     pub kind: String,
     pub method: String,
@@ -139,7 +141,20 @@ pub fn unpack(header: &Float64Array, with_arrays: bool) -> Unpacked {
             arrays.push((key, view.to_vec()));
         }
     } else {
-        assert!(h[packed::H_ARRAYS..].iter().all(|&x| x == 0.0));
+        // solveIntoTape: the poses only, and only when the caller's buffer fitted.
+        let poses = h[packed::H_ARRAYS + 1];
+        for (i, &offset) in h[packed::H_ARRAYS..].iter().enumerate() {
+            assert!(i == 1 || offset == 0.0, "array {i} at {offset}");
+        }
+        if poses != 0.0 {
+            assert!(poses > 0.0 && poses % 8.0 == 0.0, "poses at {poses}");
+            let view = Float64Array::new_with_byte_offset_and_length(
+                &header.buffer(),
+                poses as u32,
+                (16 * samples) as u32,
+            );
+            arrays.push(("poses", view.to_vec()));
+        }
     }
     Unpacked {
         kind: name(0, h[packed::H_KIND]),
