@@ -131,22 +131,26 @@ export interface MotionSummary {
   minSingularValue?: number;
 }
 
-/** A solved motion. Every array is sample-major; sample k of `poses` is `poses.subarray(16 * k, 16 * k + 16)`. */
+/**
+ * A solved motion. Every array is sample-major; sample k of `poses` is `poses.subarray(16 * k, 16 * k + 16)`.
+ * Each array is a copy with its own (never shared) `ArrayBuffer`: `Float64Array<ArrayBuffer>`, which
+ * TypeScript before 5.7 spells `Float64Array` (the package's `types@<5.7` declarations).
+ */
 export interface Motion extends MotionSummary {
   /** t_k = k/(samples − 1). */
-  times: Float64Array;
+  times: Float64Array<ArrayBuffer>;
   /** 16 per sample: the 4×4 pose, column-major (`new THREE.Matrix4().fromArray(poses, 16 * k)`). */
-  poses: Float64Array;
+  poses: Float64Array<ArrayBuffer>;
   /** 3 per sample: d(t_k). */
-  positions: Float64Array;
+  positions: Float64Array<ArrayBuffer>;
   /** 4 per sample: R(t_k) as [x, y, z, w], sign-continuous along the motion. */
-  quaternions: Float64Array;
+  quaternions: Float64Array<ArrayBuffer>;
   /** 3 per sample: exponential coordinates σ(t_k), continuous along the motion. */
-  rotationVectors: Float64Array;
+  rotationVectors: Float64Array<ArrayBuffer>;
   /** 3 per sample: ω(t_k) in the body frame. */
-  angularVelocities: Float64Array;
+  angularVelocities: Float64Array<ArrayBuffer>;
   /** 3 per sample: ḋ(t_k) in the fixed frame. */
-  velocities: Float64Array;
+  velocities: Float64Array<ArrayBuffer>;
 }
 
 /** What {@link Se3MotionError}'s constructor takes besides the message. */

@@ -24,6 +24,12 @@ const problem: Problem = {
 
 const motion: Motion = solve(problem);
 const poses: Float64Array = motion.poses;
+// Regression (review of the package, session 13): the arrays were typed Float64Array, which
+// TypeScript 5.7+ reads as "over any ArrayBufferLike", so neither of these compiled.
+const ownBuffer: ArrayBuffer = motion.positions.buffer;
+const blob = new Blob([motion.poses]);
+void ownBuffer;
+void blob;
 const method: Method = motion.method;
 const kind: Kind = motion.kind;
 const branch: Branch | undefined = motion.branch;
