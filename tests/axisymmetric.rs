@@ -297,13 +297,29 @@ fn relaxation(
     d1: &Vector3<f64>,
     samples: usize,
 ) -> se3_motion::Result<Motion> {
+    relaxation_way_round(body, mass, s0, s1, d1, samples, None)
+}
+
+/// [`relaxation`], the way round `branch` when given.
+fn relaxation_way_round(
+    body: &Axisymmetric,
+    mass: f64,
+    s0: &Vector3<f64>,
+    s1: &Vector3<f64>,
+    d1: &Vector3<f64>,
+    samples: usize,
+    branch: Option<Branch>,
+) -> se3_motion::Result<Motion> {
     let g = body.inertia();
+    let branch = branch.map_or(String::new(), |b| {
+        format!(r#", "branch": "{}""#, b.as_str())
+    });
     let json = format!(
         r#"{{"kind": "geodesic", "method": "relaxation",
             "body": {{"inertia": [{:?}, {:?}, {:?}], "mass": {mass:?}}},
             "start": {{"rotation": [{:?}, {:?}, {:?}], "position": [0, 0, 0]}},
             "end": {{"rotation": [{:?}, {:?}, {:?}], "position": [{:?}, {:?}, {:?}]}},
-            "samples": {samples}}}"#,
+            "samples": {samples}{branch}}}"#,
         g.x, g.y, g.z, s0.x, s0.y, s0.z, s1.x, s1.y, s1.z, d1.x, d1.y, d1.z
     );
     solve(&Problem::from_json(&json).expect("a valid problem"))
@@ -704,6 +720,101 @@ fn the_closed_form_takes_each_way_round_at_its_exact_minimum() {
         }
     }
     assert!(compared >= 60, "{compared}");
+}
+
+/// Each way round asked of the relaxation is that class's cheapest geodesic,
+/// as this file's own search finds it (not the crate's closed form).
+///
+/// Regression (review of the numerics, session 13): `"branch": "long"` on a body
+/// with two equal moments returned a long-class geodesic that was not the
+/// cheapest, in 17 of 400 random problems (up to 3.5× dearer): none of the
+/// relaxation's candidates starts near a loop that spins about the symmetry axis.
+/// Without the seeding of src/relaxation/seed.rs, case 6 gives 6.93 against 1.78.
+/// Measured with it: 67 ways round compared, none failed.
+#[test]
+fn regression_each_way_round_of_the_relaxation_is_its_cheapest_geodesic() {
+    let mut rng = XorShift(0x5EED_0013_A71C_2026);
+    let (mut compared, mut failed) = (0, 0);
+    for case in 0..40 {
+        let Case { body, s0, s1, d1 } = random_case(&mut rng, case % 2 == 0);
+        // Up to 30 E⁺: the long way can cost many times the short one.
+        let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 30.0);
+        let geodesics = search.geodesics();
+        for branch in [Branch::Short, Branch::Long] {
+            let mut of_class = geodesics
+                .iter()
+                .filter(|g| way_round(&body, &g.precession, &s0, &s1) == branch);
+            let Some(best) = of_class.next() else {
+                continue; // none below the search's bound
+            };
+            let next = of_class.next().map_or(search.bound, |g| g.energy);
+            let motion = match relaxation_way_round(&body, 1.0, &s0, &s1, &d1, 51, Some(branch)) {
+                Ok(m) => m,
+                // An honest failure (the loop leaves the chart of (7)) is not a wrong answer.
+                Err(se3_motion::Error::NotConverged { .. }) => {
+                    failed += 1;
+                    continue;
+                }
+                Err(e) => panic!("case {case} {branch:?} ({body:?}): {e}"),
+            };
+            assert_eq!(motion.branch, Some(branch));
+            let energy = rotational_energy(&motion, 1.0, &d1);
+            assert!(
+                (energy - best.energy).abs() < ENERGY_TOLERANCE * best.energy,
+                "case {case} {branch:?} ({body:?}): relaxation {energy}, cheapest of the class {}",
+                best.energy
+            );
+            if next > best.energy * (1.0 + 1e-6) {
+                let error = rotation_error(&motion, &body, &best.precession);
+                assert!(
+                    error < ROTATION_TOLERANCE,
+                    "case {case} {branch:?}: {error:e} rad"
+                );
+            }
+            compared += 1;
+        }
+    }
+    assert!(
+        compared >= 60 && failed <= 10,
+        "{compared} compared, {failed} failed"
+    );
+}
+
+/// The review's case: G = diag(4.784, 4.784, 1.605), long E = 121.07 against the
+/// cheapest long loop's 63.28 (rotational parts; the crate's closed form agrees with
+/// the test's search).
+#[test]
+fn regression_the_long_way_of_a_reviewed_axisymmetric_case_is_its_cheapest_loop() {
+    let body = Axisymmetric {
+        axis: 2,
+        a: 1.6051571674354663,
+        b: 4.7842879393567195,
+    };
+    let s0 = Vector3::new(1.2253544055660808, -1.711696808769848, 1.64837227260807);
+    let s1 = Vector3::new(0.141972734540593, -0.7558573525326158, 1.6650759758373515);
+    let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 30.0);
+    let best = search
+        .geodesics()
+        .into_iter()
+        .find(|g| way_round(&body, &g.precession, &s0, &s1) == Branch::Long)
+        .expect("a long-way geodesic");
+    let motion = relaxation_way_round(
+        &body,
+        1.0,
+        &s0,
+        &s1,
+        &Vector3::zeros(),
+        101,
+        Some(Branch::Long),
+    )
+    .expect("solves");
+    let energy = rotational_energy(&motion, 1.0, &Vector3::zeros());
+    assert!((best.energy - 63.2833).abs() < 1e-3, "{}", best.energy);
+    assert!(
+        (energy - best.energy).abs() < ENERGY_TOLERANCE * best.energy,
+        "{energy}"
+    );
+    assert!(rotation_error(&motion, &body, &best.precession) < ROTATION_TOLERANCE);
 }
 
 /// Where R(0)ᵀR(1) is a turn about the symmetry axis (or none), every axis is

@@ -294,7 +294,7 @@ impl BranchRequest<'_> {
 
     /// A screened candidate on its final mesh: the requested one, or the
     /// automatic refinement.
-    fn finish(&self, coarse: BranchSolution) -> Result<BranchSolution, BranchFailure> {
+    pub(crate) fn finish(&self, coarse: BranchSolution) -> Result<BranchSolution, BranchFailure> {
         match self.mesh {
             Some(m) if m == coarse.solution.t.len() => Ok(coarse),
             Some(m) => transfer(self.ode, self.inertia, coarse, m, &self.settings),

@@ -43,6 +43,7 @@ mod minimum_acceleration;
 mod newton;
 mod ode;
 mod options;
+mod seed;
 
 pub use options::{Kinematics, RelaxationOptions};
 
@@ -427,11 +428,44 @@ fn solve_with(
     };
     let motion = |solved: BranchSolution| relaxed_motion(kind, body, boundary, solved);
     match request.solve(only) {
-        Ok(solved) => Ok(motion(solved)),
+        Ok(solved) => Ok(motion(seeded_if_cheaper(&request, body, only, solved))),
         Err((branch, failure, other)) => Err((
             failure_error(kind, branch, failure, other.is_some()),
             other.map(|solved| Box::new(motion(*solved))),
         )),
+    }
+}
+
+/// Where a class was asked for of a geodesic on a body with two equal moments
+/// (exact kinematics), the relaxation's solution, or the one seeded from the
+/// axisymmetric closed form's motion of that class when the closed form is
+/// cheaper: the candidates can miss that class's cheapest loop ([`seed`]).
+fn seeded_if_cheaper(
+    request: &BranchRequest<'_>,
+    body: &Body,
+    only: Option<Branch>,
+    solved: BranchSolution,
+) -> BranchSolution {
+    let Some(class) = only else { return solved };
+    if !matches!(request.ode, Ode::Geodesic(_)) || request.kinematics != Kinematics::Exact {
+        return solved;
+    }
+    let Ok(mut exact) = crate::closed_form::AxisymmetricGeodesic::new(body, request.boundary, only)
+    else {
+        return solved;
+    };
+    let translation =
+        Translation::new(Kind::Geodesic, request.boundary).functional(Kind::Geodesic, body.mass());
+    // The relaxation's energy is accurate to about 1e-8 relative on its final mesh.
+    if exact.energy() - translation >= solved.rotational * (1.0 - 1e-6) {
+        return solved;
+    }
+    match request.seeded(class, &mut exact) {
+        Some(mut seeded) if seeded.rotational < solved.rotational => {
+            seeded.iterations += solved.iterations;
+            seeded
+        }
+        _ => solved,
     }
 }
 
