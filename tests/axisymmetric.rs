@@ -288,20 +288,9 @@ impl XorShift {
     }
 }
 
-/// The relaxation's geodesic from exp(σ0) at the origin to exp(σ1) at `d1`.
+/// The relaxation's geodesic from exp(σ0) at the origin to exp(σ1) at `d1`,
+/// the way round `branch` when given.
 fn relaxation(
-    body: &Axisymmetric,
-    mass: f64,
-    s0: &Vector3<f64>,
-    s1: &Vector3<f64>,
-    d1: &Vector3<f64>,
-    samples: usize,
-) -> se3_motion::Result<Motion> {
-    relaxation_way_round(body, mass, s0, s1, d1, samples, None)
-}
-
-/// [`relaxation`], the way round `branch` when given.
-fn relaxation_way_round(
     body: &Axisymmetric,
     mass: f64,
     s0: &Vector3<f64>,
@@ -417,7 +406,7 @@ fn the_slab_of_figure_3_is_the_exact_minimizer() {
     let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 3.0);
     let (best, next) = search.minimizer();
     assert!(next > 1.5 * best.energy, "{next} vs {}", best.energy);
-    let motion = relaxation(&body, 12.0, &s0, &s1, &d1, 101).expect("the slab converges");
+    let motion = relaxation(&body, 12.0, &s0, &s1, &d1, 101, None).expect("the slab converges");
     // Measured: 1.6e-8 rad, and 4.9e-9 relative in the energy.
     let error = rotation_error(&motion, &body, &best.precession);
     assert!(
@@ -481,7 +470,7 @@ fn random_axisymmetric_bodies_take_the_exact_minimizer() {
         let Case { body, s0, s1, d1 } = random_case(&mut rng, case % 2 == 0);
         let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 0.01);
         let (best, next) = search.minimizer();
-        let motion = relaxation(&body, 1.0, &s0, &s1, &d1, 51)
+        let motion = relaxation(&body, 1.0, &s0, &s1, &d1, 51, None)
             .unwrap_or_else(|e| panic!("case {case} ({body:?}): {e}"));
         let energy = rotational_energy(&motion, 1.0, &d1);
         // (b) Below the exact minimum would be a geodesic the search missed.
@@ -543,7 +532,7 @@ fn a_symmetric_needle_takes_the_exact_minimizer() {
         let (best, next) = search.minimizer();
         let gap = next - best.energy;
         assert!(gap > 1e-6 * best.energy, "case {case}: no clear minimizer");
-        let motion = relaxation(&body, 1.0, s0, s1, &d1, 51)
+        let motion = relaxation(&body, 1.0, s0, s1, &d1, 51, None)
             .unwrap_or_else(|e| panic!("needle case {case}: the relaxation fails: {e}"));
         let error = rotation_error(&motion, &body, &best.precession);
         assert!(
@@ -688,6 +677,22 @@ fn way_round(
     }
 }
 
+/// The cheapest of `geodesics` (cheapest first) the way round `branch`, and a
+/// lower bound for the next of that class: its second, or the search's bound.
+fn cheapest_way_round(
+    search: &Search,
+    geodesics: &[Geodesic],
+    s0: &Vector3<f64>,
+    s1: &Vector3<f64>,
+    branch: Branch,
+) -> Option<(Geodesic, f64)> {
+    let mut of_class = geodesics
+        .iter()
+        .filter(|g| way_round(&search.body, &g.precession, s0, s1) == branch);
+    let best = *of_class.next()?;
+    Some((best, of_class.next().map_or(search.bound, |g| g.energy)))
+}
+
 #[test]
 fn the_closed_form_takes_each_way_round_at_its_exact_minimum() {
     let mut rng = XorShift(0x0B4A_2C4E_5EED_2026);
@@ -697,13 +702,10 @@ fn the_closed_form_takes_each_way_round_at_its_exact_minimum() {
         let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 3.0);
         let geodesics = search.geodesics();
         for branch in [Branch::Short, Branch::Long] {
-            let mut of_class = geodesics
-                .iter()
-                .filter(|g| way_round(&body, &g.precession, &s0, &s1) == branch);
-            let Some(best) = of_class.next() else {
+            let Some((best, next)) = cheapest_way_round(&search, &geodesics, &s0, &s1, branch)
+            else {
                 continue; // none below the search's bound
             };
-            let next = of_class.next().map_or(search.bound, |g| g.energy);
             let mut geodesic = closed_form(&body, &s0, &s1, Some(branch));
             assert_eq!(geodesic.branch(), branch);
             let energy = geodesic.energy();
@@ -741,14 +743,11 @@ fn regression_each_way_round_of_the_relaxation_is_its_cheapest_geodesic() {
         let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 30.0);
         let geodesics = search.geodesics();
         for branch in [Branch::Short, Branch::Long] {
-            let mut of_class = geodesics
-                .iter()
-                .filter(|g| way_round(&body, &g.precession, &s0, &s1) == branch);
-            let Some(best) = of_class.next() else {
+            let Some((best, next)) = cheapest_way_round(&search, &geodesics, &s0, &s1, branch)
+            else {
                 continue; // none below the search's bound
             };
-            let next = of_class.next().map_or(search.bound, |g| g.energy);
-            let motion = match relaxation_way_round(&body, 1.0, &s0, &s1, &d1, 51, Some(branch)) {
+            let motion = match relaxation(&body, 1.0, &s0, &s1, &d1, 51, Some(branch)) {
                 Ok(m) => m,
                 // An honest failure (the loop leaves the chart of (7)) is not a wrong answer.
                 Err(se3_motion::Error::NotConverged { .. }) => {
@@ -793,12 +792,9 @@ fn regression_the_long_way_of_a_reviewed_axisymmetric_case_is_its_cheapest_loop(
     let s0 = Vector3::new(1.2253544055660808, -1.711696808769848, 1.64837227260807);
     let s1 = Vector3::new(0.141972734540593, -0.7558573525326158, 1.6650759758373515);
     let search = Search::new(body, so3::exp(&s0), so3::exp(&s1), 30.0);
-    let best = search
-        .geodesics()
-        .into_iter()
-        .find(|g| way_round(&body, &g.precession, &s0, &s1) == Branch::Long)
+    let (best, _) = cheapest_way_round(&search, &search.geodesics(), &s0, &s1, Branch::Long)
         .expect("a long-way geodesic");
-    let motion = relaxation_way_round(
+    let motion = relaxation(
         &body,
         1.0,
         &s0,
