@@ -369,6 +369,59 @@ fn anisotropic_long_branch_is_considered() {
     assert!((best.energy - short.energy.min(long.energy)).abs() < 1e-9 * best.energy);
 }
 
+/// Regression (review of the numerics, session 13): asked for the long way, a
+/// body with three distinct moments was turned the long way about the relative
+/// axis, 2.5(2π − 0.5)² = 83.61 for a half-radian turn about z, where a near-full
+/// turn about its cheap x axis reaches the same end for about 39.58 (the
+/// reviewer's RK4 shooting); 28 of 150 random problems came out dearer, up to 20×.
+/// Checked here by shooting from the motion's ω(0), and by its quaternions' class.
+#[test]
+fn regression_the_long_way_of_three_distinct_moments_turns_about_the_cheap_axis() {
+    let body = Body::from_inertia([1.0, 2.0, 2.5], 1.0).unwrap();
+    let end = rodrigues(&Vector3::new(0.0, 0.0, 0.5));
+    let boundary = boundary_between(Matrix3::identity(), end);
+    let options = RelaxationOptions::default();
+    let mut long =
+        relaxation::solve_branch(Kind::Geodesic, &body, &boundary, &options, Branch::Long).unwrap();
+    assert_eq!(long.branch, Branch::Long);
+    let translation = (boundary.end.position - boundary.start.position).norm_squared();
+    let rotational = long.energy - translation;
+    let about_z = 2.5 * (2.0 * PI - 0.5_f64).powi(2);
+    assert!(
+        rotational < 0.5 * about_z,
+        "{rotational} against the turn about z's {about_z}"
+    );
+    // A geodesic: RK4 from (R(0), ω(0)) follows it and lands on R(1).
+    let start = long.state(0.0);
+    let shot = shoot_geodesic(
+        &body.inertia(),
+        &start.rotation,
+        &start.angular_velocity,
+        101,
+        100,
+    );
+    assert!(
+        angle_between(&shot[100], &end) < 1e-6,
+        "lands {:e} rad off",
+        angle_between(&shot[100], &end)
+    );
+    let worst = (0..=100)
+        .map(|k| angle_between(&shot[k], &long.state(k as f64 / 100.0).rotation))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "{worst:e} rad from the shooting");
+    // The long class: the quaternion lift of R(t), kept sign-continuous, ends at −q(R(1)).
+    let quaternion = |r: &Matrix3<f64>| nalgebra::UnitQuaternion::from_matrix(r).into_inner();
+    let mut q = quaternion(&start.rotation);
+    for k in 1..=400 {
+        let next = quaternion(&long.state(k as f64 / 400.0).rotation);
+        q = if next.dot(&q) < 0.0 { -next } else { next };
+    }
+    assert!(
+        q.dot(&quaternion(&end)) < -0.999,
+        "ends on the short class's lift"
+    );
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
     /// Left invariance: premultiplying both ends by A₀ gives A₀·A(t).

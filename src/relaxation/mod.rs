@@ -427,46 +427,95 @@ fn solve_with(
         },
     };
     let motion = |solved: BranchSolution| relaxed_motion(kind, body, boundary, solved);
+    let seeded = |bound: f64| only.and_then(|class| cheapest_seeded(&request, body, class, bound));
     match request.solve(only) {
-        Ok(solved) => Ok(motion(seeded_if_cheaper(&request, body, only, solved))),
-        Err((branch, failure, other)) => Err((
-            failure_error(kind, branch, failure, other.is_some()),
-            other.map(|solved| Box::new(motion(*solved))),
-        )),
+        Ok(solved) => Ok(motion(match seeded(solved.rotational) {
+            Some(mut cheaper) => {
+                cheaper.iterations += solved.iterations;
+                cheaper
+            }
+            None => solved,
+        })),
+        Err((branch, failure, other)) => match seeded(f64::INFINITY) {
+            Some(mut rescued) => {
+                rescued.iterations += failure.iterations;
+                Ok(motion(rescued))
+            }
+            None => Err((
+                failure_error(kind, branch, failure, other.is_some()),
+                other.map(|solved| Box::new(motion(*solved))),
+            )),
+        },
     }
 }
 
-/// Where a class was asked for of a geodesic on a body with two equal moments
-/// (exact kinematics), the relaxation's solution, or the one seeded from the
-/// axisymmetric closed form's motion of that class when the closed form is
-/// cheaper: the candidates can miss that class's cheapest loop ([`seed`]).
-fn seeded_if_cheaper(
+/// Simpson panels of the seed curves' energy screen (an even number).
+const SEED_PANELS: usize = 64;
+
+/// Where a class was asked for of a geodesic (exact kinematics), a solution of
+/// that class cheaper than `bound` seeded from the closed form of a body with
+/// two equal moments next to `body` ([`seed`]), if one is found: the cheapest.
+///
+/// For each principal axis the neighbour has the other two moments replaced by
+/// their mean (`body` itself where those are equal). Its closed-form precession
+/// of the class is a feasible curve of that class for `body`; only one that
+/// costs less than `bound` under `body`'s own metric (so that the relaxation's
+/// answer cannot be the class's minimizer) is solved for.
+// Out of line: its two call sites (a converged and a failed search) each had a copy.
+#[inline(never)]
+fn cheapest_seeded(
     request: &BranchRequest<'_>,
     body: &Body,
-    only: Option<Branch>,
-    solved: BranchSolution,
-) -> BranchSolution {
-    let Some(class) = only else { return solved };
-    if !matches!(request.ode, Ode::Geodesic(_)) || request.kinematics != Kinematics::Exact {
-        return solved;
+    class: Branch,
+    bound: f64,
+) -> Option<BranchSolution> {
+    if !matches!(request.ode, Ode::Geodesic(_))
+        || request.kinematics != Kinematics::Exact
+        || body.is_isotropic()
+    {
+        return None;
     }
-    let Ok(mut exact) = crate::closed_form::AxisymmetricGeodesic::new(body, request.boundary, only)
-    else {
-        return solved;
-    };
-    let translation =
-        Translation::new(Kind::Geodesic, request.boundary).functional(Kind::Geodesic, body.mass());
-    // The relaxation's energy is accurate to about 1e-8 relative on its final mesh.
-    if exact.energy() - translation >= solved.rotational * (1.0 - 1e-6) {
-        return solved;
-    }
-    match request.seeded(class, &mut exact) {
-        Some(mut seeded) if seeded.rotational < solved.rotational => {
-            seeded.iterations += solved.iterations;
-            seeded
+    let g = body.inertia();
+    let mut best: Option<BranchSolution> = None;
+    for axis in 0..3 {
+        let (j, l) = ((axis + 1) % 3, (axis + 2) % 3);
+        let mut moments = [g.x, g.y, g.z];
+        moments[j] = 0.5 * (g[j] + g[l]);
+        moments[l] = moments[j];
+        let Ok(neighbour) = Body::from_inertia(moments, body.mass()) else {
+            continue;
+        };
+        let Ok(mut seed) = crate::closed_form::AxisymmetricGeodesic::new(
+            &neighbour,
+            request.boundary,
+            Some(class),
+        ) else {
+            continue;
+        };
+        // The seed curve's rotational energy (11) under `body`'s metric, an upper
+        // bound of the class's minimum, by Simpson's rule: only a screen, the
+        // seeded solution's own energy decides.
+        let mut feasible = 0.0;
+        for k in 0..=SEED_PANELS {
+            let w = seed.state(k as f64 / SEED_PANELS as f64).angular_velocity;
+            let weight = match k {
+                0 | SEED_PANELS => 1.0,
+                _ => 2.0 + 2.0 * (k % 2) as f64,
+            };
+            feasible += weight * w.component_mul(&g).dot(&w);
         }
-        _ => solved,
+        feasible /= 3.0 * SEED_PANELS as f64;
+        let cap = best.as_ref().map_or(bound, |b| b.rotational);
+        if feasible.is_nan() || feasible >= cap * (1.0 - 1e-6) {
+            continue;
+        }
+        if let Some(seeded) = request.seeded(class, &mut seed) {
+            if seeded.rotational < cap {
+                best = Some(seeded);
+            }
+        }
     }
+    best
 }
 
 /// The motion of a converged class: its mesh solution and the translation.

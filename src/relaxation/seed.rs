@@ -1,11 +1,14 @@
 //! A geodesic of a class seeded from a known motion of that class: the
-//! axisymmetric closed form, whose long loops the relaxation's candidates
+//! closed form of a body with two equal moments (the body's own, or a
+//! neighbour's), whose loops about a cheap axis the relaxation's candidates
 //! (the bi-invariant curves, and continuation from G = ḡI) can miss.
 //!
-//! Regression (review of the numerics, session 13): on a body with two equal
-//! moments, `"branch": "long"` returned a long-class geodesic of E = 121.08
-//! where the closed form's long precession has 63.29; 17 of 400 random
-//! axisymmetric problems, up to 3.5× dearer.
+//! Regressions (reviews of the numerics, session 13): `"branch": "long"`
+//! returned a long-class geodesic that was not the cheapest, in 17 of 400
+//! random problems on bodies with two equal moments (E = 121.08 where the
+//! closed form's long precession has 63.29) and in 28 of 150 with three
+//! distinct moments (up to 20× dearer: G = (1, 2, 2.5) a half-radian turn
+//! about z, 83.61 where a near-full turn about x costs 39.58).
 
 use super::branches::BranchRequest;
 use super::chart::ChartedProblem;
@@ -43,16 +46,18 @@ impl BranchRequest<'_> {
         for (i, &ti) in t.iter().enumerate() {
             let steps = if i == 0 { 1 } else { LIFT_STEPS };
             let from = if i == 0 { 0.0 } else { t[i - 1] };
+            let mut omega = Vector3::zeros();
             for j in 1..=steps {
-                let s = from + (ti - from) * (j as f64 / steps as f64);
-                let rotation = seed.state(s).rotation;
-                tau = so3::nearest_equivalent(&so3::log(&(centre_t * rotation)), &tau);
+                // The last step lands on t_i exactly (j = steps).
+                let state = seed.state(from + (ti - from) * (j as f64 / steps as f64));
+                tau = so3::nearest_equivalent(&so3::log(&(centre_t * state.rotation)), &tau);
                 if tau.norm() > CHART_LIMIT {
                     return None;
                 }
+                omega = state.angular_velocity;
             }
             y.extend_from_slice(tau.as_slice());
-            y.extend_from_slice(seed.state(ti).angular_velocity.as_slice());
+            y.extend_from_slice(omega.as_slice());
         }
         let end: Vector3<f64> = Vector3::from_column_slice(&y[6 * last..6 * last + 3]);
         if (end - problem.tau1).norm() > 1e-6 * (1.0 + problem.tau1.norm()) {
