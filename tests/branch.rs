@@ -176,7 +176,7 @@ fn the_relaxations_branch_option_solves_that_class_only() {
 }
 
 /// Regression (session 8): a thin rod (inertia ratio 5.5e-3) whose long-branch
-/// minimizer leaves the relaxation's exponential chart failed the whole solve,
+/// candidates leave the relaxation's exponential chart failed the whole solve,
 /// though its short branch converged, and the message offered only the
 /// projection. It now also names `"branch": "short"`, which solves.
 #[test]
@@ -203,14 +203,12 @@ fn thin_rod_long_branch_off_the_chart_offers_branch_short() {
     let short = solved(&branched(&json, "short"));
     assert_eq!(short.branch, Some(Branch::Short));
     assert_matches_shooting(&short, &rod, 1e-6);
-    // Asking for the long way alone says why it fails, without the hint.
-    let long = Problem::from_json(&branched(&json, "long")).unwrap();
-    let error = solve(&long).expect_err("leaves the chart");
-    assert!(
-        error.to_string().contains("exponential chart")
-            && !error.to_string().contains("converged)"),
-        "{error}"
-    );
+    // Asked for alone, the long way is solved from the precession of the rod's
+    // axisymmetric neighbour (session 13), which stays in the chart: a geodesic,
+    // by shooting, of the long class. (Without a `branch` no seed is tried.)
+    let long = solved(&branched(&json, "long"));
+    assert_eq!(long.branch, Some(Branch::Long));
+    assert_matches_shooting(&long, &rod, 1e-6);
 }
 
 #[test]
