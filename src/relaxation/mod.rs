@@ -494,7 +494,9 @@ fn cheapest_seeded(
         };
         // The seed curve's rotational energy (11) under `body`'s metric, an upper
         // bound of the class's minimum, by Simpson's rule: only a screen, the
-        // seeded solution's own energy decides.
+        // seeded solution's own energy decides. Uniform weights written here:
+        // functionals' non-uniform `simpson` is not otherwise in the .wasm and
+        // would add 417 bytes, over its budget.
         let mut feasible = 0.0;
         for k in 0..=SEED_PANELS {
             let w = seed.state(k as f64 / SEED_PANELS as f64).angular_velocity;
