@@ -179,8 +179,10 @@ fn the_relaxations_branch_option_solves_that_class_only() {
 /// candidates leave the relaxation's exponential chart failed the whole solve,
 /// though its short branch converged, and the message offered only the
 /// projection. It now also names `"branch": "short"`, which solves.
-#[test]
-fn thin_rod_long_branch_off_the_chart_offers_branch_short() {
+/// A thin rod whose long way round, from the relaxation's own candidates,
+/// leaves the exponential chart of (7) (sessions 8 to 13: without a `branch`
+/// the solve failed with the hint to ask for the short way).
+fn thin_rod() -> (Vector3<f64>, String) {
     let rod = Vector3::new(0.8361186306136864, 0.004634872458184902, 0.8314837581555015);
     let r0 = Vector3::new(0.4087606631163182, -2.154069566533285, 0.29532531109571936);
     let r1 = Vector3::new(-0.5135673498246419, -0.792664395686078, -1.912012878332984);
@@ -191,8 +193,56 @@ fn thin_rod_long_branch_off_the_chart_offers_branch_short() {
         &r1,
         r#", "method": "relaxation""#,
     );
-    let error =
-        solve(&Problem::from_json(&json).unwrap()).expect_err("the long branch leaves the chart");
+    (rod, json)
+}
+
+#[test]
+fn thin_rod_each_way_round_asked_for_alone_is_a_geodesic_of_its_class() {
+    let (rod, json) = thin_rod();
+    let short = solved(&branched(&json, "short"));
+    assert_eq!(short.branch, Some(Branch::Short));
+    assert_matches_shooting(&short, &rod, 1e-6);
+    // The long way is solved from the precession of the rod's axisymmetric
+    // neighbour (session 13), which stays in the chart.
+    let long = solved(&branched(&json, "long"));
+    assert_eq!(long.branch, Some(Branch::Long));
+    assert_matches_shooting(&long, &rod, 1e-6);
+}
+
+#[test]
+fn regression_the_default_relaxation_seeds_a_failed_long_way_and_returns_the_cheaper() {
+    let (rod, json) = thin_rod();
+    let motion = solved(&json);
+    let short = solved(&branched(&json, "short"));
+    let long = solved(&branched(&json, "long"));
+    let cheaper = if short.energy <= long.energy {
+        &short
+    } else {
+        &long
+    };
+    assert_eq!(motion.branch, cheaper.branch);
+    assert!(
+        (motion.energy - cheaper.energy).abs() <= 1e-9 * cheaper.energy,
+        "{} against {} (short) and {} (long)",
+        motion.energy,
+        short.energy,
+        long.energy
+    );
+    assert_matches_shooting(&motion, &rod, 1e-6);
+}
+
+#[test]
+fn a_failed_long_way_beside_a_converged_short_one_offers_branch_short() {
+    // Minimum acceleration of a spinning isotropic body (spins of 10-19 rad/s):
+    // no seed applies, and the long way leaves the chart.
+    let json = r#"{"kind": "minimum-acceleration", "method": "relaxation",
+        "body": {"inertia": [1, 1, 1], "mass": 1},
+        "start": {"rotation": [0.2856, 0.7492, -0.9527], "position": [0, 0, 0],
+                  "angularVelocity": [2.959, 7.5, 8.124], "velocity": [0, 0, 0]},
+        "end": {"rotation": [-1.3526, -0.8009, 1.449], "position": [1, 0, 0],
+                "angularVelocity": [11.903, -11.046, 8.101], "velocity": [0, 0, 0]},
+        "samples": 21}"#;
+    let error = solve(&Problem::from_json(json).unwrap()).expect_err("the long way fails");
     assert!(matches!(error, Error::NotConverged { .. }), "{error}");
     assert!(
         error
@@ -200,15 +250,8 @@ fn thin_rod_long_branch_off_the_chart_offers_branch_short() {
             .contains(r#"; or "branch": "short" (the short way round converged)"#),
         "{error}"
     );
-    let short = solved(&branched(&json, "short"));
+    let short = solved(&branched(json, "short"));
     assert_eq!(short.branch, Some(Branch::Short));
-    assert_matches_shooting(&short, &rod, 1e-6);
-    // Asked for alone, the long way is solved from the precession of the rod's
-    // axisymmetric neighbour (session 13), which stays in the chart: a geodesic,
-    // by shooting, of the long class. (Without a `branch` no seed is tried.)
-    let long = solved(&branched(&json, "long"));
-    assert_eq!(long.branch, Some(Branch::Long));
-    assert_matches_shooting(&long, &rod, 1e-6);
 }
 
 #[test]

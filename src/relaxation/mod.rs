@@ -427,25 +427,35 @@ fn solve_with(
         },
     };
     let motion = |solved: BranchSolution| relaxed_motion(kind, body, boundary, solved);
-    let seeded = |bound: f64| only.and_then(|class| cheapest_seeded(&request, body, class, bound));
+    let seeded = |class: Option<Branch>, bound: f64| {
+        class.and_then(|class| cheapest_seeded(&request, body, class, bound))
+    };
     match request.solve(only) {
-        Ok(solved) => Ok(motion(match seeded(solved.rotational) {
+        Ok(solved) => Ok(motion(match seeded(only, solved.rotational) {
             Some(mut cheaper) => {
                 cheaper.iterations += solved.iterations;
                 cheaper
             }
             None => solved,
         })),
-        Err((branch, failure, other)) => match seeded(f64::INFINITY) {
-            Some(mut rescued) => {
-                rescued.iterations += failure.iterations;
-                Ok(motion(rescued))
+        // The class that failed is seeded, also where both were asked for and
+        // the other converged: then the cheaper of the two is known again.
+        Err((branch, failure, other)) => {
+            match seeded(only.or(other.as_ref().map(|_| branch)), f64::INFINITY) {
+                Some(mut rescued) => {
+                    rescued.iterations += failure.iterations;
+                    if let Some(other) = other.filter(|o| o.rotational < rescued.rotational) {
+                        rescued = *other;
+                        rescued.iterations += failure.iterations;
+                    }
+                    Ok(motion(rescued))
+                }
+                None => Err((
+                    failure_error(kind, branch, failure, other.is_some()),
+                    other.map(|solved| Box::new(motion(*solved))),
+                )),
             }
-            None => Err((
-                failure_error(kind, branch, failure, other.is_some()),
-                other.map(|solved| Box::new(motion(*solved))),
-            )),
-        },
+        }
     }
 }
 
