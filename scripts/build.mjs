@@ -100,13 +100,16 @@ export async function buildPackage({ force = false } = {}) {
   // -Os: 1.4 KB smaller than -O3 at the same speed (within 1% for the projection and the
   // closed form, 2.5% slower for a 101-sample relaxation; tested with scripts/bench.mjs cases),
   // which keeps the .wasm within 200,000 bytes. -Oz is no smaller here.
-  log('wasm-opt --merge-similar-functions -Os --converge');
+  log('wasm-opt --merge-similar-functions --const-hoisting -Os --converge');
   const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
   // Rust's wasm32 layout leaves low memory unused and a fresh instance's memory is zeroed.
   // --converge: -Os again until nothing changes (88 bytes, the same speed, a few seconds).
   // --merge-similar-functions first: functions that differ only in constants become one
   // (688 bytes in session 14; an in-process A/B within its noise on every benchmark case).
-  const flags = ['--merge-similar-functions', '-Os', '--converge', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
+  // --const-hoisting: an f64 constant used many times in a function is read from a local
+  // set once (2 bytes a use instead of 9): 5.3 KB; V8's optimizing tier sees the constant
+  // through the local (session 14's A/Bs within their noise).
+  const flags = ['--merge-similar-functions', '--const-hoisting', '-Os', '--converge', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
   run(wasmOpt, [wasmFile, ...flags, ...wasmFeatures, '-o', wasmFile]);
   writeLegacyTypes();
   const size = statSync(wasmFile).size;

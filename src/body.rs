@@ -138,9 +138,16 @@ impl Body {
     }
 
     /// W = ½tr(G)I − G, the weight of the projection method (section 4.2).
+    ///
+    /// Each entry ½(Gⱼ + Gₗ − Gᵢ) is summed as ½((max(Gⱼ, Gₗ) − Gᵢ) + min(Gⱼ, Gₗ)):
+    /// for a needle such as G = (1, 1, 1e-16), ½tr(G) − 1 rounds to 0 and W's
+    /// first two entries would vanish, where the difference is exact.
     pub fn projection_weight(&self) -> Matrix3<f64> {
-        let half_trace = 0.5 * self.inertia.sum();
-        Matrix3::from_diagonal(&self.inertia.map(|g| half_trace - g))
+        let g = self.inertia;
+        Matrix3::from_diagonal(&Vector3::from_fn(|i, _| {
+            let (j, l) = (g[(i + 1) % 3], g[(i + 2) % 3]);
+            0.5 * ((j.max(l) - g[i]) + j.min(l))
+        }))
     }
 }
 

@@ -2,6 +2,7 @@
 //! motions the velocity, at t = 0 and t = 1.
 
 use crate::error::{Error, Result};
+use crate::motion::Kind;
 use crate::so3;
 use crate::value::{format_exponential, format_significant};
 use nalgebra::{Matrix3, Vector3};
@@ -97,15 +98,23 @@ impl BoundaryConditions {
     }
 
     /// The projection's check: M(t) = R(0)((1 − t)I + tR(0)ᵀR(1)) has rank 1 at
-    /// t = ½ when R(0)ᵀR(1) is a half-turn, for any body. Only an isotropic
-    /// body's geodesic is then not unique (that is checked with the problem),
-    /// so this message says why the projection fails and what still works.
-    pub(crate) fn check_projectable(&self) -> Result<()> {
+    /// t = ½ when R(0)ᵀR(1) is a half-turn, for any body, and so has the cubic
+    /// of a minimum-acceleration motion with no spin at either end. Only an
+    /// isotropic body's geodesic is then not unique (that is checked with the
+    /// problem), so this message says why the projection fails and what still
+    /// works. With a boundary spin the cubic's M(½) = ½(R(0) + R(1)) + (Ṁ(0) −
+    /// Ṁ(1))/8 is in general regular, and the half-turn is solved (the sampled
+    /// smallest singular value reports how close M(t)W comes to singular).
+    pub(crate) fn check_projectable(&self, kind: Kind) -> Result<()> {
+        let spinning = self.start.angular_velocity != Vector3::zeros()
+            || self.end.angular_velocity != Vector3::zeros();
+        if kind == Kind::MinimumAcceleration && spinning {
+            return Ok(());
+        }
+        let consequence = "the projection's M(t) is singular at t = 0.5; use \"relaxation\" \
+                           (geodesics, or G = αI), spin an end (minimum acceleration), or";
         match half_turn_angle(&(self.start.rotation.transpose() * self.end.rotation)) {
-            Some(theta) => Err(half_turn(
-                theta,
-                "the projection's M(t) is singular at t = 0.5; use \"relaxation\", or",
-            )),
+            Some(theta) => Err(half_turn(theta, consequence)),
             None => Ok(()),
         }
     }

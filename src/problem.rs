@@ -497,7 +497,7 @@ impl Problem {
             check_not_half_turn(&self.boundary)?;
         }
         if method == Method::Projection {
-            self.boundary.check_projectable()?;
+            self.boundary.check_projectable(self.kind)?;
         }
         // Where there is no long way at all (coinciding end rotations, the
         // truncated series) the relaxation says so, on `branch`, when it runs.

@@ -103,6 +103,43 @@ pub struct Projection {
     chain: Chain,
     /// R(0) and R(1), the polar factors of A(0) = R(0)W and A(1) = R(1)W.
     end_rotations: [Matrix3<f64>; 2],
+    /// W's diagonal divided by `scale` ([`unit_weight`]), as in `curve`.
+    weight: Vector3<f64>,
+    /// W's largest entry, which W was divided by; singular values are reported times it.
+    scale: f64,
+}
+
+/// W's two smaller entries, summed, relative to its largest, at and below which
+/// the body is a needle for the projection. For G = (1, 1, g) the cold SVD's
+/// rank floor (ε·σ_max) takes M(t)W for rank 1 up to g = 4e-16, and the poses
+/// missed the ends by up to π/2; from 5e-16 on they meet them.
+const NEEDLE_RATIO: f64 = 4.0 * f64::EPSILON;
+
+/// W = ½tr(G)I − G divided by its largest entry, and that entry. The projection does not depend on W's scale, but the polar
+/// Newton steps' cubic products underflow for moments near 1e-100 and below
+/// (the poses then missed both ends) and overflow for huge ones.
+///
+/// Errors: `Unsupported` on `body.inertia` where W has rank 1 to within
+/// [`NEEDLE_RATIO`] (a needle: one moment 0 beside two equal ones), since R(t)
+/// about the needle is then undetermined.
+#[inline(never)]
+pub(crate) fn unit_weight(body: &Body) -> Result<(Matrix3<f64>, f64)> {
+    let w = body.projection_weight().diagonal();
+    let largest = w.max();
+    // The two smaller entries, summed without the largest (which would absorb them).
+    let smaller = match w.imax() {
+        0 => w.y + w.z,
+        1 => w.x + w.z,
+        _ => w.x + w.y,
+    };
+    if smaller <= NEEDLE_RATIO * largest {
+        return Err(crate::Error::unsupported(
+            "body.inertia",
+            "a needle (W = ½tr(G)I − G of rank 1): the projection cannot fix its turn about \
+             its axis; use \"relaxation\" (geodesics)",
+        ));
+    }
+    Ok((Matrix3::from_diagonal(&(w / largest)), largest))
 }
 
 impl Projection {
@@ -115,10 +152,10 @@ impl Projection {
     /// and nowhere else.
     pub fn geodesic(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
         boundary.validate(true)?;
-        boundary.check_projectable()?;
+        boundary.check_projectable(Kind::Geodesic)?;
         let r0 = boundary.start.rotation;
         let r1 = boundary.end.rotation;
-        let w = body.projection_weight();
+        let (w, scale) = unit_weight(body)?;
         let z = Matrix3::zeros();
         let d0 = boundary.start.position;
         let d1 = boundary.end.position - d0;
@@ -126,6 +163,7 @@ impl Projection {
             Kind::Geodesic,
             body,
             boundary,
+            (w, scale),
             Curve::new(
                 [r0 * w, (r1 - r0) * w, z, z],
                 [d0, d1, Vector3::zeros(), Vector3::zeros()],
@@ -142,20 +180,21 @@ impl Projection {
     /// not an error: [`Projection::min_singular_value`] reports it.
     pub fn minimum_acceleration(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
         boundary.validate(true)?;
-        boundary.check_projectable()?;
+        boundary.check_projectable(Kind::MinimumAcceleration)?;
         let (s, e) = (&boundary.start, &boundary.end);
         let (r0, r1) = (s.rotation, e.rotation);
         let v0 = r0 * so3::hat(&s.angular_velocity);
         let v1 = r1 * so3::hat(&e.angular_velocity);
         let m2 = (r1 - r0) * 3.0 - v0 * 2.0 - v1;
         let m3 = (r0 - r1) * 2.0 + v0 + v1;
-        let w = body.projection_weight();
+        let (w, scale) = unit_weight(body)?;
         let (d0, d1) = (s.position, e.position);
         let (dd0, dd1) = (s.velocity, e.velocity);
         Ok(Self::with_curve(
             Kind::MinimumAcceleration,
             body,
             boundary,
+            (w, scale),
             Curve::new(
                 [r0 * w, v0 * w, m2 * w, m3 * w],
                 [
@@ -169,16 +208,24 @@ impl Projection {
         ))
     }
 
-    fn with_curve(kind: Kind, body: &Body, boundary: &BoundaryConditions, curve: Curve) -> Self {
+    fn with_curve(
+        kind: Kind,
+        body: &Body,
+        boundary: &BoundaryConditions,
+        (w, scale): (Matrix3<f64>, f64),
+        curve: Curve,
+    ) -> Self {
         // At both ends M W = R W, whose singular values are W's diagonal.
-        let w = body.projection_weight();
-        let end_value = w[(0, 0)].min(w[(1, 1)]).min(w[(2, 2)]).abs();
+        let weight = w.diagonal();
+        let end_value = weight.min().abs();
         Projection {
             kind,
             body: *body,
             curve,
             chain: Chain::new(WarmStart::default(), end_value),
             end_rotations: [boundary.start.rotation, boundary.end.rotation],
+            weight,
+            scale,
         }
     }
 
@@ -322,7 +369,7 @@ impl Projection {
     /// unique (M(t)W of rank ≤ 1, or σ₂ = σ₃ with det M(t)W < 0) the projection is
     /// undefined, and this is 0.
     pub fn min_singular_value(&self) -> f64 {
-        self.chain.min_singular_value
+        self.chain.min_singular_value * self.scale
     }
 }
 

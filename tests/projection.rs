@@ -311,17 +311,104 @@ fn isotropic_projection_geodesic_is_the_closed_form_path_reparameterized() {
 }
 
 #[test]
-fn half_turn_is_rejected_for_both_kinds() {
+fn half_turn_is_rejected_where_m_is_singular_at_the_middle() {
     let axis = Vector3::new(-2.0, 1.0, 2.0) / 3.0;
     for angle in [PI, PI - 1e-7] {
         let mut bc = paper_boundary();
         bc.end.rotation = bc.start.rotation * so3::exp(&(axis * angle));
-        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
-            match build(kind, &slab(), &bc) {
+        let mut resting = bc;
+        resting.start.angular_velocity = Vector3::zeros();
+        resting.end.angular_velocity = Vector3::zeros();
+        for (kind, bc) in [(Kind::Geodesic, &bc), (Kind::MinimumAcceleration, &resting)] {
+            match build(kind, &slab(), bc) {
                 Err(e @ Error::InvalidInput { .. }) => assert_eq!(e.field(), "end.rotation"),
                 other => panic!("expected end.rotation error, got {other:?}"),
             }
         }
+        // Without spin the anisotropic minimum acceleration has no method left:
+        // the message must not send the user to the relaxation alone.
+        let message = build(Kind::MinimumAcceleration, &slab(), &resting)
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("spin an end"), "{message}");
+    }
+}
+
+#[test]
+fn regression_a_spinning_minimum_acceleration_half_turn_is_projected() {
+    // Review of session 14: with spin at the ends the cubic M(½) is regular,
+    // yet the half-turn was rejected (telling the user to take the relaxation,
+    // which does not solve (20) for this body).
+    let body = Body::from_inertia([1.0, 2.0, 2.5], 1.0).unwrap();
+    let mut bc = paper_boundary();
+    bc.start.rotation = Matrix3::identity();
+    bc.end.rotation = so3::exp(&Vector3::new(PI, 0.0, 0.0));
+    bc.start.angular_velocity = Vector3::new(0.3, 1.0, -0.5);
+    bc.end.angular_velocity = Vector3::new(0.2, -0.4, 1.0);
+    let mut p = Projection::minimum_acceleration(&body, &bc).expect("projected");
+    let w = body.projection_weight();
+    for t in times(101) {
+        let (expected, _) = svd_polar(&(paper_m(Kind::MinimumAcceleration, &bc, t) * w));
+        let error = rotation_error(&p.state(t).rotation, &expected);
+        assert!(
+            error < 1e-9,
+            "t = {t}: {error:e} rad from the SVD's polar factor"
+        );
+    }
+    assert!(rotation_error(&p.state(1.0).rotation, &bc.end.rotation) < 1e-12);
+    assert!(p.min_singular_value() > 1e-3, "{}", p.min_singular_value());
+}
+
+#[test]
+fn regression_a_tiny_or_huge_bodys_projection_is_its_unit_bodys() {
+    // Review of session 14: G = 1e-200·I missed both end rotations (by 1.6 and
+    // 2 rad), the polar steps' products underflowing. W's scale does not change
+    // R(t), so every pose must be the unit body's, and σ_min scale with G.
+    let bc = paper_boundary();
+    for (unit, factor) in [
+        ([1.0, 1.0, 1.0], 1e-200),
+        ([1.0, 2.0, 2.5], 1e-300),
+        ([52.0, 4.0, 52.0], 1e-150),
+        ([1.0, 2.0, 2.5], 1e250),
+    ] {
+        let scaled = unit.map(|g| g * factor);
+        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+            let reference = build(kind, &Body::from_inertia(unit, 1.0).unwrap(), &bc).unwrap();
+            let tiny = build(kind, &Body::from_inertia(scaled, 1.0).unwrap(), &bc).unwrap();
+            let (mut reference, mut tiny) = (reference, tiny);
+            for t in times(41) {
+                let error = rotation_error(&tiny.state(t).rotation, &reference.state(t).rotation);
+                assert!(error < 1e-12, "{scaled:?} {kind:?} t = {t}: {error:e} rad");
+            }
+            let ratio = tiny.min_singular_value() / (reference.min_singular_value() * factor);
+            assert!(
+                (ratio - 1.0).abs() < 1e-9,
+                "{scaled:?} {kind:?}: σ_min ratio {ratio}"
+            );
+        }
+    }
+}
+
+#[test]
+fn regression_a_needle_is_refused_by_the_projection_not_projected_wrong() {
+    // Review of session 14: G = (1, 1, 1e-16) rounded W to rank 1 and the poses
+    // missed both end rotations by π/2, with no error.
+    let bc = paper_boundary();
+    for g in [1e-16, 4e-16, 1e-300] {
+        let needle = Body::from_inertia([1.0, 1.0, g], 1.0).unwrap();
+        for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+            match build(kind, &needle, &bc) {
+                Err(e @ Error::Unsupported { .. }) => assert_eq!(e.field(), "body.inertia"),
+                other => panic!("g = {g}: expected a body.inertia error, got {other:?}"),
+            }
+        }
+    }
+    // Just above the floor the ends are met.
+    let thin = Body::from_inertia([1.0, 1.0, 1e-15], 1.0).unwrap();
+    for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
+        let mut p = build(kind, &thin, &bc).unwrap();
+        assert!(rotation_error(&p.state(0.0).rotation, &bc.start.rotation) < 1e-12);
+        assert!(rotation_error(&p.state(1.0).rotation, &bc.end.rotation) < 1e-12);
     }
 }
 

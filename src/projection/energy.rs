@@ -59,7 +59,7 @@ impl Projection {
         };
         let smooth = functionals::integrate_smooth(&mut density, ENERGY_TOLERANCE);
         // At both ends A = RW, so P = W and H = tr(W)I − W.
-        let w = self.body.projection_weight().diagonal();
+        let w = self.weight;
         let end_floor = (w.y + w.z) * (w.x + w.z) * (w.x + w.y) / (w.sum() * w.sum());
         let (floor, t) = lowest.get();
         if floor.is_nan() || floor < DIP_RATIO * end_floor {
