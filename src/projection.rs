@@ -115,6 +115,12 @@ pub struct Projection {
 /// missed the ends by up to π/2; from 5e-16 on they meet them.
 const NEEDLE_RATIO: f64 = 4.0 * f64::EPSILON;
 
+/// The largest boundary spin the minimum-acceleration projection takes. M(t)'s
+/// monomial terms are of the size of |ω| and cancel to about ε·|ω|: at 1e10 rad
+/// per unit time the poses missed R(1) by 1.5e-6 rad, and at 1e12 the energy's
+/// peak (of width 1/|ω| at the end) was missed by 17 orders of magnitude.
+const MAX_PROJECTED_SPIN: f64 = 1e6;
+
 /// W = ½tr(G)I − G divided by its largest entry, and that entry. The projection does not depend on W's scale, but the polar
 /// Newton steps' cubic products underflow for moments near 1e-100 and below
 /// (the poses then missed both ends) and overflow for huge ones.
@@ -182,6 +188,22 @@ impl Projection {
         boundary.validate(true)?;
         boundary.check_projectable(Kind::MinimumAcceleration)?;
         let (s, e) = (&boundary.start, &boundary.end);
+        for (field, spin) in [
+            ("start.angularVelocity", s.angular_velocity.norm()),
+            ("end.angularVelocity", e.angular_velocity.norm()),
+        ] {
+            if spin > MAX_PROJECTED_SPIN {
+                return Err(crate::Error::invalid(
+                    field,
+                    format!(
+                        "at most 1e6 rad per unit time for the projection, got {}: the GA(3) \
+                         cubic's terms grow with it and cancel to ε·|ω| (it would miss the \
+                         end poses, and its energy peak is too narrow to integrate)",
+                        crate::value::Plain(spin)
+                    ),
+                ));
+            }
+        }
         let (r0, r1) = (s.rotation, e.rotation);
         let v0 = r0 * so3::hat(&s.angular_velocity);
         let v1 = r1 * so3::hat(&e.angular_velocity);

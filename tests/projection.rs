@@ -390,6 +390,31 @@ fn regression_a_tiny_or_huge_bodys_projection_is_its_unit_bodys() {
 }
 
 #[test]
+fn regression_spins_too_fast_for_the_cubic_in_double_precision_are_refused() {
+    // Review of session 14: at |ω(0)| = 1e12 the energy came out 1.2e19 instead
+    // of about απ|ω|³/8 = 1.6e36, and R(1) was missed by 6.8e-5 rad, silently.
+    let cube = cube();
+    for (spin, ok) in [(1e4, true), (1e6, true), (1.1e6, false), (1e12, false)] {
+        let mut bc = paper_boundary();
+        bc.start.angular_velocity = Vector3::new(spin, 0.0, 0.0);
+        match Projection::minimum_acceleration(&cube, &bc) {
+            Ok(mut p) if ok => {
+                let miss = rotation_error(&p.state(1.0).rotation, &bc.end.rotation);
+                assert!(miss < 1e-9, "{spin}: R(1) missed by {miss:e} rad");
+                // Near t = 0, M(t) ≈ I + tω̂ and R = Rx(atan ωt): L ≈ απω³/8 (α = 4).
+                let expected = 4.0 * PI * spin.powi(3) / 8.0;
+                let ratio = p.energy() / expected;
+                assert!((ratio - 1.0).abs() < 1e-2, "{spin}: energy ratio {ratio}");
+            }
+            Err(e @ Error::InvalidInput { .. }) if !ok => {
+                assert_eq!(e.field(), "start.angularVelocity")
+            }
+            other => panic!("{spin}: unexpected {other:?}"),
+        }
+    }
+}
+
+#[test]
 fn regression_a_needle_is_refused_by_the_projection_not_projected_wrong() {
     // Review of session 14: G = (1, 1, 1e-16) rounded W to rank 1 and the poses
     // missed both end rotations by π/2, with no error.
