@@ -9,7 +9,6 @@ import {
   colourStats,
   difference,
   launch,
-  openDemo,
   resultsDir,
   save,
   setField,
@@ -18,6 +17,7 @@ import {
   shareOfHue,
   solves,
   text,
+  withPage,
 } from './harness.mjs';
 
 // Hue bands of the method colours (relaxation amber #f29e4c ≈ 30°, projection cyan #4cc3ff ≈ 200°); no
@@ -33,17 +33,7 @@ after(async () => {
   await browser?.close();
 });
 
-/** Runs `body` on a fresh paused page and fails on any console error or uncaught exception. */
-async function onPage(options, body) {
-  const { page, context, errors, wasm } = await openDemo(browser, options);
-  try {
-    await body(page, { wasm });
-    await settle(page);
-    assert.deepEqual(errors, [], 'the page logged errors');
-  } finally {
-    await context.close();
-  }
-}
+const onPage = (options, body) => withPage(browser, options, body);
 
 const number = (s) => {
   const match = String(s).match(/[-+]?\d*\.?\d+(e[-+]?\d+)?/i);
@@ -257,6 +247,26 @@ test('an invalid value shows a message beside the field and in the status line, 
   });
 });
 
+/**
+ * Every drawn body at 41 times (so the start and end poses, which the ghosts show, too), projected on the
+ * screen, lies inside the view and clear of the readout.
+ */
+async function assertBodyInClearView(page, where) {
+  const times = Array.from({ length: 41 }, (_, i) => i / 40);
+  const readout = await page.getByTestId('readout').boundingBox();
+  const view = await page.getByTestId('viewport').boundingBox();
+  const boxes = await page.evaluate((ts) => window.se3demo.screenBoxes(ts), times);
+  assert.ok(boxes.length >= 1, `${where}: no bodies`);
+  for (const [m, poses] of boxes.entries()) {
+    for (const [k, b] of poses.entries()) {
+      const at = `${where}: body ${m} at t = ${times[k]} ${JSON.stringify(b)}`;
+      const under = b.left < readout.x + readout.width && b.right > readout.x && b.top < readout.y + readout.height && b.bottom > readout.y;
+      assert.ok(!under, `${at} under the readout ${JSON.stringify(readout)}`);
+      assert.ok(b.left >= view.x && b.right <= view.x + view.width && b.top >= view.y && b.bottom <= view.y + view.height, `${at} outside the view ${JSON.stringify(view)}`);
+    }
+  }
+}
+
 /** The bounding boxes of two test ids overlap. */
 async function overlap(page, a, b) {
   const [p, q] = await Promise.all([a, b].map((id) => page.locator(id).boundingBox()));
@@ -266,10 +276,12 @@ async function overlap(page, a, b) {
 // Regressions (session 12's review): the frame button sat on the legend's second line in compare mode; on a
 // phone the readout covered most of the view and the plots were wider than their hosts (the right axis cut off);
 // there, a method change while paused sent the plot cursors to t = 0; the strip's frame count clamped silently;
-// and 24 number fields were described by message ids that did not exist.
-test('layout: nothing covers the legend or the view, on a desktop and on a phone', async () => {
+// and 24 number fields were described by message ids that did not exist. The next review: at 901–1150 px
+// the readout (up to 430 px wide) covered the moving body; framing now keeps the motion clear of it.
+test('regression: layout: nothing covers the legend, the view or the moving body (the readout did at 901–1150 px), on desktops and a phone', async () => {
   await onPage({ hash: 'paper-fig-3', viewport: { width: 1280, height: 800 } }, async (page) => {
     await choose(page, 'method', 'compare');
+    await assertBodyInClearView(page, '1280×800');
     assert.equal(await overlap(page, '#frame', '#legend'), false, 'frame button on the legend');
     assert.equal(await overlap(page, '#frame', '#readout'), false, 'frame button on the readout');
     // The strip's frame count shows what it draws once left: 2 to 24.
@@ -286,8 +298,23 @@ test('layout: nothing covers the legend or the view, on a desktop and on a phone
     );
     assert.deepEqual(missing, []);
   });
+  // Opened at a medium width, then resized (the framing follows until the camera is moved).
+  await onPage({ hash: 'paper-fig-3', viewport: { width: 920, height: 640 } }, async (page) => {
+    assert.equal(await page.getByTestId('method').inputValue(), 'compare');
+    await assertBodyInClearView(page, '920×640');
+    for (const [width, height] of [[1100, 720], [1000, 700], [1150, 800]]) {
+      await page.setViewportSize({ width, height });
+      await settle(page);
+      await settle(page);
+      await assertBodyInClearView(page, `${width}×${height}`);
+    }
+  });
+  await onPage({ hash: 'paper-fig-3', viewport: { width: 1100, height: 720 } }, async (page) => {
+    await assertBodyInClearView(page, '1100×720');
+  });
   await onPage({ hash: 'paper-fig-3', viewport: { width: 390, height: 844 } }, async (page) => {
     await choose(page, 'method', 'compare');
+    await assertBodyInClearView(page, '390×844');
     const view = await page.getByTestId('viewport').boundingBox();
     const readout = await page.getByTestId('readout').boundingBox();
     assert.ok(readout.height * readout.width < 0.35 * view.height * view.width, `readout ${JSON.stringify(readout)} over view ${JSON.stringify(view)}`);

@@ -1,5 +1,6 @@
 // Shared pieces of the e2e tests: the browser, a page that records console errors, a PNG decoder for
 // screenshots (node:zlib only) and pixel statistics.
+import assert from 'node:assert/strict';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { inflateSync } from 'node:zlib';
@@ -25,8 +26,9 @@ export async function launch(extraFlags = []) {
 }
 
 /** A page on the demo, paused (autoplay=0) so that pictures change only when the motion does. */
-export async function openDemo(browser, { hash = '', autoplay = false, viewport = { width: 1440, height: 900 }, scale = 1 } = {}) {
-  const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true });
+export async function openDemo(browser, { hash = '', autoplay = false, viewport = { width: 1440, height: 900 }, scale = 1, touch = false } = {}) {
+  // touch: a phone's context (touch events, mobile viewport), for the number fields' swipes.
+  const context = await browser.newContext({ viewport, deviceScaleFactor: scale, acceptDownloads: true, hasTouch: touch, isMobile: touch });
   const page = await context.newPage();
   const errors = [];
   const wasm = [];
@@ -42,6 +44,18 @@ export async function openDemo(browser, { hash = '', autoplay = false, viewport 
   await page.waitForFunction(() => window.se3demo?.ready === true, null, { timeout: 30000 });
   await settle(page);
   return { page, context, errors, wasm };
+}
+
+/** Runs `body` on a fresh paused page (openDemo's options) and fails on any console error or uncaught exception. */
+export async function withPage(browser, options, body) {
+  const { page, context, errors, wasm } = await openDemo(browser, options);
+  try {
+    await body(page, { wasm, context });
+    await settle(page);
+    assert.deepEqual(errors, [], 'the page logged errors');
+  } finally {
+    await context.close();
+  }
 }
 
 /** Waits for two animation frames: the pending solve and its render have happened. */
@@ -200,6 +214,16 @@ export function shareOfHue({ data }, from, to, { saturation = 0.3, value = 0.2 }
     if (hue >= from && hue <= to) hits++;
   }
   return hits / (data.length / 4);
+}
+
+/** Sets a field's text and fires `input` and `change`, as the end of an edit does, then waits for the redraw. */
+export async function setAndCommit(page, testId, value) {
+  await page.getByTestId(testId).evaluate((input, v) => {
+    input.value = String(v);
+    input.dispatchEvent(new Event('input', { bubbles: true }));
+    input.dispatchEvent(new Event('change', { bubbles: true }));
+  }, value);
+  await settle(page);
 }
 
 /** Moves a range input as a user's drag would end: sets the value and fires `input`. */

@@ -1,11 +1,13 @@
 // The demo's pure helpers under Node (no browser): the compare-mode angle, the σ(t) unwrapping of the plots,
-// the inertia ⇄ box conversions of the panel and the CSV export, each against an independent computation.
+// the inertia ⇄ box conversions of the panel, the CSV export and the view's uncovered area, each against an
+// independent computation.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { angleBetweenQuaternions, largestAngle } from '../../www/src/compare.js';
 import { continuousSigma, energyDensity } from '../../www/src/series.js';
 import { boxInertia, equivalentBox } from '../../www/src/inertia.js';
 import { motionToCsv, CSV_COLUMNS } from '../../www/src/export.js';
+import { clearRect } from '../../www/src/clear-rect.js';
 
 // A small deterministic generator, so a failure is reproducible.
 function rng(seed) {
@@ -137,4 +139,23 @@ test('CSV export has one row per sample with the listed columns', () => {
   assert.equal(rows.length, n + 1);
   assert.deepEqual(rows[0].split(','), CSV_COLUMNS);
   assert.deepEqual(rows[2].split(',').map(Number), [0.5, 3, 4, 5, 104, 105, 106, 107, 203, 204, 205, 303, 304, 305, 403, 404, 405]);
+});
+
+test('the uncovered area avoids every overlay and keeps the largest smaller side', () => {
+  // Nothing in the way: the whole view.
+  assert.deepEqual(clearRect(800, 500, []), { x: 0, y: 0, width: 800, height: 500 });
+  // A readout in the top right corner: beside it (500 × 500) beats below it (800 × 300).
+  assert.deepEqual(clearRect(800, 500, [{ x: 500, y: 0, width: 300, height: 200 }]), { x: 0, y: 0, width: 500, height: 500 });
+  // A wide readout: below it.
+  assert.deepEqual(clearRect(600, 400, [{ x: 150, y: 0, width: 450, height: 120 }]), { x: 0, y: 120, width: 600, height: 280 });
+  // Two overlays and a margin: the result keeps `margin` from both.
+  const obstacles = [{ x: 10, y: 10, width: 200, height: 40 }, { x: 500, y: 10, width: 290, height: 150 }];
+  const area = clearRect(800, 500, obstacles, 8);
+  for (const o of obstacles) {
+    const apart = area.x >= o.x + o.width + 8 || area.x + area.width <= o.x - 8 || area.y >= o.y + o.height + 8 || area.y + area.height <= o.y - 8;
+    assert.ok(apart, `${JSON.stringify(area)} within 8 px of ${JSON.stringify(o)}`);
+  }
+  assert.deepEqual(area, { x: 0, y: 58, width: 492, height: 442 });
+  // Overlays that leave no room at all: the whole view rather than nothing.
+  assert.deepEqual(clearRect(100, 100, [{ x: 0, y: 0, width: 100, height: 100 }]), { x: 0, y: 0, width: 100, height: 100 });
 });

@@ -32,9 +32,9 @@ function usedInertia(params) {
  * The three.js scene, or, where WebGL is unavailable (blocked, or no GPU and no software fallback), a notice in
  * its place: the solver, the readouts, the plots and the exports keep working without it.
  */
-function createScene(host) {
+function createScene(host, avoid) {
   try {
-    const stage = createStage(host);
+    const stage = createStage(host, { avoid });
     return { stage, view: createMotionView(stage), webgl: true };
   } catch (error) {
     const notice = document.createElement('p');
@@ -43,7 +43,7 @@ function createScene(host) {
     notice.textContent = `WebGL is not available here (${error.message}), so the 3-D view is off; the solver, readouts, plots and exports still work.`;
     host.append(notice);
     const stage = { invalidate() {}, renderIfNeeded: () => false, layout() {}, frame() {}, onResize() {} };
-    const view = { setMotions() {}, setTime() {}, setStrip() {}, bounds: () => null };
+    const view = { setMotions() {}, setTime() {}, setStrip() {}, bounds: () => null, screenBoxes: () => [] };
     return { stage, view, webgl: false };
   }
 }
@@ -68,9 +68,12 @@ async function main() {
     }
   }
 
-  const { stage, view, webgl } = createScene(document.getElementById('viewport'));
-  const readout = createReadout(document.getElementById('readout'));
   const legend = document.getElementById('legend');
+  const readoutNode = document.getElementById('readout');
+  // Framing keeps the motion clear of the overlays on the view.
+  const { stage, view, webgl } = createScene(document.getElementById('viewport'), [readoutNode, legend]);
+  stats.screenBoxes = (times) => view.screenBoxes(times);
+  const readout = createReadout(readoutNode);
   const plots = createPlots(document.getElementById('plot-sigma'), document.getElementById('plot-energy'), {
     onSeek: (t) => playback.setTime(t),
   });

@@ -44,7 +44,7 @@ export function poseAt(motion, t, target = new THREE.Matrix4()) {
 
 export function createMotionView(stage) {
   const root = new THREE.Group();
-  stage.scene.add(root);
+  stage.world.add(root);
 
   const ghosts = [new BodyView(ghostStyle), new BodyView(ghostStyle)];
   ghosts.forEach((g) => root.add(g.group));
@@ -103,15 +103,17 @@ export function createMotionView(stage) {
       return;
     }
     const n = primary.times.length;
+    // Relative to the first sample: single precision would round positions near 1e15 to 1e8.
+    const [x0, y0, z0] = primary.positions;
     const positions = new Float32Array(3 * n);
     const colours = new Float32Array(3 * n);
     const from = new THREE.Color(0x8ab4ff);
     const to = new THREE.Color(0xff8a8a);
     const c = new THREE.Color();
     for (let k = 0; k < n; k++) {
-      positions[3 * k] = primary.positions[3 * k];
-      positions[3 * k + 1] = primary.positions[3 * k + 1];
-      positions[3 * k + 2] = primary.positions[3 * k + 2];
+      positions[3 * k] = primary.positions[3 * k] - x0;
+      positions[3 * k + 1] = primary.positions[3 * k + 1] - y0;
+      positions[3 * k + 2] = primary.positions[3 * k + 2] - z0;
       c.lerpColors(from, to, k / (n - 1));
       colours.set([c.r, c.g, c.b], 3 * k);
     }
@@ -121,6 +123,7 @@ export function createMotionView(stage) {
     path.geometry.setPositions(positions);
     path.geometry.setColors(colours);
     path.computeLineDistances();
+    path.position.set(x0, y0, z0);
     path.visible = true;
   }
 
@@ -169,8 +172,35 @@ export function createMotionView(stage) {
         }
       }
       if (box.isEmpty()) box.set(new THREE.Vector3(-1, -1, -1), new THREE.Vector3(1, 1, 1));
-      box.expandByScalar(reach);
-      return box.union(new THREE.Box3(new THREE.Vector3(-0.5, -0.5, -0.5), new THREE.Vector3(0.5, 0.5, 0.5)));
+      // Not widened to the world origin: a motion far from it would shrink to a dot.
+      return box.expandByScalar(Math.max(reach, 0.5));
+    },
+    /**
+     * Where each drawn body is on the screen at each of `times`: for every motion, the page rectangles
+     * ({ left, top, right, bottom } in CSS pixels) bounding the projected corners of its box.
+     */
+    screenBoxes(times) {
+      root.updateWorldMatrix(true, false);
+      stage.camera.updateMatrixWorld();
+      const canvas = stage.renderer.domElement.getBoundingClientRect();
+      const corner = new THREE.Vector3();
+      return motions.map((m) =>
+        times.map((t) => {
+          poseAt(m, t, matrix).premultiply(root.matrixWorld);
+          const rect = { left: Infinity, top: Infinity, right: -Infinity, bottom: -Infinity };
+          for (let i = 0; i < 8; i++) {
+            corner.set(((i & 1) - 0.5) * dims[0], (((i >> 1) & 1) - 0.5) * dims[1], (((i >> 2) & 1) - 0.5) * dims[2]);
+            corner.applyMatrix4(matrix).project(stage.camera);
+            const x = canvas.left + ((corner.x + 1) / 2) * canvas.width;
+            const y = canvas.top + ((1 - corner.y) / 2) * canvas.height;
+            rect.left = Math.min(rect.left, x);
+            rect.right = Math.max(rect.right, x);
+            rect.top = Math.min(rect.top, y);
+            rect.bottom = Math.max(rect.bottom, y);
+          }
+          return rect;
+        }),
+      );
     },
     /** The box dimensions drawn, for the glTF export. */
     get dims() {
