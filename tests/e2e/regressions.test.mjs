@@ -60,3 +60,111 @@ test('regression: large positions froze the page (one grid cell per unit: 6e6 ce
     assert.ok(shareOfHue(pixels, 335, 360, { value: 0.45 }) > 0.0001, 'the path is not drawn near 1e15');
   });
 });
+
+test('regression: on touch a vertical swipe on a number field focused it (pointercancel), and a sideways one did not scrub', async () => {
+  await onPage({ hash: 'paper-fig-3', viewport: { width: 390, height: 844 }, touch: true }, async (page, { context }) => {
+    const cdp = await context.newCDPSession(page);
+    const field = page.getByTestId('mass');
+    await field.scrollIntoViewIfNeeded();
+    await settle(page);
+    const read = () =>
+      page.evaluate(() => ({ focused: document.activeElement?.id ?? '', value: document.getElementById('mass').value, scroll: document.getElementById('panel').scrollTop }));
+    const swipe = async (dx, dy) => {
+      const box = await field.boundingBox();
+      const x = box.x + box.width / 2;
+      const y = box.y + box.height / 2;
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y }] });
+      for (let i = 1; i <= 10; i++) {
+        await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: x + (dx * i) / 10, y: y + (dy * i) / 10 }] });
+      }
+      await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+      await settle(page);
+    };
+    const start = await read();
+    assert.equal(start.value, '12');
+    await swipe(0, -120);
+    const vertical = await read();
+    assert.ok(vertical.scroll > start.scroll, `the swipe did not scroll the panel: ${JSON.stringify([start, vertical])}`);
+    assert.notEqual(vertical.focused, 'mass', 'a vertical swipe focused the field (the keyboard would pop up)');
+    assert.equal(vertical.value, '12');
+    await swipe(40, 0);
+    const sideways = await read();
+    assert.notEqual(sideways.focused, 'mass', 'a sideways swipe focused the field');
+    assert.ok(Number(sideways.value) > 12, `a sideways swipe did not scrub: ${sideways.value}`);
+    await swipe(0, 0);
+    assert.equal((await read()).focused, 'mass', 'a tap did not focus the field');
+  });
+});
+
+test('regression: m/24 box with m = 1e15 marked b and c, not the mass (and G printed 86670000000000000, its label unlinked)', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    const invalid = () => page.locator('[aria-invalid="true"]').evaluateAll((nodes) => nodes.map((n) => n.id));
+    await setField(page, 'mass', '1e15');
+    assert.equal(await state(page), 'error');
+    assert.deepEqual(await invalid(), ['mass']);
+    assert.match(await text(page, 'message-mass'), /Gxx = m\/24·\(b² \+ c²\) from the mass m: body\.inertia\[0\]: magnitude must be at most 1e15/);
+    assert.equal(await text(page, 'message-box-b'), '');
+    assert.match(await text(page, 'inertia-readout'), /^diag\(4\.333e\+15, 3\.333e\+14, 4\.333e\+15\)$/);
+    assert.equal(await page.evaluate(() => [...document.getElementById('inertia-readout').labels].map((l) => l.textContent).join()), 'G');
+    await setField(page, 'mass', '12');
+    assert.equal(await state(page), 'ok');
+    // The sides are still blamed when they are out of range.
+    await setField(page, 'box-c', '1e10');
+    assert.deepEqual(await invalid(), ['box-b', 'box-c']);
+    await setField(page, 'box-c', '2');
+    // The physical box goes to the package, which reports its moments on body.box: the mass again.
+    await choose(page, 'preset', 'long-slab');
+    await setField(page, 'mass', '1e15');
+    assert.deepEqual(await invalid(), ['mass']);
+    assert.match(await text(page, 'message-mass'), /body\.box: the moments of inertia exceed 1e15/);
+  });
+});
+
+test('regression: Alt+ArrowUp or an Alt-drag made #samples a fraction (202.1, "expected an integer")', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const samples = page.getByTestId('samples');
+    await samples.focus();
+    await page.keyboard.press('Alt+ArrowUp');
+    await settle(page);
+    assert.equal(await samples.inputValue(), '202');
+    await page.keyboard.press('Alt+ArrowDown');
+    await page.keyboard.press('Shift+ArrowUp');
+    await settle(page);
+    assert.equal(await samples.inputValue(), '211');
+    assert.equal(await state(page), 'ok', await text(page, 'status'));
+    await samples.blur();
+    const box = await samples.boundingBox();
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.keyboard.down('Alt');
+    await page.mouse.down();
+    for (let i = 1; i <= 7; i++) {
+      await page.mouse.move(box.x + box.width / 2 + 5 * i, box.y + box.height / 2);
+      await settle(page);
+      const value = await samples.inputValue();
+      assert.ok(/^\d+$/.test(value), `Alt-drag gave ${value}`);
+    }
+    await page.mouse.up();
+    await page.keyboard.up('Alt');
+    await settle(page);
+    assert.ok(Number(await samples.inputValue()) > 211, `Alt-drag to ${await samples.inputValue()}`);
+    assert.equal(await state(page), 'ok', await text(page, 'status'));
+  });
+});
+
+test('regression: number fields clipped six digits (0.523599 showed as 0.5235), and samples above 10,000 came without a note', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    assert.equal(await page.getByTestId('end-rotation-0').inputValue(), '0.523599');
+    const clipped = await page.evaluate(() =>
+      [...document.querySelectorAll('input.num')].filter((n) => n.offsetParent && n.scrollWidth > n.clientWidth).map((n) => `${n.id} ${n.value}`),
+    );
+    assert.deepEqual(clipped, []);
+    await choose(page, 'method', 'relaxation');
+    assert.equal(await page.getByTestId('samples-note').isVisible(), false);
+    await setField(page, 'samples', 10001);
+    assert.match(await text(page, 'samples-note'), /slow/);
+    assert.ok(await page.getByTestId('samples-note').isVisible());
+    await setField(page, 'samples', 201);
+    assert.equal(await page.getByTestId('samples-note').isVisible(), false);
+  });
+});

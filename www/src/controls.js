@@ -35,6 +35,9 @@ const VECTORS = [
   ['velocity', 'velocity ḋ', '', 0.05],
 ];
 
+/** Beyond this many samples the panel says that edits get slow (each one re-solves and redraws every sample). */
+const SLOW_SAMPLES = 10000;
+
 const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
 
 /** Parses one number field; NaN for anything that is not a plain decimal number. */
@@ -52,10 +55,10 @@ function format(value) {
 function el(tag, attrs = {}, children = []) {
   const node = document.createElement(tag);
   for (const [key, value] of Object.entries(attrs)) {
+    if (value === undefined || value === null || value === false) continue;
     if (key === 'class') node.className = value;
     else if (key === 'text') node.textContent = value;
-    else if (key.startsWith('data-')) node.setAttribute(key, value);
-    else if (value !== undefined && value !== null && value !== false) node.setAttribute(key, value === true ? '' : value);
+    else node.setAttribute(key, value === true ? '' : value);
   }
   for (const child of [].concat(children)) if (child) node.append(child);
   return node;
@@ -63,7 +66,10 @@ function el(tag, attrs = {}, children = []) {
 
 /**
  * Makes a text number input scrubbable: drag sideways to change it by `step` per pixel (Shift: ×10, Alt: ×0.1);
- * a click without a drag focuses it for typing. Arrow keys step it too. Each change fires an `input` event.
+ * a click or tap without a drag focuses it for typing. Arrow keys step it too. Each change fires an `input`
+ * event. On touch, style.css gives the field `touch-action: pan-y`: a vertical swipe scrolls the panel (the
+ * browser then cancels the pointer, which must not focus the field and pop up the keyboard), a sideways one
+ * reaches here and scrubs.
  */
 function scrubbable(input, step) {
   let start = null;
@@ -82,30 +88,37 @@ function scrubbable(input, step) {
     const scale = event.shiftKey ? 10 : event.altKey ? 0.1 : 1;
     setAndFire(input, start.value + dx * step * scale);
   });
-  const end = (event) => {
+  const end = (event, cancelled) => {
     if (!start || event.pointerId !== start.id) return;
     const moved = start.moved;
     start = null;
-    if (!moved) {
+    if (moved) input.dispatchEvent(new Event('change', { bubbles: true }));
+    else if (!cancelled) {
       input.focus();
       input.select();
-    } else input.dispatchEvent(new Event('change', { bubbles: true }));
+    }
   };
-  input.addEventListener('pointerup', end);
-  input.addEventListener('pointercancel', end);
+  input.addEventListener('pointerup', (event) => end(event, false));
+  input.addEventListener('pointercancel', (event) => end(event, true));
   input.addEventListener('keydown', (event) => {
     if (event.key !== 'ArrowUp' && event.key !== 'ArrowDown') return;
     const value = parseNumber(input.value);
     if (!Number.isFinite(value)) return;
     event.preventDefault();
     const scale = event.shiftKey ? 10 : event.altKey ? 0.1 : 1;
-    setAndFire(input, value + (event.key === 'ArrowUp' ? 1 : -1) * step * scale);
+    // An integer field steps by whole numbers: Alt's tenth would be rounded away.
+    const by = input.dataset.integer !== undefined ? Math.max(1, Math.round(step * scale)) : step * scale;
+    setAndFire(input, value + (event.key === 'ArrowUp' ? 1 : -1) * by);
   });
 }
 
 function setAndFire(input, value) {
-  const decimals = Math.max(0, -Math.floor(Math.log10(parseFloat(input.dataset.step) || 1)) + 1);
-  input.value = String(Number(value.toFixed(Math.min(decimals, 6))));
+  if (input.dataset.integer !== undefined) input.value = String(Math.round(value));
+  else {
+    // One decimal more than the step, for Alt's tenth of it.
+    const decimals = Math.max(0, -Math.floor(Math.log10(parseFloat(input.dataset.step) || 1)) + 1);
+    input.value = String(Number(value.toFixed(Math.min(decimals, 6))));
+  }
   input.dispatchEvent(new Event('input', { bubbles: true }));
 }
 
@@ -135,7 +148,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     return el('div', { class: 'field' }, [el('label', { for: id, text: label }), input, message(id)]);
   }
 
-  function numberInput(id, path, step, aria, describedBy = `${id}-message`) {
+  function numberInput(id, path, step, aria, describedBy = `${id}-message`, integer = false) {
     const input = el('input', {
       id,
       name: id,
@@ -145,6 +158,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
       class: 'num',
       'data-testid': id,
       'data-step': String(step),
+      'data-integer': integer ? '' : undefined,
       'aria-label': aria,
       'aria-describedby': describedBy,
     });
@@ -155,8 +169,8 @@ export function createControls(form, { onChange, onPreset, onAction }) {
   }
 
   /** A scalar with a slider and a text box kept in step. */
-  function scalar(id, label, path, { min, max, step, unit = '' }) {
-    const text = numberInput(id, path, step, label);
+  function scalar(id, label, path, { min, max, step, unit = '', integer = false }) {
+    const text = numberInput(id, path, step, label, `${id}-message`, integer);
     const slider = el('input', { type: 'range', min, max, step, id: `${id}-slider`, 'aria-label': `${label} slider`, 'data-testid': `${id}-slider` });
     slider.addEventListener('input', () => {
       text.value = slider.value;
@@ -214,6 +228,17 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     scalar('inertia-z', 'Gzz', 'body.inertia', { min: 0.1, max: 400, step: 0.1 }),
   ]);
 
+  const samplesNote = el('p', {
+    class: 'note',
+    id: 'samples-note',
+    'data-testid': 'samples-note',
+    hidden: true,
+    text: `Above ${SLOW_SAMPLES.toLocaleString('en')} samples every edit re-solves and redraws them all: edits and drags get slow.`,
+  });
+  const syncSamplesNote = () => {
+    samplesNote.hidden = !(num('samples') > SLOW_SAMPLES);
+  };
+
   const endpoint = (prefix, title) =>
     el('fieldset', { class: 'endpoint' }, [
       el('legend', { text: title }),
@@ -237,7 +262,8 @@ export function createControls(form, { onChange, onPreset, onAction }) {
       select('kind', 'kind', KINDS, 'kind'),
       select('method', 'method', METHODS, 'method'),
       select('branch', 'way round', BRANCHES, 'branch'),
-      scalar('samples', 'samples', 'samples', { min: 2, max: 2001, step: 1 }),
+      scalar('samples', 'samples', 'samples', { min: 2, max: 2001, step: 1, integer: true }),
+      samplesNote,
     ]),
     el('fieldset', {}, [
       el('legend', { text: 'Body' }),
@@ -245,7 +271,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
       boxFields,
       inertiaFields,
       scalar('mass', 'mass m', 'body.mass', { min: 0.1, max: 100, step: 0.1 }),
-      el('div', { class: 'field' }, [el('label', { text: 'G' }), inertiaReadout]),
+      el('div', { class: 'field' }, [el('label', { for: 'inertia-readout', text: 'G' }), inertiaReadout]),
     ]),
     endpoint('start', 'Start, t = 0'),
     endpoint('end', 'End, t = 1'),
@@ -260,8 +286,6 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     ]),
   );
 
-  // Numbers scrubbed on the samples field must stay integral.
-  inputs.get('samples').dataset.step = '1';
 
   const bodyMode = inputs.get('body-mode');
   function syncBodyMode() {
@@ -315,6 +339,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     if (event.target === presetSelect) return;
     if (event.target === bodyMode) switchBodyMode();
     if (event.target === inputs.get('kind')) syncKind();
+    if (event.target === inputs.get('samples')) syncSamplesNote();
     presetSelect.value = '';
     presetNote.textContent = '';
     onChange();
@@ -397,6 +422,7 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     previousMode = bodyMode.value;
     syncBodyMode();
     syncKind();
+    syncSamplesNote();
   }
 
   function selectPreset(p) {
@@ -440,14 +466,26 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     }
     if (path.startsWith('body.mass')) return { id: 'mass', message: text };
     const boxIds = ['box-a', 'box-b', 'box-c'];
+    // A moment of a box, G_ii = m/k·(s₁² + s₂²), comes from the mass and two sides: blame the factor furthest
+    // from 1 (the mass at m = 1e15, the sides at b = 1e300), the one that was most likely just changed.
+    const divisor = params.bodyMode === 'box-paper' ? 24 : 12;
+    const sidesOf = (i) => (i >= 0 && i < 3 ? [[0, 1, 2].filter((j) => j !== i)] : [[1, 2], [0, 2], [0, 1]]);
+    const massIsFurthest = (i) => {
+      const squares = Math.max(...sidesOf(i).map((pair) => pair.reduce((sum, j) => sum + params.box[j] ** 2, 0)));
+      return Math.abs(Math.log10(params.mass / divisor)) > Math.abs(Math.log10(squares));
+    };
     if (path.startsWith('body.inertia') && params.bodyMode === 'box-paper') {
-      // The panel computes G from the box (m/24): G_ii comes from the two other sides, so its error is theirs.
+      // The panel computes G from the box (m/24): G_ii comes from the mass and the two other sides.
       const sides = index >= 0 && index < 3 ? [0, 1, 2].filter((i) => i !== index) : [0, 1, 2];
       const names = sides.map((i) => 'abc'[i]);
       const axis = 'xyz'[index];
-      const from = sides.length === 2 ? `G${axis}${axis} = m/24·(${names[0]}² + ${names[1]}²) from ${names.join(' and ')}` : 'G from a, b, c';
+      const formula = sides.length === 2 ? `G${axis}${axis} = m/24·(${names[0]}² + ${names[1]}²)` : 'G = m/24·(…)';
+      if (massIsFurthest(index)) return { id: 'mass', message: `${formula} from the mass m: ${text}` };
+      const from = sides.length === 2 ? `${formula} from ${names.join(' and ')}` : 'G from a, b, c';
       return { id: boxIds[sides[0]], inputs: sides.map((i) => boxIds[i]), message: `${from}: ${text}` };
     }
+    // The package's own box (m/12): an error on the box as a whole is about its moments, so the mass's too.
+    if (path === 'body.box' && params.bodyMode === 'box-physical' && massIsFurthest(-1)) return { id: 'mass', message: text };
     if (path.startsWith('body.box')) {
       const inputsHit = pick(boxIds);
       return { id: inputsHit.length === 1 ? inputsHit[0] : 'box-a', inputs: inputsHit, message: text };
@@ -471,7 +509,12 @@ export function createControls(form, { onChange, onPreset, onAction }) {
   /** Shows the inertia that the body model gives (or the equivalent box in the advanced mode). */
   function showInertia(params) {
     const { bodyMode: mode, box, mass, inertia } = params;
-    const fmt = (v) => (Number.isFinite(v) ? Number(v.toPrecision(4)).toString() : '—');
+    const fmt = (v) => {
+      if (!Number.isFinite(v)) return '—';
+      // Exponent notation far from 1: 8.667e+16, not 86670000000000000.
+      if (v !== 0 && (Math.abs(v) >= 1e6 || Math.abs(v) < 1e-3)) return v.toExponential(3).replace(/\.?0+e/, 'e');
+      return Number(v.toPrecision(4)).toString();
+    };
     if (mode === 'inertia') {
       const eq = equivalentBox(inertia, mass);
       inertiaReadout.textContent = `diag(${inertia.map(fmt).join(', ')}); box ${eq ? eq.map(fmt).join(' × ') : '—'}`;
