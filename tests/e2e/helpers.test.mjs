@@ -3,7 +3,7 @@
 // independent computation.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { angleBetweenQuaternions, largestAngle } from '../../www/src/compare.js';
+import { angleBetweenQuaternions, largestAngle, denseLargestAngle, COMPARE_SAMPLES } from '../../www/src/compare.js';
 import { continuousSigma, energyDensity } from '../../www/src/series.js';
 import { boxInertia, equivalentBox } from '../../www/src/inertia.js';
 import { motionToCsv, CSV_COLUMNS } from '../../www/src/export.js';
@@ -85,6 +85,37 @@ test('largest angle over a motion finds the maximum and its time', () => {
   const { angle, at } = largestAngle(first, second);
   assert.ok(Math.abs(angle - 0.1) < 1e-12, `angle ${angle}`);
   assert.equal(at, 0.5);
+});
+
+test('compare mode looks for the largest angle on its own grid, not at the samples drawn', () => {
+  // Two motions that agree at t = 0 and 1 and differ by 0.1·sin(πt) about x in between.
+  const motion = (deviation, n) => {
+    const times = Float64Array.from({ length: n }, (_, k) => k / (n - 1));
+    const quaternions = new Float64Array(4 * n);
+    times.forEach((t, k) => quaternions.set(quaternion([1, 0, 0], deviation * Math.sin(Math.PI * t)), 4 * k));
+    return { times, quaternions };
+  };
+  const entries = [0, 0.1].map((deviation) => ({ problem: { deviation, samples: 2 }, motion: motion(deviation, 2) }));
+  const asked = [];
+  const solve = (problem) => {
+    asked.push(problem.samples);
+    return motion(problem.deviation, problem.samples);
+  };
+  const largest = denseLargestAngle(entries, solve);
+  assert.deepEqual(asked, [COMPARE_SAMPLES, COMPARE_SAMPLES]);
+  assert.ok(Math.abs(largest.angle - 0.1) < 1e-12, `angle ${largest.angle}`);
+  assert.equal(largest.at, 0.5);
+  assert.equal(largest.atSamples, false);
+  // Already on the grid: no second solve.
+  asked.length = 0;
+  denseLargestAngle([0, 0.1].map((deviation) => ({ problem: {}, motion: motion(deviation, COMPARE_SAMPLES) })), solve);
+  assert.deepEqual(asked, []);
+  // When the solve on the grid fails, the samples drawn, and said so.
+  const fallback = denseLargestAngle(entries, () => {
+    throw new Error('not converged');
+  });
+  assert.equal(fallback.atSamples, true);
+  assert.ok(fallback.angle < 1e-12);
 });
 
 test('σ(t) is unwrapped onto one continuous branch through the half turn', () => {

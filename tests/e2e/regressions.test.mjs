@@ -168,3 +168,96 @@ test('regression: number fields clipped six digits (0.523599 showed as 0.5235), 
     assert.equal(await page.getByTestId('samples-note').isVisible(), false);
   });
 });
+
+test('regression: the measure button worked once (its result replaced it)', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    for (let i = 0; i < 2; i++) {
+      // The second result must be new, not the first one left standing.
+      if (i > 0) {
+        await page.getByTestId('readout-measured').evaluate((node) => {
+          node.textContent = '';
+        });
+      }
+      await page.getByTestId('measure').click();
+      assert.match(await text(page, 'readout-measured'), /^relaxation \d+\.\d+ ms median, \d+\.\d+ ms mean of \d+/, `measurement ${i + 1}`);
+      assert.equal(await page.getByTestId('measure').count(), 1, `no measure button after measurement ${i + 1}`);
+    }
+  });
+});
+
+test('regression: compare mode took the largest angle at the samples only (3.89e-16 rad at 2 samples of fig. 3)', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    const dense = number(await text(page, 'readout-largest-angle'));
+    assert.ok(Math.abs(dense - 0.146) < 0.001, `at 201 samples: ${dense}`);
+    for (const samples of [2, 3, 50]) {
+      await setField(page, 'samples', samples);
+      const angle = number(await text(page, 'readout-largest-angle'));
+      assert.ok(Math.abs(angle - dense) < 1e-6, `${samples} samples: ${angle}, ${dense} at 201`);
+    }
+  });
+});
+
+test('regression: compare mode showed nothing new when one method could not run (minimum acceleration of the slab, the long way)', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    const drawn = () => page.evaluate(() => window.se3demo.motions.map((m) => `${m.method} ${m.kind}`));
+    // The relaxation's minimum acceleration needs G = αI: the projection alone, solid, and a note.
+    await choose(page, 'kind', 'minimum-acceleration');
+    assert.deepEqual(await drawn(), ['projection minimum-acceleration']);
+    assert.equal(await state(page), 'warning');
+    assert.match(await text(page, 'status'), /not drawn: relaxation: .*G = αI/);
+    assert.match(await text(page, 'readout-not-drawn'), /^relaxation: does not apply here/);
+    assert.match(await text(page, 'readout-method'), /projection/);
+    assert.ok(shareOfHue(await canvasPixels(page, 'regression-compare-projection.png'), ...CYAN) > 0.002, 'the projection is not drawn solid');
+    assert.equal(await page.locator('.field-message:not(:empty)').count(), 0, 'a field shows an error');
+    // The projection has no long way round: the relaxation alone.
+    await choose(page, 'kind', 'geodesic');
+    await choose(page, 'branch', 'long');
+    assert.deepEqual(await drawn(), ['relaxation geodesic']);
+    assert.match(await text(page, 'status'), /not drawn: projection: branch/);
+    assert.match(await text(page, 'readout-branch'), /long/);
+    await choose(page, 'branch', 'cheaper');
+    assert.deepEqual(await drawn(), ['relaxation geodesic', 'projection geodesic']);
+    assert.equal(await state(page), 'ok');
+  });
+});
+
+test('regression: "median of 2" showed the larger figure', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    // Edits until an even number of figures is recorded (the preset's own re-solve may or may not be in).
+    for (let i = 0; (await page.evaluate(() => window.se3demo.frameMs.length)) % 2 === 1 || i === 0; i++) {
+      await setField(page, 'box-a', 2 + 0.1 * (i + 1));
+    }
+    const figures = await page.evaluate(() => window.se3demo.frameMs.slice(-30).sort((a, b) => a - b));
+    const n = figures.length;
+    const median = (figures[n / 2 - 1] + figures[n / 2]) / 2;
+    const ms = (v) => `${v < 10 ? v.toFixed(2) : v.toFixed(1)} ms`;
+    assert.match(await text(page, 'readout-frame-ms'), new RegExp(`\\(median ${ms(median).replace('.', '\\.')} of ${n}\\)$`));
+  });
+});
+
+test('regression: the aria-live status line changed on every frame of a drag', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await choose(page, 'method', 'relaxation');
+    const live = () => text(page, 'status-live');
+    const before = await live();
+    assert.equal(before, await text(page, 'status'));
+    const slider = page.getByTestId('box-a-slider');
+    const box = await slider.boundingBox();
+    await page.mouse.move(box.x + 4, box.y + box.height / 2);
+    await page.mouse.down();
+    const seen = new Set();
+    for (let i = 1; i <= 6; i++) {
+      await page.mouse.move(box.x + 4 + i * 8, box.y + box.height / 2);
+      await settle(page);
+      seen.add(await text(page, 'status'));
+      assert.equal(await live(), before, 'the live region changed during the drag');
+    }
+    assert.ok(seen.size > 1, 'the drag did not change the status line');
+    await page.mouse.up();
+    await settle(page);
+    assert.equal(await live(), await text(page, 'status'), 'the live region did not catch up when the drag ended');
+    assert.notEqual(await live(), before);
+  });
+});

@@ -26,3 +26,24 @@ export function largestAngle(first, second) {
   }
   return { angle: max, at };
 }
+
+/**
+ * The times on which compare mode looks for the largest angle, whatever the samples drawn: at 2 samples the two
+ * motions meet only at their ends, where they agree.
+ */
+export const COMPARE_SAMPLES = 201;
+
+/**
+ * The largest angle between the first two entries' motions ({ problem, motion }) on COMPARE_SAMPLES times: the
+ * motions themselves when they have that many samples, else the same problems solved again with that many
+ * (`solve` is the package's). When such a solve fails, the drawn samples, flagged `atSamples`.
+ */
+export function denseLargestAngle([first, second], solve) {
+  const dense = (entry) =>
+    entry.motion.times.length === COMPARE_SAMPLES ? entry.motion : solve({ ...entry.problem, samples: COMPARE_SAMPLES });
+  try {
+    return { ...largestAngle(dense(first), dense(second)), samples: COMPARE_SAMPLES, atSamples: false };
+  } catch {
+    return { ...largestAngle(first.motion, second.motion), samples: first.motion.times.length, atSamples: true };
+  }
+}

@@ -6,17 +6,17 @@ import { createControls } from './controls.js';
 import { preset, defaultPresetId } from './presets.js';
 import { buildProblem, drawnBox } from './problem.js';
 import { boxInertia } from './inertia.js';
-import { loadSolver, timedSolve, measure, describeError } from './solver.js';
+import { loadSolver, timedSolve, measure, describeError, solve } from './solver.js';
 import { createStage } from './scene.js';
 import { createMotionView, cssColourOf } from './motion-view.js';
 import { createPlayback } from './playback.js';
 import { createPlots } from './plots.js';
 import { createReadout } from './readout.js';
-import { largestAngle } from './compare.js';
+import { denseLargestAngle } from './compare.js';
 import { createStatus } from './status.js';
 import { motionToJson, motionToCsv, motionToGlb, download } from './export.js';
 
-const status = createStatus(document.getElementById('status'));
+const status = createStatus(document.getElementById('status'), document.getElementById('status-live'));
 const query = new URLSearchParams(location.search);
 
 /** Read-only figures for the end-to-end tests and for the curious (window.se3demo in the console). */
@@ -101,6 +101,11 @@ async function main() {
   document.getElementById('controls').addEventListener('change', () => {
     relayout = true;
   });
+  // A drag re-solves every frame: screen readers hear the status once it ends.
+  document.getElementById('controls').addEventListener('pointerdown', (event) => {
+    if (event.target.matches('input')) status.hold(true);
+  });
+  for (const type of ['pointerup', 'pointercancel']) window.addEventListener(type, () => status.hold(false));
 
   function showLegend(methods) {
     const item = (colour, text, cls = '') => `<span class="item"><span class="swatch ${cls}" style="background:${colour}"></span>${text}</span>`;
@@ -112,34 +117,44 @@ async function main() {
     ].join('');
   }
 
-  /** Solves the panel's problem; on any error shows it beside its field and keeps the last good motion. */
+  /** Shows a rejected problem: messages beside the fields, the last good motion kept. */
+  function reject(errors) {
+    controls.showErrors(errors);
+    status.error(`${errors[0].message} — showing the last good motion`);
+    stats.rejected++;
+  }
+
+  /**
+   * Solves the panel's problem; on any error shows it beside its field and keeps the last good motion. In compare
+   * mode a method that cannot take this problem (the relaxation's minimum acceleration needs G = αI, the
+   * projection has no long way round) leaves the other one drawn, with a note; bad input fails both.
+   */
   function solveNow() {
     const { params, errors } = controls.read();
     controls.showInertia(params);
     if (errors.length) {
-      controls.showErrors(errors);
-      status.error(`${errors[0].message} — showing the last good motion`);
-      stats.rejected++;
+      reject(errors);
       return false;
     }
     const methods = params.method === 'compare' ? ['relaxation', 'projection'] : [params.method];
     const entries = [];
+    const failures = [];
     for (const method of methods) {
       const problem = buildProblem(params, method);
       try {
         entries.push({ problem, ...timedSolve(problem) });
       } catch (error) {
-        const { field, message, known } = describeError(error);
-        // In compare mode, say which method failed, unless the input itself is at fault (both would say so).
-        const shown = methods.length > 1 && error.code !== 'invalid-input' ? `${method}: ${message}` : message;
-        const placed = controls.errorFor(field, shown, params);
-        controls.showErrors([placed]);
-        status.error(`${placed.message} — showing the last good motion`);
-        stats.rejected++;
-        // An error without a field path is not a validation message but a bug: let it be seen.
-        if (!known) console.error(error);
-        return false;
+        failures.push({ method, error, code: error?.code, ...describeError(error) });
       }
+    }
+    const fatal = failures.find((f) => f.code === 'invalid-input' || !f.known) ?? (entries.length === 0 ? failures[0] : null);
+    if (fatal) {
+      // In compare mode, say which method failed, unless the input itself is at fault (both would say so).
+      const shown = methods.length > 1 && fatal.code !== 'invalid-input' ? `${fatal.method}: ${fatal.message}` : fatal.message;
+      reject([controls.errorFor(fatal.field, shown, params)]);
+      // An error without a field path is not a validation message but a bug: let it be seen.
+      if (!fatal.known) console.error(fatal.error);
+      return false;
     }
     controls.clearErrors();
     const dims = drawnBox(params) ?? [1, 1, 1];
@@ -151,18 +166,23 @@ async function main() {
     const t2 = performance.now();
     stats.breakdown = { solve: entries.reduce((sum, e) => sum + e.ms, 0), scene: t1 - t0, plots: t2 - t1 };
     showLegend(motions.map((m) => m.method));
+    const f = motions[0].kind === 'minimum-acceleration' ? 'L_a' : 'E';
     if (entries.length === 2) {
-      const largest = largestAngle(motions[0], motions[1]);
+      const largest = denseLargestAngle(entries, solve);
       readout.compare({ relaxation: entries[0], projection: entries[1], largest });
-      const f = motions[0].kind === 'minimum-acceleration' ? 'L_a' : 'E';
       status.ok(
         `${motions[0].kind}: relaxation ${f} = ${motions[0].energy.toPrecision(6)}, projection ${f} = ${motions[1].energy.toPrecision(6)}, ` +
           `largest angle between them ${largest.angle.toPrecision(3)} rad`,
       );
     } else {
-      readout.single(entries[0]);
-      const f = motions[0].kind === 'minimum-acceleration' ? 'L_a' : 'E';
-      status.ok(`${motions[0].kind} by ${motions[0].method}: ${f} = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`);
+      const failure = failures[0] ?? null;
+      readout.single(entries[0], failure);
+      const summary = `${motions[0].kind} by ${motions[0].method}: ${f} = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`;
+      if (failure) {
+        status.warn(`${summary}; not drawn: ${failure.method}: ${failure.message}`);
+      } else {
+        status.ok(summary);
+      }
     }
     current = { params, entries, dims };
     stats.solves++;
@@ -270,7 +290,9 @@ async function main() {
         if (stats.frameMs.length > 500) stats.frameMs.shift();
         // The last edit's figure and the median of recent ones (a single frame can catch a GC pause).
         const recent = stats.frameMs.slice(-30).sort((a, b) => a - b);
-        readout.frame(elapsed, recent[recent.length >> 1], recent.length);
+        const middle = recent.length >> 1;
+        const median = recent.length % 2 ? recent[middle] : (recent[middle - 1] + recent[middle]) / 2;
+        readout.frame(elapsed, median, recent.length);
       }
     }
   }

@@ -23,6 +23,16 @@ function row(label, value, id, title, minor = true) {
 
 const moreButton = '<button type="button" class="more" data-testid="readout-more" aria-expanded="false">more</button>';
 
+// The result goes beside the button, not in its place, so that it can be pressed again.
+const measureRow = () =>
+  `<tr class="minor" title="median of many solves of this problem"><th>measured</th><td><button type="button" data-testid="measure">measure</button> <span data-testid="readout-measured"></span></td></tr>`;
+
+/** A method that could not solve the problem in compare mode: the reason in full in the title and the status line. */
+const notDrawnRow = (failure) =>
+  failure
+    ? `<tr title="${failure.message.replaceAll('"', '&quot;')}"><th>not drawn</th><td data-testid="readout-not-drawn">${failure.method}: ${failure.code === 'not-converged' ? 'did not converge' : 'does not apply here'} (see the status line)</td></tr>`
+    : '';
+
 export function createReadout(node) {
   let frameCell = null;
   let measureCell = null;
@@ -47,11 +57,13 @@ export function createReadout(node) {
   }
 
   return {
-    single(entry) {
+    /** One motion; `failure` ({ method, code, message }) names the other method of compare mode when it failed. */
+    single(entry, failure = null) {
       const { motion, ms: solveMs } = entry;
       const swatch = `<span class="swatch" style="background:${cssColourOf(motion.method)}"></span>`;
       render(`<table>
         ${row('method', `${swatch}${motion.method}`, 'method', '', false)}
+        ${notDrawnRow(failure)}
         ${row('kind', motion.kind, 'kind')}
         ${row(functionalLabel(motion.kind), fmt(motion.energy, 6), 'energy', functionalTitle(motion.kind), false)}
         ${row('branch', motion.branch ?? '—', 'branch', 'short or long way round to the end rotation')}
@@ -60,7 +72,7 @@ export function createReadout(node) {
         ${row('samples', motion.times.length, 'samples')}
         ${row('solve', ms(solveMs), 'solve-ms', 'one solve() call, timed in this page', false)}
         ${row('solve + redraw', '—', 'frame-ms', 'solve, scene and plot update, and render submission')}
-        ${row('measured', '<button type="button" data-testid="measure">measure</button>', 'measured', 'median of many solves of this problem')}
+        ${measureRow()}
       </table>${moreButton}`);
     },
     compare({ relaxation, projection, largest }) {
@@ -74,10 +86,10 @@ export function createReadout(node) {
         <tr class="minor"><th>branch</th><td data-testid="readout-branch">${relaxation.motion.branch ?? '—'}</td><td>${projection.motion.branch ?? '—'}</td></tr>
       </table>
       <table>
-        ${row('largest angle', `<b>${fmt(largest.angle, 3)} rad</b> = ${fmt((largest.angle * 180) / Math.PI, 3)}° at t = ${largest.at.toFixed(3)}`, 'largest-angle', 'max over the samples of the angle of R_relaxationᵀ R_projection', false)}
+        ${row(largest.atSamples ? 'largest angle at the samples' : 'largest angle', `<b>${fmt(largest.angle, 3)} rad</b> = ${fmt((largest.angle * 180) / Math.PI, 3)}° at t = ${largest.at.toFixed(3)}`, 'largest-angle', largest.atSamples ? 'max over the samples of the angle of R_relaxationᵀ R_projection' : `max of the angle of R_relaxationᵀ R_projection over ${largest.samples} times in [0, 1], whatever the samples drawn`, false)}
         ${row('kind', relaxation.motion.kind, 'kind')}
         ${row('solve + redraw', '—', 'frame-ms', 'both solves, scene and plot update, and render submission')}
-        ${row('measured', '<button type="button" data-testid="measure">measure</button>', 'measured', 'median of many solves of this problem')}
+        ${measureRow()}
       </table>${moreButton}`);
     },
     frame(value, median, count) {

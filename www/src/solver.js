@@ -2,6 +2,8 @@
 // of the problem format) and a `field: reason` message; anything else is reported as a bug, not hidden.
 import { init, solve } from 'se3-motion';
 
+export { solve };
+
 export async function loadSolver() {
   await init();
 }
