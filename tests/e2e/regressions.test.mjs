@@ -261,3 +261,85 @@ test('regression: the aria-live status line changed on every frame of a drag', a
     assert.notEqual(await live(), before);
   });
 });
+
+/** A .glb's JSON and binary chunks. */
+function parseGlb(glb) {
+  assert.equal(glb.toString('ascii', 0, 4), 'glTF');
+  const jsonLength = glb.readUInt32LE(12);
+  const gltf = JSON.parse(glb.toString('utf8', 20, 20 + jsonLength));
+  const binStart = 20 + jsonLength + 8;
+  return { gltf, bin: glb.subarray(binStart, binStart + glb.readUInt32LE(20 + jsonLength)) };
+}
+
+/** The float values of an accessor. */
+function accessorValues({ gltf, bin }, index) {
+  const accessor = gltf.accessors[index];
+  const view = gltf.bufferViews[accessor.bufferView];
+  const width = { SCALAR: 1, VEC3: 3, VEC4: 4 }[accessor.type];
+  const offset = (view.byteOffset ?? 0) + (accessor.byteOffset ?? 0);
+  return Array.from(new Float32Array(bin.buffer.slice(bin.byteOffset + offset, bin.byteOffset + offset + 4 * width * accessor.count)));
+}
+
+/** Rotates v by the unit quaternion [x, y, z, w]. */
+function rotate([x, y, z, w], v) {
+  const u = [x, y, z];
+  const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+  const t = cross(u, v).map((c) => 2 * c);
+  const ut = cross(u, t);
+  return v.map((c, i) => c + w * t[i] + ut[i]);
+}
+
+test('regression: exports: the glTF lay on its side (z-up), compare mode exported the relaxation silently, bad input exported the last good motion', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    const grab = async (action) => {
+      const [download] = await Promise.all([page.waitForEvent('download'), page.getByTestId(`action-${action}`).click()]);
+      const chunks = [];
+      for await (const chunk of await download.createReadStream()) chunks.push(chunk);
+      return { name: download.suggestedFilename(), data: Buffer.concat(chunks) };
+    };
+    assert.match(await text(page, 'export-note'), /the exports hold the relaxation, the solid body/);
+    const glb = await grab('export-gltf');
+    assert.match(glb.name, /relaxation/);
+    const parsed = parseGlb(glb.data);
+    const { gltf } = parsed;
+    const channel = gltf.animations[0].channels.find((c) => c.target.path === 'translation');
+    const sampler = gltf.animations[0].samplers[channel.sampler];
+    const parent = gltf.nodes.find((n) => n.children?.includes(channel.target.node));
+    assert.ok(parent?.rotation, 'the body has no rotated root');
+    // y-up: the end position (8, 10, 12) of the z-up demo is (8, 12, −10), reached at 1 s (real time).
+    const positions = accessorValues(parsed, sampler.output);
+    const end = rotate(parent.rotation, positions.slice(-3));
+    [8, 12, -10].forEach((v, i) => assert.ok(Math.abs(end[i] - v) < 1e-4, `end position ${end} in y-up`));
+    assert.equal(accessorValues(parsed, sampler.input).at(-1), 1);
+
+    await setField(page, 'mass', '-1');
+    for (const action of ['export-json', 'export-csv', 'export-gltf', 'export-problem']) {
+      assert.equal(await page.getByTestId(`action-${action}`).isDisabled(), true, `${action} enabled with bad input`);
+    }
+    assert.match(await text(page, 'export-note'), /error/);
+    await setField(page, 'mass', '12');
+    assert.equal(await page.getByTestId('action-export-json').isDisabled(), false);
+    await choose(page, 'method', 'projection');
+    assert.equal(await text(page, 'export-note'), '');
+    assert.match((await grab('export-json')).name, /projection/);
+  });
+});
+
+test('regression: playback at "1×" took four seconds for one unit of time', async () => {
+  await onPage({ hash: 'paper-fig-3' }, async (page) => {
+    await setRange(page, 'scrubber', 0);
+    // Playwright's clock: time moves only when the test says, so the figure is exact, not timed.
+    await page.clock.install();
+    await page.clock.pauseAt(Date.now() + 10000);
+    await page.getByTestId('speed').selectOption('1');
+    assert.equal((await page.getByTestId('speed').locator('option:checked').textContent()).trim(), '1×');
+    await page.getByTestId('play').click();
+    await page.clock.runFor(100);
+    const from = number(await text(page, 'time'));
+    await page.clock.runFor(500);
+    const to = number(await text(page, 'time'));
+    assert.ok(Math.abs(to - from - 0.5) < 0.02, `0.5 s at 1× moved t by ${to - from}`);
+    await page.getByTestId('play').click();
+    await page.clock.resume();
+  });
+});

@@ -251,6 +251,14 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     return node;
   };
 
+  const exportButtons = [
+    button('export-json', 'JSON', 'the result format, as the CLI prints it'),
+    button('export-csv', 'CSV', 'one row per sample'),
+    button('export-gltf', 'glTF', 'the animated body (.glb, GLTFExporter + AnimationClip), y-up as glTF wants'),
+    button('export-problem', 'problem', 'the problem JSON, for the CLI or solve()'),
+  ];
+  const exportNote = el('p', { class: 'note', id: 'export-note', 'data-testid': 'export-note' });
+
   form.append(
     el('fieldset', {}, [
       el('legend', { text: 'Preset' }),
@@ -277,12 +285,8 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     endpoint('end', 'End, t = 1'),
     el('fieldset', {}, [
       el('legend', { text: 'Export the current motion' }),
-      el('div', { class: 'buttons' }, [
-        button('export-json', 'JSON', 'the result format, as the CLI prints it'),
-        button('export-csv', 'CSV', 'one row per sample'),
-        button('export-gltf', 'glTF', 'the animated body (.glb, GLTFExporter + AnimationClip)'),
-        button('export-problem', 'problem', 'the problem JSON, for the CLI or solve()'),
-      ]),
+      el('div', { class: 'buttons' }, exportButtons),
+      exportNote,
     ]),
   );
 
@@ -524,7 +528,13 @@ export function createControls(form, { onChange, onPreset, onAction }) {
     }
   }
 
+  /** Enables the export buttons, or disables them (while the panel shows an error), with a note under them. */
+  function setExports(enabled, note) {
+    for (const node of exportButtons) node.disabled = !enabled;
+    exportNote.textContent = note;
+  }
+
   syncBodyMode();
   syncKind();
-  return { read, write, selectPreset, showErrors, clearErrors, errorFor, showInertia, inputs };
+  return { read, write, selectPreset, showErrors, clearErrors, errorFor, showInertia, setExports, inputs };
 }

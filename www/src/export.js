@@ -1,9 +1,9 @@
 // Export of the current motion: JSON in the result format (as the CLI prints it), CSV with one row per
 // sample, the problem itself, and a glTF binary of the animated body (GLTFExporter + an AnimationClip whose
-// keyframes are the solver's samples, so any glTF viewer replays the exact motion).
+// keyframes are the solver's samples, so any glTF viewer replays the exact motion, in real time: one unit of
+// the problem's time is one second).
 import * as THREE from 'three';
 import { GLTFExporter } from 'three/addons/exporters/GLTFExporter.js';
-import { SECONDS_PER_UNIT } from './playback.js';
 import { colourOf } from './motion-view.js';
 
 const ARRAY_FIELDS = ['times', 'poses', 'positions', 'quaternions', 'rotationVectors', 'angularVelocities', 'velocities'];
@@ -62,10 +62,16 @@ export function motionToGlb(motion, dims) {
   square.name = 'face-square';
   square.position.set(dims[0] * 0.22, dims[1] * 0.22, dims[2] / 2 + Math.max(...dims) * 0.002);
   body.add(box, square);
-  scene.add(body);
+  // The demo is z-up, glTF 2.0 is y-up: a root node turns z into y (a pose's (x, y, z) is (x, z, −y) there),
+  // so that viewers show the body standing as it does here. The animation stays on the body, in z-up terms.
+  const root = new THREE.Group();
+  root.name = 'z-up';
+  root.rotation.x = -Math.PI / 2;
+  root.add(body);
+  scene.add(root);
 
   const n = motion.times.length;
-  const times = Float32Array.from(motion.times, (t) => t * SECONDS_PER_UNIT);
+  const times = Float32Array.from(motion.times);
   // glTF interpolates quaternions linearly (normalized): keep consecutive keys in one hemisphere.
   const quaternions = Float32Array.from(motion.quaternions);
   for (let k = 1; k < n; k++) {
@@ -73,7 +79,7 @@ export function motionToGlb(motion, dims) {
     for (let i = 0; i < 4; i++) dot += quaternions[4 * k + i] * quaternions[4 * k - 4 + i];
     if (dot < 0) for (let i = 0; i < 4; i++) quaternions[4 * k + i] *= -1;
   }
-  const clip = new THREE.AnimationClip(`${motion.kind} (${motion.method})`, SECONDS_PER_UNIT, [
+  const clip = new THREE.AnimationClip(`${motion.kind} (${motion.method})`, 1, [
     new THREE.VectorKeyframeTrack('body.position', times, Float32Array.from(motion.positions)),
     new THREE.QuaternionKeyframeTrack('body.quaternion', times, quaternions),
   ]);

@@ -117,10 +117,11 @@ async function main() {
     ].join('');
   }
 
-  /** Shows a rejected problem: messages beside the fields, the last good motion kept. */
+  /** Shows a rejected problem: messages beside the fields, the last good motion kept, the exports disabled. */
   function reject(errors) {
     controls.showErrors(errors);
     status.error(`${errors[0].message} — showing the last good motion`);
+    controls.setExports(false, 'The panel shows an error: fix it to export (the view still shows the last good motion).');
     stats.rejected++;
   }
 
@@ -174,14 +175,17 @@ async function main() {
         `${motions[0].kind}: relaxation ${f} = ${motions[0].energy.toPrecision(6)}, projection ${f} = ${motions[1].energy.toPrecision(6)}, ` +
           `largest angle between them ${largest.angle.toPrecision(3)} rad`,
       );
+      controls.setExports(true, `Compare mode: the exports hold the ${motions[0].method}, the solid body.`);
     } else {
       const failure = failures[0] ?? null;
       readout.single(entries[0], failure);
       const summary = `${motions[0].kind} by ${motions[0].method}: ${f} = ${motions[0].energy.toPrecision(6)}, ${motions[0].times.length} samples in ${entries[0].ms.toFixed(2)} ms`;
       if (failure) {
         status.warn(`${summary}; not drawn: ${failure.method}: ${failure.message}`);
+        controls.setExports(true, `Compare mode: only the ${motions[0].method} could solve this; the exports hold it.`);
       } else {
         status.ok(summary);
+        controls.setExports(true, '');
       }
     }
     current = { params, entries, dims };
@@ -207,6 +211,7 @@ async function main() {
     fitPending = true;
   }
 
+  // The drawn motion, or in compare mode the solid one (the panel's export note says which).
   function act(name) {
     if (!current) return;
     const { motion, problem } = current.entries[0];

@@ -1,15 +1,15 @@
 // Playback of the motion over t in [0, 1]: play/pause, a scrubber, speed, loop, and the strip-of-frames mode.
-// At 1× the unit time interval plays in SECONDS_PER_UNIT seconds.
-export const SECONDS_PER_UNIT = 4;
+// The velocities are per unit of the problem's time, so 1× is real time: t runs from 0 to 1 in one second.
+// The default, 1/4×, takes four.
 
 export function createPlayback(host, { onTime, onStrip }) {
   host.innerHTML = `
     <button type="button" id="play" data-testid="play" aria-label="play" title="play / pause (space)">▶</button>
     <input type="range" id="scrubber" data-testid="scrubber" min="0" max="1" step="0.001" value="0" aria-label="time" />
     <output id="time" data-testid="time">t = 0.000</output>
-    <label>speed <select id="speed" data-testid="speed">
-      <option value="0.25">0.25×</option><option value="0.5">0.5×</option><option value="1" selected>1×</option>
-      <option value="2">2×</option><option value="4">4×</option></select></label>
+    <label title="1× is real time: t from 0 to 1 in one second, one unit of the problem's time">speed <select id="speed" data-testid="speed">
+      <option value="0.0625">1/16×</option><option value="0.125">1/8×</option><option value="0.25" selected>1/4×</option>
+      <option value="0.5">1/2×</option><option value="1">1×</option></select></label>
     <label><input type="checkbox" id="loop" data-testid="loop" checked /> loop</label>
     <label title="several snapshots along the path at once, like the paper's figure 4"><input type="checkbox" id="strip" data-testid="strip" /> strip</label>
     <label class="frames">frames <input type="number" id="strip-frames" data-testid="strip-frames" min="2" max="24" value="6" /></label>`;
@@ -67,7 +67,7 @@ export function createPlayback(host, { onTime, onStrip }) {
         last = now;
         return false;
       }
-      const dt = ((now - last) / 1000) * (parseFloat(speed.value) / SECONDS_PER_UNIT);
+      const dt = ((now - last) / 1000) * parseFloat(speed.value);
       last = now;
       let next = t + dt;
       if (next >= 1) {
