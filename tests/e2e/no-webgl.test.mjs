@@ -34,3 +34,16 @@ test('without WebGL the page explains it and still solves, plots and validates',
     await context.close();
   }
 });
+
+test('regression: without WebGL the legend and the orbit hint still showed', async () => {
+  const { page, context } = await openDemo(browser, { hash: 'paper-fig-3' });
+  try {
+    assert.equal(await page.locator('#legend').isVisible(), false, 'the legend of a view that is not there');
+    // What the hint shows (innerText: hidden parts left out): how to play, not how to orbit.
+    const hint = await page.locator('.hint').innerText();
+    assert.doesNotMatch(hint, /orbit|frames the motion/, 'the orbit hint of a view that is not there');
+    assert.match(hint, /Space/);
+  } finally {
+    await context.close();
+  }
+});

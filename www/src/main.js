@@ -72,6 +72,11 @@ async function main() {
   const readoutNode = document.getElementById('readout');
   // Framing keeps the motion clear of the overlays on the view.
   const { stage, view, webgl } = createScene(document.getElementById('viewport'), [readoutNode, legend]);
+  if (!webgl) {
+    // Nothing to key or to orbit.
+    legend.hidden = true;
+    document.getElementById('hint-view').hidden = true;
+  }
   stats.screenBoxes = (times) => view.screenBoxes(times);
   const readout = createReadout(readoutNode);
   const plots = createPlots(document.getElementById('plot-sigma'), document.getElementById('plot-energy'), {
