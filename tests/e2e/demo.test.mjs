@@ -1,14 +1,17 @@
 // The demo in headless Chromium, against the built www/dist: the acceptance checks of issue 4.
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
+  AMBER,
+  browserForFile,
+  CYAN,
   canvasPixels,
   choose,
   colourStats,
   difference,
-  launch,
+  number,
   resultsDir,
   save,
   setField,
@@ -17,28 +20,9 @@ import {
   shareOfHue,
   solves,
   text,
-  withPage,
 } from './harness.mjs';
 
-// Hue bands of the method colours (relaxation amber #f29e4c ≈ 30°, projection cyan #4cc3ff ≈ 200°); no
-// other element of the scene (grid, axes, path gradient, ghosts) has these hues.
-const AMBER = [18, 42];
-const CYAN = [188, 208];
-
-let browser;
-before(async () => {
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-});
-
-const onPage = (options, body) => withPage(browser, options, body);
-
-const number = (s) => {
-  const match = String(s).match(/[-+]?\d*\.?\d+(e[-+]?\d+)?/i);
-  return match ? Number(match[0]) : NaN;
-};
+const onPage = browserForFile();
 
 test('loads with no console errors and draws a non-blank, many-coloured canvas', async () => {
   await onPage({}, async (page, { wasm }) => {

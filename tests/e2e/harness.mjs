@@ -4,6 +4,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { inflateSync } from 'node:zlib';
+import { after, before } from 'node:test';
 import { chromium } from 'playwright-core';
 
 export const baseUrl = process.env.E2E_BASE_URL;
@@ -20,6 +21,26 @@ const FLAGS = [
   '--use-angle=swiftshader',
   '--enable-unsafe-swiftshader',
 ];
+
+// Hue bands of the method colours (relaxation amber #f29e4c ≈ 30°, projection cyan #4cc3ff ≈ 200°); no
+// other element of the scene (grid, axes, path gradient, ghosts) has these hues.
+export const AMBER = [18, 42];
+export const CYAN = [188, 208];
+
+/** The first number in a readout's text, NaN if none. */
+export const number = (s) => Number(String(s).match(/[-+]?\d*\.?\d+(e[-+]?\d+)?/i)?.[0] ?? NaN);
+
+/** One browser for a test file (launched before its tests, closed after): `onPage(options, body)`. */
+export function browserForFile(extraFlags = []) {
+  let browser;
+  before(async () => {
+    browser = await launch(extraFlags);
+  });
+  after(async () => {
+    await browser?.close();
+  });
+  return (options, body) => withPage(browser, options, body);
+}
 
 export async function launch(extraFlags = []) {
   return chromium.launch({ executablePath: process.env.E2E_CHROMIUM ?? '/usr/bin/chromium', args: [...FLAGS, ...extraFlags] });

@@ -2,23 +2,25 @@
 // demo as it was before the fix. (The layout one, the readout over the body at 901–1150 px, is
 // the layout test of demo.test.mjs.)
 import assert from 'node:assert/strict';
-import { after, before, test } from 'node:test';
-import { canvasPixels, choose, launch, setAndCommit, setField, setRange, settle, shareOfHue, solves, text, withPage } from './harness.mjs';
+import { test } from 'node:test';
+import {
+  AMBER,
+  browserForFile,
+  CYAN,
+  canvasPixels,
+  choose,
+  number,
+  setAndCommit,
+  setField,
+  setRange,
+  settle,
+  shareOfHue,
+  solves,
+  text,
+} from './harness.mjs';
 
-const AMBER = [18, 42];
-const CYAN = [188, 208];
-
-let browser;
-before(async () => {
-  browser = await launch();
-});
-after(async () => {
-  await browser?.close();
-});
-
-const onPage = (options, body) => withPage(browser, options, body);
+const onPage = browserForFile();
 const state = (page) => page.getByTestId('status').getAttribute('data-state');
-const number = (s) => Number(String(s).match(/[-+]?\d*\.?\d+(e[-+]?\d+)?/i)?.[0] ?? NaN);
 
 /** The drawn bodies' screen rectangles at `times` lie in the view, each at least `min` px across. */
 async function assertInView(page, times, where, min = 0) {
