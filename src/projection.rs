@@ -121,9 +121,10 @@ const NEEDLE_RATIO: f64 = 4.0 * f64::EPSILON;
 /// peak (of width 1/|ω| at the end) was missed by 17 orders of magnitude.
 const MAX_PROJECTED_SPIN: f64 = 1e6;
 
-/// W = ½tr(G)I − G divided by its largest entry, and that entry. The projection does not depend on W's scale, but the polar
-/// Newton steps' cubic products underflow for moments near 1e-100 and below
-/// (the poses then missed both ends) and overflow for huge ones.
+/// W = ½tr(G)I − G divided by its largest entry, and that entry. The
+/// projection does not depend on W's scale, but the polar Newton steps' cubic
+/// products underflow for moments near 1e-100 and below (the poses then missed
+/// both ends) and overflow for huge ones.
 ///
 /// Errors: `Unsupported` on `body.inertia` where W has rank 1 to within
 /// [`NEEDLE_RATIO`] (a needle: one moment 0 beside two equal ones), since R(t)
@@ -155,7 +156,9 @@ impl Projection {
     /// boundary rotation that is not a rotation matrix; on `end.rotation` when
     /// R(0)ᵀR(1) is within 1e-6 rad of a half-turn. M(t) = R(0)((1 − t)I + tR(0)ᵀR(1))
     /// is singular exactly when that rotation is a half-turn (at t = ½, rank 1),
-    /// and nowhere else.
+    /// and nowhere else. `Unsupported` on `body.inertia` for a needle, W of rank
+    /// 1 to within 4ε (one moment 0 beside two equal ones), whose turn about its
+    /// axis the projection leaves undetermined.
     pub fn geodesic(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
         boundary.validate(true)?;
         boundary.check_projectable(Kind::Geodesic)?;
@@ -181,7 +184,10 @@ impl Projection {
     /// Approximate minimum-acceleration motion: M(t) the cubic with
     /// Ṁ(0) = R(0)ω̂(0), Ṁ(1) = R(1)ω̂(1); d(t) the cubic Hermite, eq. (21).
     ///
-    /// Errors as [`Projection::geodesic`] (the half-turn is rejected for both kinds).
+    /// Errors as [`Projection::geodesic`], the half-turn only with no spin at
+    /// either end (else M(½) is in general regular); and `InvalidInput` on
+    /// `start.angularVelocity` or `end.angularVelocity` above 1e6 rad per unit
+    /// time, where the cubic's terms cancel to ε·|ω| in double precision.
     /// Large boundary velocities can make M(t)W singular inside (0, 1); that is
     /// not an error: [`Projection::min_singular_value`] reports it.
     pub fn minimum_acceleration(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
