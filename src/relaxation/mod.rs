@@ -442,12 +442,12 @@ fn solve_with(
         // the other converged: then the cheaper of the two is known again.
         Err((branch, failure, other)) => {
             match seeded(only.or(other.as_ref().map(|_| branch)), f64::INFINITY) {
-                Some(mut rescued) => {
+                Some(seeded) => {
+                    let mut rescued = match other {
+                        Some(other) if other.rotational < seeded.rotational => *other,
+                        _ => seeded,
+                    };
                     rescued.iterations += failure.iterations;
-                    if let Some(other) = other.filter(|o| o.rotational < rescued.rotational) {
-                        rescued = *other;
-                        rescued.iterations += failure.iterations;
-                    }
                     Ok(motion(rescued))
                 }
                 None => Err((
