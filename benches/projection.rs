@@ -20,7 +20,7 @@ fn sample(projection: &Projection, samples: usize) -> f64 {
     p.sample_uniform(samples, &mut |_, _, s| {
         acc += s.rotation[(0, 0)] + s.angular_velocity.x + s.position.x;
     });
-    acc + p.min_singular_value()
+    acc + p.singularity_margin()
 }
 
 /// The single forward sweep of `Trajectory::state`, for comparison.
@@ -32,7 +32,7 @@ fn sample_forward(projection: &Projection, samples: usize) -> f64 {
         let s = p.state(k as f64 * step);
         acc += s.rotation[(0, 0)] + s.angular_velocity.x + s.position.x;
     }
-    acc + p.min_singular_value()
+    acc + p.singularity_margin()
 }
 
 fn bench(c: &mut Criterion) {

@@ -56,8 +56,8 @@ fn run() -> se3_motion::Result<()> {
                     m.branch.map_or("?", |b| b.as_str())
                 ),
                 Method::Projection => format!(
-                    "min singular value of M(t)W {:.4}",
-                    m.min_singular_value.unwrap_or(f64::NAN)
+                    "singularity margin {:.4}",
+                    m.singularity_margin.unwrap_or(f64::NAN)
                 ),
                 Method::ClosedForm => "eqs. (15)-(18)".to_owned(),
             };

@@ -53,8 +53,8 @@ const H_ITERATIONS = 4;
 const H_RESIDUAL = 5;
 const H_MESH = 6;
 const H_BRANCH = 7;
-const H_MIN_SINGULAR_VALUE = 8;
-const H_HAS_MIN_SINGULAR_VALUE = 9;
+const H_SINGULARITY_MARGIN = 8;
+const H_HAS_SINGULARITY_MARGIN = 9;
 const H_ARRAYS = 10;
 
 let names; // [kinds, methods, branches], the core's names of the header's indices
@@ -87,7 +87,7 @@ function scalars(h) {
   };
   if (h[H_MESH] >= 0) out.mesh = h[H_MESH];
   if (h[H_BRANCH] >= 0) out.branch = names[2][h[H_BRANCH]];
-  if (h[H_HAS_MIN_SINGULAR_VALUE] !== 0) out.minSingularValue = h[H_MIN_SINGULAR_VALUE];
+  if (h[H_HAS_SINGULARITY_MARGIN] !== 0) out.singularityMargin = h[H_SINGULARITY_MARGIN];
   return out;
 }
 

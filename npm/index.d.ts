@@ -125,10 +125,13 @@ export interface MotionSummary {
   /** The branch of the logarithm followed (closed form and relaxation). */
   branch?: Branch;
   /**
-   * Projection only: the smallest singular value of M(t)W over the motion; near 0
-   * the projection degenerates.
+   * Projection only: how far the projection stayed from a pose where its rotation
+   * is not unique, the least λmin(tr(P)I − P), P = RᵀM(t)W, over the samples (and
+   * between two samples where the pose jumped). It is σ₂ + σ₃ of M(t)W where
+   * det M(t)W > 0 and σ₂ − σ₃ where det < 0; at the ends, the sum of W's two smaller
+   * entries. Near 0 the body turns fast (|ω| grows as its inverse); at 0 R(t) jumps.
    */
-  minSingularValue?: number;
+  singularityMargin?: number;
 }
 
 /**

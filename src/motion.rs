@@ -181,9 +181,12 @@ pub struct Motion {
     pub mesh: Option<usize>,
     /// The branch of the logarithm followed (closed form and relaxation).
     pub branch: Option<Branch>,
-    /// Projection only: the smallest singular value of M(t)W over the samples.
-    /// At the ends it equals the smallest eigenvalue of W; near 0 the projection degenerates.
-    pub min_singular_value: Option<f64>,
+    /// Projection only: how far the projection stayed from a pose where its
+    /// rotation is not unique, the least λ_min(tr(P)I − P), P = RᵀM(t)W, over the
+    /// samples (and between two where the pose jumped); see
+    /// [`crate::projection::Projection::singularity_margin`]. At the ends it is
+    /// the sum of W's two smaller entries; 0 means R(t) jumps.
+    pub singularity_margin: Option<f64>,
 }
 
 /// The scalar fields of a [`Motion`]: everything but the sampled arrays.
@@ -205,13 +208,13 @@ pub struct MotionSummary {
     pub mesh: Option<usize>,
     /// See [`Motion::branch`].
     pub branch: Option<Branch>,
-    /// See [`Motion::min_singular_value`].
-    pub min_singular_value: Option<f64>,
+    /// See [`Motion::singularity_margin`].
+    pub singularity_margin: Option<f64>,
 }
 
 impl MotionSummary {
     /// A summary with no solver figures: zero energy, iterations and residual,
-    /// no mesh, branch or singular value. The solvers fill in what they have.
+    /// no mesh, branch or singularity margin. The solvers fill in what they have.
     pub fn new(kind: Kind, method: Method) -> Self {
         MotionSummary {
             kind,
@@ -221,7 +224,7 @@ impl MotionSummary {
             residual: 0.0,
             mesh: None,
             branch: None,
-            min_singular_value: None,
+            singularity_margin: None,
         }
     }
 }

@@ -19,11 +19,16 @@
 //! P = RᵀA symmetric (the optimality of R), differentiating A = RP gives
 //! (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Its derivative gives ω̇ for (19).
 //!
-//! The smallest singular value of M(t)W, the figure that shows how close the
-//! projection came to degenerate, is |λ_min(P)|: exact (to ~1e-13 relative),
-//! cheap because a pose is only a candidate when Sylvester's criterion cannot
-//! show P − mI positive definite for the running minimum m, and the candidates
-//! of a sweep are resolved at its end, latest first.
+//! The singularity margin, the figure that shows how close the projection came
+//! to degenerate, is λ_min(H), H = tr(P)I − P: σ₂ + sign(det A)·σ₃ for the
+//! singular values σ₁ ≥ σ₂ ≥ σ₃ of A = M(t)W. It is 0 exactly where the
+//! maximizer is not unique (rank A ≤ 1, or σ₂ = σ₃ with det A < 0), and ω
+//! grows as its inverse. Over the samples it is exact (to ~1e-13 relative) and
+//! cheap: a pose is only a candidate when Sylvester's criterion cannot show
+//! H − mI positive definite for the running minimum m, and the candidates of a
+//! sweep are resolved at its end, latest first. Between two samples where the
+//! pose turned further than predicted (the maximizer jumped, or nearly), the
+//! least margin between them is searched for as well.
 //!
 //! The energy, (11) or (19), is integrated over the exact ω(t) and ω̇(t),
 //! independent of the samples: Clenshaw–Curtis with 33 (or 65) nodes, adaptive
@@ -46,12 +51,12 @@
 //!     omegas[3 * k..3 * k + 3].copy_from_slice(state.angular_velocity.as_slice());
 //!     velocities[3 * k..3 * k + 3].copy_from_slice(state.velocity.as_slice());
 //! });
-//! // Every pose is a rotation, the ends are met, and M(t)W stayed far from singular.
+//! // Every pose is a rotation, the ends are met, and the projection stayed far from singular.
 //! for r in &rotations {
 //!     assert!((r.transpose() * r).is_identity(1e-13) && r.determinant() > 0.0);
 //! }
 //! assert!(so3::angle_between(&rotations[200], &boundary.end.rotation) < 1e-13);
-//! assert!(projection.min_singular_value() > 0.1);
+//! assert!(projection.singularity_margin() > 0.1);
 //! // Its energy (quadrature of the exact ω) and Simpson's rule over the samples agree.
 //! let sampled = functionals::energy_of_samples(&body, &times, &omegas, &velocities)?;
 //! assert!((projection.energy() - sampled).abs() < 1e-6 * sampled);
@@ -60,8 +65,8 @@
 //!
 //! Internals, one concern per file: `curve` (A(t) = M(t)W and d(t)), `polar`
 //! (the Procrustes maximizer by Newton, and H = tr(P)I − P), `warm_start` (the
-//! predictor from the previous poses), `smallest_eigenpair` (λ_min(P), the
-//! smallest singular value), `chain` (one sweep and its σ_min), `paired` and
+//! predictor from the previous poses), `smallest_eigenpair` (λ_min(H), the
+//! singularity margin), `chain` (one sweep and its margin), `paired` and
 //! `lanes` (two sweeps in two-wide lanes), `svd3` (the cold start), `energy`.
 
 use crate::body::Body;
@@ -86,7 +91,7 @@ use curve::Curve;
 use polar::{hessian, Polar};
 use warm_start::WarmStart;
 
-/// From this many samples on, a sweep starts from σ_min at the middle sample
+/// From this many samples on, a sweep starts from the margin at the middle sample
 /// ([`Projection::middle_probe`]): its cold start (about 3,000 instructions)
 /// costs what keeping and resolving the candidates of about 50 samples does.
 const MIDDLE_PROBE_SAMPLES: usize = 64;
@@ -98,14 +103,14 @@ pub struct Projection {
     kind: Kind,
     body: Body,
     curve: Curve,
-    /// The sweep of [`Trajectory::state`]; it also holds the smallest singular
-    /// value over every pose evaluated, by either entry point.
+    /// The sweep of [`Trajectory::state`]; it also holds the smallest margin
+    /// over every pose evaluated, by either entry point.
     chain: Chain,
     /// R(0) and R(1), the polar factors of A(0) = R(0)W and A(1) = R(1)W.
     end_rotations: [Matrix3<f64>; 2],
     /// W's diagonal divided by `scale` ([`unit_weight`]), as in `curve`.
     weight: Vector3<f64>,
-    /// W's largest entry, which W was divided by; singular values are reported times it.
+    /// W's largest entry, which W was divided by; the margin is reported times it.
     scale: f64,
 }
 
@@ -189,7 +194,7 @@ impl Projection {
     /// `start.angularVelocity` or `end.angularVelocity` above 1e6 rad per unit
     /// time, where the cubic's terms cancel to ε·|ω| in double precision.
     /// Large boundary velocities can make M(t)W singular inside (0, 1); that is
-    /// not an error: [`Projection::min_singular_value`] reports it.
+    /// not an error: [`Projection::singularity_margin`] reports it.
     pub fn minimum_acceleration(body: &Body, boundary: &BoundaryConditions) -> Result<Self> {
         boundary.validate(true)?;
         boundary.check_projectable(Kind::MinimumAcceleration)?;
@@ -243,9 +248,10 @@ impl Projection {
         (w, scale): (Matrix3<f64>, f64),
         curve: Curve,
     ) -> Self {
-        // At both ends M W = R W, whose singular values are W's diagonal.
+        // At both ends M W = R W: P = W, and H's smallest eigenvalue is the
+        // sum of W's two smaller entries.
         let weight = w.diagonal();
-        let end_value = weight.min().abs();
+        let end_value = weight.sum() - weight.max();
         Projection {
             kind,
             body: *body,
@@ -316,7 +322,7 @@ impl Projection {
             return;
         }
         let [r0, r1] = self.end_rotations;
-        let mut floor = self.chain.min_singular_value;
+        let mut floor = self.chain.min_margin;
         let last = samples - 1;
         if samples >= MIDDLE_PROBE_SAMPLES {
             floor = self.middle_probe(floor, uniform_time(last / 2, last));
@@ -368,13 +374,31 @@ impl Projection {
         pairs.resolve(&mut forward, &mut backward);
         forward.resolve_deferred();
         backward.resolve_deferred();
-        self.chain.min_singular_value = floor
-            .min(forward.min_singular_value)
-            .min(backward.min_singular_value);
+        self.chain.min_margin = floor
+            .min(forward.min_margin)
+            .min(backward.min_margin)
+            .min(self.margin_where_the_sweeps_meet(&forward, &backward));
     }
 
-    /// `floor` lowered to σ_min(M(t)W) at the middle sample t, from a cold
-    /// start. Where σ_min dips towards the middle, as it does between two
+    /// Where the two sweeps' last poses (adjacent samples) disagree with each
+    /// other's ω, the maximizer jumped between them unseen by either sweep:
+    /// the least margin there; else infinity.
+    fn margin_where_the_sweeps_meet(&self, forward: &Chain, backward: &Chain) -> f64 {
+        let (Some((tf, rf, wf)), Some((tb, rb, wb))) =
+            (forward.warm.previous, backward.warm.previous)
+        else {
+            return f64::INFINITY;
+        };
+        // Second-order Magnus: R(tb) ≈ R(tf) exp((tb − tf)(ω(tf) + ω(tb))/2).
+        let predicted = rf * so3::exp(&((wf + wb) * (0.5 * (tb - tf))));
+        if predicted.dot(&rb) >= warm_start::JUMP_TRACE {
+            return f64::INFINITY;
+        }
+        chain::margin_between(&self.curve, tf, tb)
+    }
+
+    /// `floor` lowered to the margin at the middle sample t, from a cold
+    /// start. Where the margin dips towards the middle, as it does between two
     /// rotations (M(t) averages them), this floor proves nearly every pose of
     /// both sweeps above it on the spot, so none is kept as a candidate; and
     /// as a sample's value, it leaves the minimum over the samples exact.
@@ -382,7 +406,7 @@ impl Projection {
     fn middle_probe(&self, floor: f64, t: f64) -> f64 {
         let mut probe = Chain::new(WarmStart::default(), floor);
         probe.state(&self.curve, t);
-        probe.min_singular_value
+        probe.min_margin
     }
 
     /// The poses of [`Trajectory::sample_poses_uniform`], written as column-major
@@ -391,13 +415,18 @@ impl Projection {
         self.sweep(samples, Exactness::Rotation, &mut Sink::Poses(writer));
     }
 
-    /// The smallest singular value of M(t)W over the times evaluated so far
-    /// by [`Trajectory::state`] (and the two ends, where it is W's smallest entry).
-    /// Near 0 the projection degenerates. Where the Procrustes maximizer is not
-    /// unique (M(t)W of rank ≤ 1, or σ₂ = σ₃ with det M(t)W < 0) the projection is
-    /// undefined, and this is 0.
-    pub fn min_singular_value(&self) -> f64 {
-        self.chain.min_singular_value * self.scale
+    /// The singularity margin: the least λ_min(tr(P)I − P), P = RᵀM(t)W, over
+    /// the times evaluated so far by [`Trajectory::state`] or a sampling, and
+    /// the two ends (where it is the sum of W's two smaller entries). With
+    /// M(t)W's singular values σ₁ ≥ σ₂ ≥ σ₃ it is σ₂ + σ₃ where det M(t)W > 0 and
+    /// σ₂ − σ₃ where det M(t)W < 0. Where it is 0 the Procrustes maximizer is not
+    /// unique and R(t) can jump (by π, about an axis of the tied pair); near 0,
+    /// ω(t) is of the order of its inverse. Between two samples where the pose
+    /// turned further than the samples before predicted, this is also the least
+    /// margin found between them (a golden-section search), so a jump between
+    /// samples shows as a margin near 0.
+    pub fn singularity_margin(&self) -> f64 {
+        self.chain.min_margin * self.scale
     }
 }
 

@@ -95,16 +95,16 @@ impl Solved {
         }
     }
 
-    /// The projection's smallest singular value of M(t)W over the times evaluated so far.
-    fn min_singular_value(&self) -> Option<f64> {
+    /// The projection's singularity margin over the times evaluated so far.
+    fn singularity_margin(&self) -> Option<f64> {
         match self {
-            Solved::Projection(p) => Some(p.min_singular_value()),
+            Solved::Projection(p) => Some(p.singularity_margin()),
             _ => None,
         }
     }
 
-    /// The scalar figures. Call after sampling: the projection's smallest
-    /// singular value covers the times evaluated so far.
+    /// The scalar figures. Call after sampling: the projection's singularity
+    /// margin covers the times evaluated so far.
     fn summary(&self, kind: Kind) -> MotionSummary {
         match self {
             Solved::ClosedForm(g) => MotionSummary {
@@ -119,7 +119,7 @@ impl Solved {
             },
             Solved::Projection(p) => MotionSummary {
                 energy: p.energy(),
-                min_singular_value: self.min_singular_value(),
+                singularity_margin: self.singularity_margin(),
                 ..MotionSummary::new(kind, Method::Projection)
             },
             Solved::Relaxation(r) => MotionSummary {
@@ -188,7 +188,7 @@ pub fn solve(problem: &Problem) -> Result<Motion> {
     let summary = solved.summary(kind);
     let mut motion = Motion::sample(&mut solved, problem.samples(), summary)?;
     // Over the samples just taken; only this figure depends on them (not the energy's quadrature).
-    motion.min_singular_value = solved.min_singular_value();
+    motion.singularity_margin = solved.singularity_margin();
     Ok(motion)
 }
 

@@ -124,7 +124,7 @@ fn quaternion_example_uses_the_projection() {
     let path = example("box-quaternion-projection.json");
     let v = result(&run(&[path.to_str().expect("UTF-8 path")], None));
     assert_eq!(v["method"], "projection");
-    assert!(v["minSingularValue"].as_f64().expect("a number") > 0.0);
+    assert!(v["singularityMargin"].as_f64().expect("a number") > 0.0);
     // R(1) is the end quaternion [½, ½, ½, ½] (up to sign).
     let q = &v["quaternions"].as_array().expect("quaternions")[4 * 50..];
     let dot: f64 = q.iter().map(|x| 0.5 * x.as_f64().expect("a number")).sum();

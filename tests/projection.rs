@@ -78,6 +78,21 @@ fn polish(mut r: Matrix3<f64>, a: &Matrix3<f64>) -> Matrix3<f64> {
     r
 }
 
+/// The singularity margin of A, σ₂ + sign(det A)·σ₃ from nalgebra's singular
+/// values: the least eigenvalue of tr(P)I − P at the Procrustes maximizer, whose
+/// P has the eigenvalues σ₁, σ₂ and sign(det A)·σ₃.
+fn margin(a: &Matrix3<f64>) -> f64 {
+    let mut sv = SVD::new(*a, false, false).singular_values;
+    sv.as_mut_slice().sort_by(|x, y| y.total_cmp(x));
+    sv[1] + a.determinant().signum() * sv[2]
+}
+
+/// The margin at the ends, where A = RW: the sum of W's two smaller entries.
+fn end_margin(w: &Matrix3<f64>) -> f64 {
+    let d = w.diagonal();
+    d.sum() - d.max()
+}
+
 fn times(samples: usize) -> impl Iterator<Item = f64> {
     (0..samples).map(move |k| k as f64 / (samples - 1) as f64)
 }
@@ -121,11 +136,12 @@ fn warm_started_polar_equals_the_svd_polar_on_the_paper_cases() {
         for kind in [Kind::Geodesic, Kind::MinimumAcceleration] {
             for samples in [2, 3, 101, 1001, 10001] {
                 let mut p = build(kind, &body, &bc).unwrap();
-                let mut min_sv = w.diagonal().min();
+                let mut min_margin = end_margin(&w);
                 for t in times(samples) {
                     let s = p.state(t);
-                    let (r, sv) = svd_polar(&(paper_m(kind, &bc, t) * w));
-                    min_sv = min_sv.min(sv.min());
+                    let a = paper_m(kind, &bc, t) * w;
+                    let (r, _) = svd_polar(&a);
+                    min_margin = min_margin.min(margin(&a));
                     assert!(
                         (s.rotation - r).abs().max() < 1e-12,
                         "{kind:?} samples {samples} t {t}: {:e}",
@@ -136,10 +152,10 @@ fn warm_started_polar_equals_the_svd_polar_on_the_paper_cases() {
                     );
                     assert!((s.rotation.determinant() - 1.0).abs() < 1e-13);
                 }
-                let reported = p.min_singular_value();
+                let reported = p.singularity_margin();
                 assert!(
-                    (reported - min_sv).abs() < 1e-12 * min_sv.max(1.0),
-                    "{kind:?} {samples}: {reported} vs {min_sv}"
+                    (reported - min_margin).abs() < 1e-12 * min_margin.max(1.0),
+                    "{kind:?} {samples}: {reported} vs {min_margin}"
                 );
             }
         }
@@ -300,8 +316,9 @@ fn isotropic_projection_geodesic_is_the_closed_form_path_reparameterized() {
                 assert!(rotation_error(&s.rotation, &c.state(t).rotation) < 1e-9);
             }
         }
-        // At t = ½, M(½)W = (α/2)... W = 2I: singular values 2·{1, cos(θ/2), cos(θ/2)}.
-        assert!((p.min_singular_value() - 2.0 * (0.5 * theta).cos()).abs() < 1e-10);
+        // At t = ½, W = 2I: M(½)W has the singular values 2·{1, cos(θ/2), cos(θ/2)}
+        // and det > 0, so the margin is 4 cos(θ/2).
+        assert!((p.singularity_margin() - 4.0 * (0.5 * theta).cos()).abs() < 1e-10);
         let (ep, ec) = (p.energy(), c.energy());
         assert!(ep >= ec * (1.0 - 1e-12), "θ {theta}: {ep} < {ec}");
         if theta > 1.0 {
@@ -356,7 +373,7 @@ fn regression_a_spinning_minimum_acceleration_half_turn_is_projected() {
         );
     }
     assert!(rotation_error(&p.state(1.0).rotation, &bc.end.rotation) < 1e-12);
-    assert!(p.min_singular_value() > 1e-3, "{}", p.min_singular_value());
+    assert!(p.singularity_margin() > 1e-3, "{}", p.singularity_margin());
 }
 
 #[test]
@@ -380,7 +397,7 @@ fn regression_a_tiny_or_huge_bodys_projection_is_its_unit_bodys() {
                 let error = rotation_error(&tiny.state(t).rotation, &reference.state(t).rotation);
                 assert!(error < 1e-12, "{scaled:?} {kind:?} t = {t}: {error:e} rad");
             }
-            let ratio = tiny.min_singular_value() / (reference.min_singular_value() * factor);
+            let ratio = tiny.singularity_margin() / (reference.singularity_margin() * factor);
             assert!(
                 (ratio - 1.0).abs() < 1e-9,
                 "{scaled:?} {kind:?}: σ_min ratio {ratio}"
@@ -469,34 +486,36 @@ fn near_half_turn_geodesic_reports_its_near_singularity() {
     let body = slab();
     let w = body.projection_weight();
     let mut p = Projection::geodesic(&body, &bc).unwrap();
-    let mut expected = w.diagonal().min();
+    let mut expected = end_margin(&w);
     for t in times(101) {
         let s = p.state(t);
-        let (r, sv) = svd_polar(&(paper_m(Kind::Geodesic, &bc, t) * w));
-        expected = expected.min(sv.min());
+        let a = paper_m(Kind::Geodesic, &bc, t) * w;
+        let (r, _) = svd_polar(&a);
+        expected = expected.min(margin(&a));
         assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
         assert!(rotation_error(&s.rotation, &r) < 1e-7, "t {t}");
     }
     assert!(expected < 1e-4);
-    assert!((p.min_singular_value() - expected).abs() < 1e-12);
+    assert!((p.singularity_margin() - expected).abs() < 1e-12);
     // The two sweeps meet at the near-singular middle, where the paired step
     // gives way to the scalar one and back.
     for samples in [101, 1001] {
         let mut q = Projection::geodesic(&body, &bc).unwrap();
-        let mut expected = w.diagonal().min();
+        let mut expected = end_margin(&w);
         for (s, t) in uniform_states(&mut q, samples, false)
             .iter()
             .zip(times(samples))
         {
-            let (r, sv) = svd_polar(&(paper_m(Kind::Geodesic, &bc, t) * w));
-            expected = expected.min(sv.min());
+            let a = paper_m(Kind::Geodesic, &bc, t) * w;
+            let (r, _) = svd_polar(&a);
+            expected = expected.min(margin(&a));
             assert!(s.angular_velocity.iter().all(|x| x.is_finite()));
             assert!(
                 rotation_error(&s.rotation, &r) < 1e-7,
                 "samples {samples} t {t}"
             );
         }
-        assert!((q.min_singular_value() - expected).abs() < 1e-12);
+        assert!((q.singularity_margin() - expected).abs() < 1e-12);
     }
 }
 
@@ -661,7 +680,7 @@ fn uniform_states(p: &mut Projection, samples: usize, poses_only: bool) -> Vec<s
 
 /// The two interleaved sweeps (forward from R(0), backward from R(1), two
 /// poses per step in the paired lanes) give the SVD's Procrustes rotation, the
-/// single sweep's exact ω, and the exact smallest singular value over the samples.
+/// single sweep's exact ω, and the exact least margin over the samples.
 #[test]
 fn two_sweep_sampling_equals_the_svd_polar_and_the_single_sweep() {
     let bc = paper_boundary();
@@ -673,10 +692,11 @@ fn two_sweep_sampling_equals_the_svd_polar_and_the_single_sweep() {
                     let mut p = build(kind, &body, &bc).unwrap();
                     let mut single = build(kind, &body, &bc).unwrap();
                     let states = uniform_states(&mut p, samples, poses_only);
-                    let mut min_sv = w.diagonal().min();
+                    let mut min_margin = end_margin(&w);
                     for (k, (s, t)) in states.iter().zip(times(samples)).enumerate() {
-                        let (r, sv) = svd_polar(&(paper_m(kind, &bc, t) * w));
-                        min_sv = min_sv.min(sv.min());
+                        let a = paper_m(kind, &bc, t) * w;
+                        let (r, _) = svd_polar(&a);
+                        min_margin = min_margin.min(margin(&a));
                         let e = (s.rotation - r).abs().max();
                         assert!(e < 1e-12, "{kind:?} {samples} k {k}: {e:e}");
                         assert!(
@@ -692,10 +712,10 @@ fn two_sweep_sampling_equals_the_svd_polar_and_the_single_sweep() {
                             assert!((s.velocity - reference.velocity).norm() < 1e-13);
                         }
                     }
-                    let reported = p.min_singular_value();
+                    let reported = p.singularity_margin();
                     assert!(
-                        (reported - min_sv).abs() < 1e-12 * min_sv.max(1.0),
-                        "{kind:?} {samples}: {reported} vs {min_sv}"
+                        (reported - min_margin).abs() < 1e-12 * min_margin.max(1.0),
+                        "{kind:?} {samples}: {reported} vs {min_margin}"
                     );
                 }
             }
@@ -703,7 +723,7 @@ fn two_sweep_sampling_equals_the_svd_polar_and_the_single_sweep() {
     }
 }
 
-/// The sweeps start from σ_min at the middle sample (a cold probe): where the
+/// The sweeps start from the margin at the middle sample (a cold probe): where the
 /// minimum lies elsewhere, the poses below that floor must still lower it, so
 /// the reported value stays the exact minimum over the samples.
 #[test]
@@ -719,11 +739,7 @@ fn middle_probe_keeps_an_off_center_minimum_exact() {
             let w = body.projection_weight();
             for samples in [64, 101, 1001] {
                 let sv: Vec<f64> = times(samples)
-                    .map(|t| {
-                        svd_polar(&(paper_m(Kind::MinimumAcceleration, &bc, t) * w))
-                            .1
-                            .min()
-                    })
+                    .map(|t| margin(&(paper_m(Kind::MinimumAcceleration, &bc, t) * w)))
                     .collect();
                 let (argmin, min_sv) = sv
                     .iter()
@@ -738,9 +754,9 @@ fn middle_probe_keeps_an_off_center_minimum_exact() {
                 for poses_only in [false, true] {
                     let mut p = build(Kind::MinimumAcceleration, &body, &bc).unwrap();
                     uniform_states(&mut p, samples, poses_only);
-                    let reported = p.min_singular_value();
+                    let reported = p.singularity_margin();
                     assert!(
-                        (reported - min_sv.min(w.diagonal().min())).abs() < 1e-12 * (1.0 + min_sv),
+                        (reported - min_sv.min(end_margin(&w))).abs() < 1e-12 * (1.0 + min_sv),
                         "{samples}: {reported} vs {min_sv}"
                     );
                 }
@@ -782,7 +798,7 @@ fn rank_one_interior_pose_is_survived_and_reported() {
             );
             assert!((s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-12);
         }
-        assert!(p.min_singular_value() < 1e-12, "{}", p.min_singular_value());
+        assert!(p.singularity_margin() < 1e-12, "{}", p.singularity_margin());
         assert!(p.energy().is_finite());
         for samples in [11, 101] {
             let mut q = Projection::minimum_acceleration(&body, &bc).unwrap();
@@ -795,7 +811,7 @@ fn rank_one_interior_pose_is_survived_and_reported() {
                 );
                 assert!((s.rotation.transpose() * s.rotation - Matrix3::identity()).norm() < 1e-12);
             }
-            assert!(q.min_singular_value() < 1e-12, "{}", q.min_singular_value());
+            assert!(q.singularity_margin() < 1e-12, "{}", q.singularity_margin());
         }
     }
 }
@@ -803,10 +819,10 @@ fn rank_one_interior_pose_is_survived_and_reported() {
 #[test]
 fn state_survives_non_finite_times() {
     let mut p = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
-    let before = p.min_singular_value();
+    let before = p.singularity_margin();
     assert!(p.state(f64::NAN).rotation[(0, 0)].is_nan());
     let _ = p.state(f64::INFINITY);
-    assert_eq!(p.min_singular_value(), before);
+    assert_eq!(p.singularity_margin(), before);
     let s = p.state(0.5);
     let mut fresh = Projection::minimum_acceleration(&slab(), &paper_boundary()).unwrap();
     assert!((s.rotation - fresh.state(0.5).rotation).abs().max() < 1e-12);
@@ -860,13 +876,13 @@ proptest! {
         let kind = if cubic { Kind::MinimumAcceleration } else { Kind::Geodesic };
         let w = body.projection_weight();
         let ts: Vec<f64> = times(201).collect();
-        let reference: Vec<(Matrix3<f64>, Vector3<f64>, f64)> = ts.iter().map(|&t| {
+        let reference: Vec<(Matrix3<f64>, f64, f64)> = ts.iter().map(|&t| {
             let a = paper_m(kind, &bc, t) * w;
             let (r, sv) = svd_polar(&a);
             let mut sorted = [sv[0], sv[1], sv[2]];
             sorted.sort_by(|x, y| y.total_cmp(x));
             let gap = sorted[1] + a.determinant().signum() * sorted[2];
-            (r, sv, gap / sorted[0])
+            (r, gap, gap / sorted[0])
         }).collect();
         prop_assume!(reference.iter().all(|x| x.2 > 1e-2));
         let mut p = build(kind, &body, &bc).unwrap();
@@ -875,16 +891,16 @@ proptest! {
             prop_assert!((s.rotation - r).abs().max() < 1e-12,
                 "t {}: {:e}", t, (s.rotation - r).abs().max());
         }
-        let min_sv = reference.iter().map(|x| x.1.min()).fold(w.diagonal().min(), f64::min);
-        prop_assert!((p.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
-            "{} vs {}", p.min_singular_value(), min_sv);
+        let min_sv = reference.iter().map(|x| x.1).fold(end_margin(&w), f64::min);
+        prop_assert!((p.singularity_margin() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
+            "{} vs {}", p.singularity_margin(), min_sv);
         let mut q = build(kind, &body, &bc).unwrap();
         for (k, (s, (r, _, _))) in uniform_states(&mut q, 201, false).iter().zip(&reference).enumerate() {
             prop_assert!((s.rotation - r).abs().max() < 1e-12,
                 "two sweeps, k {}: {:e}", k, (s.rotation - r).abs().max());
         }
-        prop_assert!((q.min_singular_value() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
-            "two sweeps: {} vs {}", q.min_singular_value(), min_sv);
+        prop_assert!((q.singularity_margin() - min_sv).abs() < 1e-12 * (1.0 + min_sv),
+            "two sweeps: {} vs {}", q.singularity_margin(), min_sv);
         // The poses-only path, which writes the matrices straight from the sweeps' lanes.
         let method = se3_motion::MethodChoice::Projection;
         let problem = se3_motion::Problem::new(kind, body, bc)
@@ -902,7 +918,7 @@ proptest! {
                     "poses only, k {}: {:e}", k, (written - r).abs().max());
                 prop_assert_eq!([pose[3], pose[7], pose[11], pose[15]], [0.0, 0.0, 0.0, 1.0]);
             }
-            let reported = summary.min_singular_value.unwrap();
+            let reported = summary.singularity_margin.unwrap();
             prop_assert!((reported - min_sv).abs() < 1e-12 * (1.0 + min_sv),
                 "poses only: {} vs {}", reported, min_sv);
         }
@@ -936,7 +952,7 @@ proptest! {
             prop_assert!((ra * a.velocity - b.velocity).norm() < 1e-10);
             prop_assert!((a.angular_velocity - b.angular_velocity).norm() < 1e-8 * scale);
         }
-        prop_assert!((p.min_singular_value() - q.min_singular_value()).abs() < 1e-9);
+        prop_assert!((p.singularity_margin() - q.singularity_margin()).abs() < 1e-9);
         let (ep, eq) = (p.energy(), q.energy());
         prop_assert!((ep - eq).abs() < 1e-8 * (1.0 + ep), "{} vs {}", ep, eq);
     }
@@ -1061,4 +1077,203 @@ fn energy_and_omega_of_a_thin_rod_near_a_half_turn() {
         (omega - expected).norm() < 1e-3 * expected.norm(),
         "ω(½) = {omega:?}, from the SVD {expected:?}"
     );
+}
+
+/// The numerics review's finding 4: boundaries of fast-spinning minimum-acceleration motions,
+/// (ω(0), rotation vector of R(1), ω(1)), R(0) = I, d = 0 → (1, 2, 3) at rest.
+fn spinning(body: Body, w0: [f64; 3], r1: [f64; 3], w1: [f64; 3]) -> (Body, BoundaryConditions) {
+    let bc = BoundaryConditions {
+        start: Endpoint {
+            angular_velocity: Vector3::from(w0),
+            ..Endpoint::at_rest(Matrix3::identity(), Vector3::zeros())
+        },
+        end: Endpoint {
+            angular_velocity: Vector3::from(w1),
+            ..Endpoint::at_rest(so3::exp(&Vector3::from(r1)), Vector3::new(1.0, 2.0, 3.0))
+        },
+    };
+    (body, bc)
+}
+
+/// The least margin of the paper's M(t)W over [0, 1], computed here: a grid of
+/// 20,001 times, then a ternary search around its lowest point.
+fn least_margin_over_the_motion(kind: Kind, bc: &BoundaryConditions, w: &Matrix3<f64>) -> f64 {
+    let f = |t: f64| margin(&(paper_m(kind, bc, t) * w));
+    let n = 20_000;
+    let k = (0..=n)
+        .min_by(|&i, &j| f(i as f64 / n as f64).total_cmp(&f(j as f64 / n as f64)))
+        .unwrap();
+    let (mut lo, mut hi) = (
+        (k.max(1) - 1) as f64 / n as f64,
+        (k + 1).min(n) as f64 / n as f64,
+    );
+    for _ in 0..200 {
+        let (a, b) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if f(a) < f(b) {
+            hi = b;
+        } else {
+            lo = a;
+        }
+    }
+    f(0.5 * (lo + hi)).min(f(k as f64 / n as f64))
+}
+
+/// F4a: G = 4I spinning at about 10 rad/s. M(t)W reaches σ₂ = σ₃ with det < 0 near
+/// t = 0.526, where the Procrustes maximizer turns by π between two samples. The
+/// smallest singular value there is 3.6e-3 and the margin at the samples is no
+/// smaller than 1e-4, so the motion was returned with its jump and nothing said so.
+#[test]
+fn regression_a_jump_of_the_procrustes_maximizer_between_samples_shows_as_a_zero_margin() {
+    let (body, bc) = spinning(
+        Body::from_inertia([4.0, 4.0, 4.0], 1.0).unwrap(),
+        [0.06602143477118683, 9.759892760843561, 2.0179470632606673],
+        [0.4, -1.0, 1.7],
+        [-3.648133049112543, 6.004000089597194, -1.437183566120755],
+    );
+    let kind = Kind::MinimumAcceleration;
+    let w = body.projection_weight();
+    let least = least_margin_over_the_motion(kind, &bc, &w);
+    assert!(least < 1e-9, "the case must reach the tie: {least:e}");
+    // From 11 samples on the steps resolve the motion (a predicted turn under
+    // 0.5 rad), so a pose that lands a quarter turn or more off is a jump.
+    for samples in [11, 101, 1001] {
+        // What an SVD at the samples sees: a π turn between two, no small margin.
+        let polars: Vec<_> = times(samples)
+            .map(|t| {
+                let a = paper_m(kind, &bc, t) * w;
+                (svd_polar(&a).0, margin(&a))
+            })
+            .collect();
+        let at_samples = polars.iter().map(|x| x.1).fold(f64::INFINITY, f64::min);
+        let largest_turn = polars
+            .windows(2)
+            .map(|x| rotation_error(&x[0].0, &x[1].0))
+            .fold(0.0, f64::max);
+        if samples >= 101 {
+            assert!(
+                at_samples > 1e-4 && largest_turn > 3.0,
+                "{at_samples:e}, {largest_turn}"
+            );
+        }
+        // Single calls, the two sweeps (states and poses only), and `solve`.
+        let mut single = build(kind, &body, &bc).unwrap();
+        for t in times(samples) {
+            single.state(t);
+        }
+        let mut reported = vec![single.singularity_margin()];
+        for poses_only in [false, true] {
+            let mut p = build(kind, &body, &bc).unwrap();
+            for (s, (r, _)) in uniform_states(&mut p, samples, poses_only)
+                .iter()
+                .zip(&polars)
+            {
+                assert!(rotation_error(&s.rotation, r) < 1e-8, "{samples}");
+            }
+            reported.push(p.singularity_margin());
+        }
+        let problem = se3_motion::Problem::new(kind, body, bc)
+            .and_then(|p| p.with_method(se3_motion::MethodChoice::Projection))
+            .and_then(|p| p.with_samples(samples))
+            .unwrap();
+        reported.push(
+            se3_motion::solve(&problem)
+                .unwrap()
+                .singularity_margin
+                .unwrap(),
+        );
+        let mut poses = vec![0.0; 16 * samples];
+        let summary = se3_motion::solve_poses_into(&problem, &mut poses).unwrap();
+        reported.push(summary.singularity_margin.unwrap());
+        for m in reported {
+            assert!((0.0..1e-9).contains(&m), "{samples} samples: {m:e}");
+        }
+    }
+}
+
+/// F4b and F4c: the smallest singular value of M(t)W reaches 0 where det M(t)W
+/// changes sign, and is 0 throughout for a flat body (G = (2, 1, 1), W of rank 2),
+/// both harmless: the maximizer stays unique. The margin is the one computed
+/// here at the samples, far from 0.
+#[test]
+fn regression_a_flat_body_or_a_sign_change_of_det_is_not_reported_singular() {
+    let cases = [
+        spinning(
+            Body::from_inertia([4.0, 4.0, 4.0], 1.0).unwrap(),
+            [0.9547054602025755, 0.7674106981595518, -7.905670009847973],
+            [1.814382046726577, -0.6893731974256988, -0.2301612821900766],
+            [-6.513032011967953, 2.3186082794115492, -4.025477568900974],
+        ),
+        spinning(
+            Body::from_inertia([2.0, 1.0, 1.0], 1.0).unwrap(),
+            [1.0, 2.0, 3.0],
+            [0.3, 1.1, -0.4],
+            [2.0, 1.0, 1.0],
+        ),
+    ];
+    let kind = Kind::MinimumAcceleration;
+    for (body, bc) in cases {
+        let w = body.projection_weight();
+        let samples = 1001;
+        let (mut smallest_singular_value, mut expected) = (f64::INFINITY, end_margin(&w));
+        for t in times(samples) {
+            let a = paper_m(kind, &bc, t) * w;
+            smallest_singular_value =
+                smallest_singular_value.min(SVD::new(a, false, false).singular_values.min());
+            expected = expected.min(margin(&a));
+        }
+        assert!(
+            smallest_singular_value < 3e-3,
+            "{smallest_singular_value:e}"
+        );
+        assert!(expected > 0.5, "{expected}");
+        assert!(least_margin_over_the_motion(kind, &bc, &w) > 0.5);
+        for poses_only in [false, true] {
+            let mut p = build(kind, &body, &bc).unwrap();
+            uniform_states(&mut p, samples, poses_only);
+            let reported = p.singularity_margin();
+            assert!(
+                (reported - expected).abs() < 1e-12 * expected,
+                "{reported} vs {expected}"
+            );
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// Whatever the spins, the reported margin is no lower than a floor of the
+    /// motion's, computed here on a fine grid, and no higher than at the samples:
+    /// lower only where it searched between two samples.
+    #[test]
+    fn the_margin_lies_between_the_motions_least_and_the_samples_least(
+        body in body_strategy(), start in endpoint_strategy(), end in endpoint_strategy(),
+        samples in prop_oneof![Just(11usize), Just(101), Just(1001)],
+    ) {
+        let bc = BoundaryConditions { start, end };
+        let kind = Kind::MinimumAcceleration;
+        let w = body.projection_weight();
+        let at_samples = times(samples)
+            .map(|t| margin(&(paper_m(kind, &bc, t) * w)))
+            .fold(end_margin(&w), f64::min);
+        // A floor of the margin over [0, 1]: σ₂ and σ₃ are 1-Lipschitz in A (Weyl)
+        // and the margin is continuous (σ₃ = 0 where det A changes sign), so between
+        // grid points it lies at most 2‖A(t) − A(tᵢ)‖ below its value at tᵢ; for a
+        // cubic on 20,000 steps, ‖A(t) − A(tᵢ)‖ ≤ 1.5‖A(tᵢ₊₁) − A(tᵢ)‖ there.
+        let n = 20_000;
+        let grid: Vec<Matrix3<f64>> =
+            (0..=n).map(|i| paper_m(kind, &bc, i as f64 / n as f64) * w).collect();
+        let least = grid
+            .windows(2)
+            .map(|a| margin(&a[0]) - 3.0 * (a[1] - a[0]).norm())
+            .fold(f64::INFINITY, f64::min);
+        let tolerance = 1e-12 * w.norm();
+        for poses_only in [false, true] {
+            let mut p = build(kind, &body, &bc).unwrap();
+            uniform_states(&mut p, samples, poses_only);
+            let reported = p.singularity_margin();
+            prop_assert!(reported <= at_samples + tolerance, "{} > {}", reported, at_samples);
+            prop_assert!(reported >= least - tolerance, "{} < {}", reported, least);
+        }
+    }
 }

@@ -398,14 +398,14 @@ fn json_has_the_issue_field_names_and_round_trips() {
 
     // The projection's figure appears, the relaxation's do not.
     let projection = MotionSummary {
-        min_singular_value: Some(0.25),
+        singularity_margin: Some(0.25),
         ..MotionSummary::new(Kind::MinimumAcceleration, Method::Projection)
     };
     let m = Motion::sample(&mut screw(), 2, projection).expect("valid samples");
     let v: serde_json::Value = serde_json::from_str(&m.to_json()).expect("valid JSON");
     assert_eq!(v["kind"], "minimum-acceleration");
     assert_eq!(v["method"], "projection");
-    assert_eq!(v["minSingularValue"], 0.25);
+    assert_eq!(v["singularityMargin"], 0.25);
     assert!(v.get("mesh").is_none() && v.get("branch").is_none());
     let mut pretty = Vec::new();
     m.write_json(&mut pretty, true).expect("writes");

@@ -52,7 +52,7 @@ fn auto_picks_the_documented_method() {
         let m = solved(&paper(kind, inertia, "auto", 11));
         assert_eq!(m.method, method, "{kind} {inertia}");
         assert_eq!(m.mesh.is_some(), method == Method::Relaxation);
-        assert_eq!(m.min_singular_value.is_some(), method == Method::Projection);
+        assert_eq!(m.singularity_margin.is_some(), method == Method::Projection);
         assert_eq!(m.branch.is_some(), method != Method::Projection);
         assert!(
             m.energy.is_finite() && m.energy > 0.0,
@@ -168,16 +168,16 @@ fn projection_poses_only_path_matches_solve() {
                 let mut out = vec![f64::NAN; 16 * samples];
                 let summary = solve_poses_into(&p, &mut out).expect("solves");
                 let full = m.summary();
-                let (a, b) = (summary.min_singular_value, full.min_singular_value);
+                let (a, b) = (summary.singularity_margin, full.singularity_margin);
                 let (a, b) = (a.expect("projection"), b.expect("projection"));
                 assert!((a - b).abs() <= 1e-14 * b, "σ_min {a} vs {b}");
                 assert_eq!(
                     MotionSummary {
-                        min_singular_value: None,
+                        singularity_margin: None,
                         ..summary
                     },
                     MotionSummary {
-                        min_singular_value: None,
+                        singularity_margin: None,
                         ..full
                     },
                     "{kind} {inertia} {samples}"

@@ -263,7 +263,7 @@ fn solve_into_writes_the_poses_and_returns_the_scalars() {
     assert_eq!(summary.energy.to_bits(), full.energy.to_bits());
     assert_eq!(summary.iterations, full.iterations);
     assert_eq!(summary.residual.to_bits(), full.residual.to_bits());
-    assert_eq!(summary.min_singular_value, full.min_singular_value);
+    assert_eq!(summary.singularity_margin, full.singularity_margin);
     assert_eq!(summary.arrays.len(), 1);
 
     // A buffer of another length (or none, -1) is not solved for: the header

@@ -82,7 +82,7 @@ fn wasm_agrees_with_native_to_1e_12_on_the_paper_cases() {
                 "{problem}: {key} differs"
             );
         }
-        for key in ["energy", "residual", "minSingularValue"] {
+        for key in ["energy", "residual", "singularityMargin"] {
             let (a, b) = (get(&wasm, key), get(&expected, key));
             match (a.as_f64(), b.as_f64()) {
                 (Some(a), Some(b)) => assert!(close(a, b), "{problem}: {key} {a} vs {b}"),

@@ -32,7 +32,7 @@ Problem (camelCase; see the README for every field and default):
 Result: kind, method, samples, times, poses (16 per sample, column-major 4x4), positions,
 quaternions ([x, y, z, w]), rotationVectors, angularVelocities (body frame),
 velocities, energy, iterations, residual; mesh and branch (relaxation),
-minSingularValue (projection).
+singularityMargin (projection).
 
 Options:
   --pretty      indent the output

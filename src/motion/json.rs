@@ -8,7 +8,7 @@
 //! ```
 //!
 //! `samples` is the length of `times` (as in the JS result). `mesh` and `branch` appear when the method reports them (relaxation; the
-//! closed form reports its branch), `minSingularValue` for the projection.
+//! closed form reports its branch), `singularityMargin` for the projection.
 
 use super::{Motion, MotionSummary};
 use serde::ser::{Serialize, Serializer};
@@ -27,7 +27,7 @@ struct SummaryJson {
     #[serde(skip_serializing_if = "Option::is_none")]
     branch: Option<&'static str>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    min_singular_value: Option<f64>,
+    singularity_margin: Option<f64>,
 }
 
 impl From<&MotionSummary> for SummaryJson {
@@ -40,7 +40,7 @@ impl From<&MotionSummary> for SummaryJson {
             residual: summary.residual,
             mesh: summary.mesh,
             branch: summary.branch.map(|b| b.as_str()),
-            min_singular_value: summary.min_singular_value,
+            singularity_margin: summary.singularity_margin,
         }
     }
 }

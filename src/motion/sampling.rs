@@ -235,7 +235,7 @@ impl Motion {
             residual: summary.residual,
             mesh: summary.mesh,
             branch: summary.branch,
-            min_singular_value: summary.min_singular_value,
+            singularity_margin: summary.singularity_margin,
         };
         // The states may come in any order: store them by index first…
         let mut visits = Visits::new(n);
@@ -307,7 +307,7 @@ impl Motion {
             residual: self.residual,
             mesh: self.mesh,
             branch: self.branch,
-            min_singular_value: self.min_singular_value,
+            singularity_margin: self.singularity_margin,
         }
     }
 }

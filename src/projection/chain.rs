@@ -1,9 +1,11 @@
-//! One warm-started sweep through the motion, with the smallest singular value
-//! of M(t)W met so far.
+//! One warm-started sweep through the motion, with the smallest singularity
+//! margin λ_min(tr(P)I − P) met so far.
 
 use super::curve::Curve;
+use super::polar::hessian;
 use super::polar::skew_of_tr_mul;
 use super::smallest_eigenpair::{above, smallest_eigenpair, track_smallest_eigenpair};
+use super::svd3::svd3;
 use super::warm_start::WarmStart;
 use crate::motion::{PoseWriter, State};
 use nalgebra::{Matrix3, Vector3};
@@ -35,23 +37,23 @@ impl Sink<'_, '_> {
 }
 
 /// One warm-started sweep through the motion: the previous poses, and the
-/// smallest singular value of M(t)W met so far with its eigenvector.
+/// smallest margin λ_min(H), H = tr(P)I − P, met so far with its eigenvector.
 #[derive(Debug, Clone)]
 pub(super) struct Chain {
     pub(super) warm: WarmStart,
-    pub(super) min_singular_value: f64,
-    /// The eigenvector of λ_min(P) at the last pose where it was computed.
+    pub(super) min_margin: f64,
+    /// The eigenvector of λ_min(H) at the last pose where it was computed.
     pub(super) min_eigenvector: Option<Vector3<f64>>,
-    /// When deferring: P (entries 00, 11, 22, 01, 02, 12) of every pose that
+    /// When deferring: H (entries 00, 11, 22, 01, 02, 12) of every pose that
     /// may lower the running minimum, resolved by [`Chain::resolve_deferred`].
     pub(super) deferred: Option<Vec<[f64; 6]>>,
 }
 
 impl Chain {
-    pub(super) fn new(warm: WarmStart, min_singular_value: f64) -> Self {
+    pub(super) fn new(warm: WarmStart, min_margin: f64) -> Self {
         Chain {
             warm,
-            min_singular_value,
+            min_margin,
             min_eigenvector: None,
             deferred: None,
         }
@@ -62,54 +64,54 @@ impl Chain {
     /// latest first computes one λ_min and proves the rest above it. (Only the
     /// scalar steps land here, a few per sweep; the paired ones go to
     /// [`super::paired::PairCandidates`], so the list starts empty.)
-    pub(super) fn deferring(warm: WarmStart, min_singular_value: f64) -> Self {
+    pub(super) fn deferring(warm: WarmStart, min_margin: f64) -> Self {
         Chain {
             deferred: Some(Vec::new()),
-            ..Chain::new(warm, min_singular_value)
+            ..Chain::new(warm, min_margin)
         }
     }
 
-    /// Accounts for P at a new pose in the running minimum of σ_min(M(t)W).
+    /// Accounts for H = tr(P)I − P at a new pose in the running minimum of
+    /// the margin λ_min(H).
     ///
-    /// σ_min(A) = |λ_min(P)| ≥ the running minimum m when P − mI is positive
-    /// definite (Sylvester, a few flops); only otherwise is λ_min computed (or
-    /// deferred). The Procrustes sign fix leaves at most the smallest-magnitude
-    /// eigenvalue of P negative, so σ_min(A) = |λ_min(P)|.
+    /// λ_min(H) ≥ the running minimum m when H − mI is positive definite
+    /// (Sylvester, a few flops); only otherwise is λ_min computed (or deferred).
     #[inline]
     pub(super) fn account(&mut self, p: &Matrix3<f64>, defined: bool) {
-        if defined && above(p, self.min_singular_value) {
+        let h = hessian(p);
+        if defined && above(&h, self.min_margin) {
             return;
         }
         if !defined {
-            self.record_singular_value(f64::NAN, false);
+            self.record_margin(f64::NAN, false);
             return;
         }
-        self.account_unproven(p);
+        self.account_unproven(&h);
     }
 
-    /// Lowers the running minimum to σ_min of a defined P, now.
+    /// Lowers the running minimum to λ_min of a defined H, now.
     #[inline]
-    pub(super) fn account_unproven_now(&mut self, p: &Matrix3<f64>) {
-        let sigma = self.lower_singular_value(p);
-        self.record_singular_value(sigma, true);
+    pub(super) fn account_unproven_now(&mut self, h: &Matrix3<f64>) {
+        let margin = self.lower_margin(h);
+        self.record_margin(margin, true);
     }
 
-    /// [`Chain::account`] for a defined P that the caller could not prove
+    /// [`Chain::account`] for a defined H that the caller could not prove
     /// above the running minimum.
     #[inline]
-    pub(super) fn account_unproven(&mut self, p: &Matrix3<f64>) {
+    pub(super) fn account_unproven(&mut self, h: &Matrix3<f64>) {
         if let Some(list) = &mut self.deferred {
             list.push([
-                p[(0, 0)],
-                p[(1, 1)],
-                p[(2, 2)],
-                p[(0, 1)],
-                p[(0, 2)],
-                p[(1, 2)],
+                h[(0, 0)],
+                h[(1, 1)],
+                h[(2, 2)],
+                h[(0, 1)],
+                h[(0, 2)],
+                h[(1, 2)],
             ]);
             return;
         }
-        self.account_unproven_now(p);
+        self.account_unproven_now(h);
     }
 
     /// Resolves the deferred candidates, latest first (see [`Chain::deferring`]).
@@ -118,9 +120,9 @@ impl Chain {
             return;
         };
         for &[a, b, c, d, e, f] in list.iter().rev() {
-            let p = Matrix3::new(a, d, e, d, b, f, e, f, c);
-            if !above(&p, self.min_singular_value) {
-                self.account_unproven_now(&p);
+            let h = Matrix3::new(a, d, e, d, b, f, e, f, c);
+            if !above(&h, self.min_margin) {
+                self.account_unproven_now(&h);
             }
         }
     }
@@ -130,7 +132,7 @@ impl Chain {
     #[inline(never)]
     pub(super) fn state(&mut self, curve: &Curve, t: f64) -> State {
         if !t.is_finite() {
-            // No pose at a non-finite time; the warm start and σ_min are untouched.
+            // No pose at a non-finite time; the warm start and the margin are untouched.
             let nan = Vector3::repeat(f64::NAN);
             return State {
                 rotation: Matrix3::repeat(f64::NAN),
@@ -148,6 +150,9 @@ impl Chain {
         let angular_velocity = polar.solve(&skew_of_tr_mul(&polar.rotation, &a_dot));
         let (rotation, p, defined) = (polar.rotation, polar.p, polar.h.is_some());
         self.account(&p, defined);
+        if let Some(t_prev) = self.warm.jumped_from.take() {
+            self.record_margin(margin_between(curve, t_prev, t), true);
+        }
         self.warm.remember(t, rotation, angular_velocity, defined);
         State {
             rotation,
@@ -157,27 +162,61 @@ impl Chain {
         }
     }
 
-    /// Lowers the running minimum to `sigma`; to 0 where the projection is
+    /// Lowers the running minimum to `margin`; to 0 where the projection is
     /// undefined (no unique maximizer, or a NaN).
     #[inline]
-    pub(super) fn record_singular_value(&mut self, sigma: f64, defined: bool) {
-        if sigma.is_nan() || !defined {
-            self.min_singular_value = 0.0;
-        } else if sigma < self.min_singular_value {
-            self.min_singular_value = sigma;
+    pub(super) fn record_margin(&mut self, margin: f64, defined: bool) {
+        if margin.is_nan() || !defined {
+            self.min_margin = 0.0;
+        } else if margin < self.min_margin {
+            self.min_margin = margin;
         }
     }
 
-    /// |λ_min(P)|, where it may lie below the running minimum: tracked by
+    /// λ_min(H), where it may lie below the running minimum: tracked by
     /// Rayleigh quotients from the last eigenvector, with the trigonometric
-    /// solution as the fallback.
+    /// solution as the fallback. H is positive semidefinite at the maximizer,
+    /// so a negative value is rounding.
     #[cold]
-    pub(super) fn lower_singular_value(&mut self, p: &Matrix3<f64>) -> f64 {
+    pub(super) fn lower_margin(&mut self, h: &Matrix3<f64>) -> f64 {
         let tracked = self
             .min_eigenvector
-            .and_then(|v| track_smallest_eigenpair(p, &v));
-        let (lambda, v) = tracked.unwrap_or_else(|| smallest_eigenpair(p));
+            .and_then(|v| track_smallest_eigenpair(h, &v));
+        let (lambda, v) = tracked.unwrap_or_else(|| smallest_eigenpair(h));
         self.min_eigenvector = Some(v);
-        lambda.abs()
+        lambda.max(0.0)
     }
+}
+
+/// The margin σ₂ + sign(det A)·σ₃ of A = M(t)W, from its singular values
+/// σ₁ ≥ σ₂ ≥ σ₃: λ_min(tr(P)I − P) at the Procrustes maximizer, where P has
+/// the eigenvalues σ₁, σ₂ and sign(det A)·σ₃. NaN where the SVD fails.
+pub(super) fn margin_of(a: &Matrix3<f64>) -> f64 {
+    let Some((_, s, _)) = svd3(a) else {
+        return f64::NAN;
+    };
+    let (smallest, largest) = (s.min(), s.max());
+    let middle = s.sum() - smallest - largest;
+    middle + smallest.copysign(a.determinant())
+}
+
+/// The least margin of A(τ) for τ between `t0` and `t1`, by golden-section
+/// search on the cold SVD's margin: where the pose between two samples turned
+/// further than the earlier ones predicted, the Procrustes maximizer came
+/// near (or reached) a point where it is not unique, σ₂ = σ₃ with det A < 0,
+/// and jumped there; the samples on either side see only part of the dip.
+#[cold]
+#[inline(never)]
+pub(super) fn margin_between(curve: &Curve, t0: f64, t1: f64) -> f64 {
+    let least = std::cell::Cell::new(f64::INFINITY);
+    let margin = |t: f64| {
+        let m = margin_of(&curve.a(t));
+        if m < least.get() || m.is_nan() {
+            least.set(m);
+        }
+        m
+    };
+    let (lo, hi) = (t0.min(t1), t0.max(t1));
+    margin(crate::golden_section::golden_section(&margin, lo, hi, 0.0));
+    least.get()
 }

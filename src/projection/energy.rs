@@ -30,7 +30,7 @@ impl Projection {
     /// λ_min(H) (det H/tr(P)²) is below 1e-2 of the ends' (where P = W)
     /// therefore sends the integral to panels graded towards the minimum of that
     /// floor.
-    /// Does not change the warm start or [`Projection::min_singular_value`].
+    /// Does not change the warm start or [`Projection::singularity_margin`].
     pub fn energy(&self) -> f64 {
         // Each sweep of the quadrature starts from R(0), the maximizer at t = 0.
         let start = || WarmStart::seeded(self.end_rotations[0]);

@@ -3,7 +3,7 @@
 //!
 //! The common case of `newton_polar` (a predicted rotation and one Newton
 //! step, applied to first order or corrected to second order), ω and the
-//! σ_min bound, done on both poses at once, with the sweeps' last poses kept
+//! margin bound, done on both poses at once, with the sweeps' last poses kept
 //! in lanes between steps. Whenever either lane would leave that path (a
 //! large step, an indefinite Hessian) nothing is changed: the poses go back
 //! to the chains and both are evaluated by the scalar code, which converges
@@ -102,8 +102,8 @@ fn skew_of_tr_mul(r: &M3, m: &M3) -> V3 {
     ])
 }
 
-/// P at the poses of paired steps that were not proven above their sweep's
-/// running minimum of σ_min (per lane), both lanes together: the paired form
+/// H = tr(P)I − P at the poses of paired steps that were not proven above their
+/// sweep's running minimum of the margin λ_min(H) (per lane), both lanes together: the paired form
 /// of [`Chain::deferring`], resolved two at a time.
 #[derive(Debug, Default)]
 pub(super) struct PairCandidates(Vec<(Sym3, [bool; 2])>);
@@ -113,19 +113,19 @@ impl PairCandidates {
         PairCandidates(Vec::with_capacity(capacity))
     }
 
-    /// Lowers each chain's running minimum to its candidates' σ_min, latest
+    /// Lowers each chain's running minimum to its candidates' margins, latest
     /// first (see [`Chain::deferring`]): each is proven above the minimum by
     /// Sylvester's criterion in both lanes at once, or computed.
     #[inline(never)]
     pub fn resolve(self, forward: &mut Chain, backward: &mut Chain) {
-        for (p, unproven) in self.0.iter().rev() {
-            let floor = X2::new(forward.min_singular_value, backward.min_singular_value);
-            let proved = p.above(floor);
+        for (h, unproven) in self.0.iter().rev() {
+            let floor = X2::new(forward.min_margin, backward.min_margin);
+            let proved = h.above(floor);
             if unproven[0] && !proved[0] {
-                forward.account_unproven_now(&p.lane(0));
+                forward.account_unproven_now(&h.lane(0));
             }
             if unproven[1] && !proved[1] {
-                backward.account_unproven_now(&p.lane(1));
+                backward.account_unproven_now(&h.lane(1));
             }
         }
     }
@@ -137,9 +137,9 @@ struct Step {
     w: V3,
     position: V3,
     velocity: V3,
-    /// P, where `bound` is false.
-    p: Sym3,
-    /// Whether P − mI ≻ 0 was proven, per lane.
+    /// H = tr(P)I − P, where `bound` is false.
+    h: Sym3,
+    /// Whether H − mI ≻ 0 was proven, per lane.
     bound: [bool; 2],
 }
 
@@ -156,7 +156,7 @@ impl Step {
         sink: &mut Sink<'_, '_>,
     ) {
         if self.bound != [true, true] {
-            pairs.0.push((self.p, self.bound.map(|b| !b)));
+            pairs.0.push((self.h, self.bound.map(|b| !b)));
         }
         match sink {
             Sink::States(visit) => {
@@ -339,20 +339,17 @@ impl PairedSweep {
         let k = s.vee();
         let phi1 = h_inv.solve(&k.scale(X2::splat(2.0)));
         let step2 = phi1.norm_squared();
-        let floor = X2::new(forward.min_singular_value, backward.min_singular_value);
-        let (bound, p, h_inv) =
+        let floor = X2::new(forward.min_margin, backward.min_margin);
+        let (bound, hessian, h_inv) =
             if step2.all_le(X2::splat(NEWTON_STEP_TOLERANCE * NEWTON_STEP_TOLERANCE)) {
                 r = r.add(&r.skew_product(&phi1));
+                let hessian = symmetric_part_after_step(&s, &phi1).hessian();
                 match exactness {
                     Exactness::Full => {
-                        let p = symmetric_part_after_step(&s, &phi1);
-                        let h_inv = SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?;
-                        (p.above(floor), p, h_inv)
+                        let h_inv = SpdInverse2::new(&hessian, DEFINITENESS_TOLERANCE)?;
+                        (hessian.above(floor), hessian, h_inv)
                     }
-                    Exactness::Rotation => {
-                        let p = symmetric_part_after_step(&s, &phi1);
-                        (p.above(floor), p, h_inv)
-                    }
+                    Exactness::Rotation => (hessian.above(floor), hessian, h_inv),
                 }
             } else if step2.all_le(X2::splat(CUBIC_STEP_TOLERANCE * CUBIC_STEP_TOLERANCE)) {
                 let quadratic = phi1
@@ -361,9 +358,9 @@ impl PairedSweep {
                     .add(&s_sym.mul_vec(&phi1).cross(&phi1).scale(X2::splat(0.5)));
                 let phi = h_inv.solve(&k.scale(X2::splat(2.0)).add(&quadratic));
                 r = r.mul(&cayley(&phi));
-                let p = r.tr_mul(&a).symmetric_part();
-                let h_inv = SpdInverse2::new(&p.hessian(), DEFINITENESS_TOLERANCE)?;
-                (p.above(floor), p, h_inv)
+                let hessian = r.tr_mul(&a).symmetric_part().hessian();
+                let h_inv = SpdInverse2::new(&hessian, DEFINITENESS_TOLERANCE)?;
+                (hessian.above(floor), hessian, h_inv)
             } else {
                 return None;
             };
@@ -389,7 +386,7 @@ impl PairedSweep {
             w,
             position,
             velocity,
-            p,
+            h: hessian,
             bound,
         };
         step.deliver(pairs, (i, ti), (j, tj), sink);

@@ -15,6 +15,8 @@ const MAX_SWEEPS: usize = 30;
 
 /// A = U diag(σ) Vᵀ with U, V orthogonal and σ ≥ 0 (unordered). `None` for
 /// non-finite input or if the rotations do not settle.
+// Out of line: three callers, all cold (the .wasm size).
+#[inline(never)]
 pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matrix3<f64>)> {
     if a.iter().any(|x| !x.is_finite()) {
         return None;

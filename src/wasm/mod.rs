@@ -53,7 +53,7 @@ pub fn problem_from_tape(tape: &[f64]) -> crate::Result<crate::Problem> {
 /// (see [`problem_from_tape`]), returning the motion as a [`packed`] header
 /// that npm/api.js turns into `{ kind, method, samples, times, poses,
 /// positions, quaternions, rotationVectors, angularVelocities, velocities,
-/// energy, iterations, residual, mesh?, branch?, minSingularValue? }`.
+/// energy, iterations, residual, mesh?, branch?, singularityMargin? }`.
 /// Internal to the npm package; any tape is safe (a malformed one is an
 /// error on field `problem`).
 #[doc(hidden)]

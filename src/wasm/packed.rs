@@ -36,10 +36,10 @@ pub const H_RESIDUAL: usize = 5;
 pub const H_MESH: usize = 6;
 /// Index into [`BRANCHES`], −1 when the method reports none.
 pub const H_BRANCH: usize = 7;
-/// The projection's smallest singular value (valid when [`H_HAS_MIN_SINGULAR_VALUE`] is 1).
-pub const H_MIN_SINGULAR_VALUE: usize = 8;
-/// 1 when [`H_MIN_SINGULAR_VALUE`] holds a value, else 0.
-pub const H_HAS_MIN_SINGULAR_VALUE: usize = 9;
+/// The projection's singularity margin (valid when [`H_HAS_SINGULARITY_MARGIN`] is 1).
+pub const H_SINGULARITY_MARGIN: usize = 8;
+/// 1 when [`H_SINGULARITY_MARGIN`] holds a value, else 0.
+pub const H_HAS_SINGULARITY_MARGIN: usize = 9;
 /// Byte offsets in wasm memory of times, poses, positions, quaternions,
 /// rotationVectors, angularVelocities and velocities (7 entries); for
 /// `solveIntoTape` only the poses' ([`poses`]).
@@ -116,8 +116,8 @@ fn write(summary: &MotionSummary, samples: usize, arrays: [usize; 7]) -> Float64
         h[H_RESIDUAL] = summary.residual;
         h[H_MESH] = summary.mesh.map_or(-1.0, |m| m as f64);
         h[H_BRANCH] = summary.branch.map_or(-1.0, branch_index);
-        h[H_MIN_SINGULAR_VALUE] = summary.min_singular_value.unwrap_or(0.0);
-        h[H_HAS_MIN_SINGULAR_VALUE] = f64::from(u8::from(summary.min_singular_value.is_some()));
+        h[H_SINGULARITY_MARGIN] = summary.singularity_margin.unwrap_or(0.0);
+        h[H_HAS_SINGULARITY_MARGIN] = f64::from(u8::from(summary.singularity_margin.is_some()));
         for (slot, offset) in h[H_ARRAYS..].iter_mut().zip(arrays) {
             *slot = offset as f64;
         }
@@ -137,7 +137,7 @@ pub fn motion(motion: Motion) -> Float64Array {
         residual: motion.residual,
         mesh: motion.mesh,
         branch: motion.branch,
-        min_singular_value: motion.min_singular_value,
+        singularity_margin: motion.singularity_margin,
     };
     let offset = |v: &Vec<f64>| v.as_ptr() as usize;
     let arrays = [

@@ -98,8 +98,8 @@ test('changing the method changes the picture and the readouts', async () => {
     assert.ok(relaxation.energy < projection.energy, `E relaxation ${relaxation.energy} ≥ E projection ${projection.energy}`);
     assert.ok(difference(relaxation.pixels, projection.pixels) > 0.002, 'the picture did not change');
     assert.ok(shareOfHue(projection.pixels, ...CYAN) > 0.002, 'the projection body (cyan) is not drawn');
-    assert.ok(await page.getByTestId('readout-min-singular').count(), 'no nearness-to-singular figure for the projection');
-    assert.ok(number(await text(page, 'readout-min-singular')) > 0);
+    assert.ok(await page.getByTestId('readout-singularity-margin').count(), 'no nearness-to-singular figure for the projection');
+    assert.ok(number(await text(page, 'readout-singularity-margin')) > 0);
   });
 });
 
@@ -373,7 +373,7 @@ test('compare mode on the slab preset shows both bodies and a non-zero largest a
     const projection = number(await text(page, 'readout-energy-projection'));
     assert.ok(relaxation < projection, `energies ${relaxation}, ${projection}`);
     assert.ok(number(await text(page, 'readout-iterations')) >= 1);
-    assert.ok(number(await text(page, 'readout-min-singular')) > 0);
+    assert.ok(number(await text(page, 'readout-singularity-margin')) > 0);
     assert.match(await text(page, 'readout-solve-relaxation'), /ms$/);
     assert.match(await text(page, 'readout-solve-projection'), /ms$/);
     // Without the projection the translucent body is gone: compare really draws two bodies.

@@ -71,10 +71,10 @@ for (const [name, problem] of paperProblems()) {
     assert.ok(motion.energy > 0);
     assert.ok(Number.isInteger(motion.iterations) && motion.iterations >= 0);
     if (motion.method === 'projection') {
-      assert.equal(typeof motion.minSingularValue, 'number');
-      assert.ok(motion.minSingularValue > 0);
+      assert.equal(typeof motion.singularityMargin, 'number');
+      assert.ok(motion.singularityMargin > 0);
     } else {
-      assert.equal(motion.minSingularValue, undefined);
+      assert.equal(motion.singularityMargin, undefined);
     }
     if (motion.method === 'relaxation') {
       assert.ok(motion.iterations > 0 && motion.residual >= 0 && motion.residual < 1e-6);

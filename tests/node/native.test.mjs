@@ -31,7 +31,7 @@ for (const [name, problem] of [...paperProblems(), ...exampleProblems()]) {
     const wasm = solve(problem);
     const expected = native(problem);
     for (const key of ['kind', 'method', 'iterations', 'mesh', 'branch']) assert.equal(wasm[key], expected[key], key);
-    for (const key of ['energy', 'residual', 'minSingularValue']) {
+    for (const key of ['energy', 'residual', 'singularityMargin']) {
       if (expected[key] === undefined || expected[key] === null) {
         assert.equal(wasm[key], undefined, key);
       } else {

@@ -11,7 +11,7 @@ for (const [name, problem] of paperProblems()) {
     const poses = new Float64Array(16 * problem.samples).fill(NaN);
     const summary = solveInto(problem, poses);
     assert.deepEqual(poses, motion.poses);
-    for (const key of ['kind', 'method', 'samples', 'energy', 'iterations', 'residual', 'mesh', 'branch', 'minSingularValue']) {
+    for (const key of ['kind', 'method', 'samples', 'energy', 'iterations', 'residual', 'mesh', 'branch', 'singularityMargin']) {
       assert.equal(summary[key], motion[key], key);
     }
     for (const key of ['poses', 'times', 'positions', 'quaternions']) assert.equal(summary[key], undefined, key);
@@ -142,7 +142,7 @@ for (const [name, problem] of paperProblems()) {
     const buffers = buffersFor(Object.keys(strides), problem.samples);
     const summary = solveInto(problem, buffers);
     for (const key of Object.keys(strides)) assert.deepEqual(buffers[key], motion[key], key);
-    for (const key of ['kind', 'method', 'samples', 'energy', 'iterations', 'residual', 'mesh', 'branch', 'minSingularValue']) {
+    for (const key of ['kind', 'method', 'samples', 'energy', 'iterations', 'residual', 'mesh', 'branch', 'singularityMargin']) {
       assert.equal(summary[key], motion[key], key);
     }
   });

@@ -93,7 +93,7 @@ pub struct Unpacked {
     pub residual: f64,
     pub mesh: Option<f64>,
     pub branch: Option<String>,
-    pub min_singular_value: Option<f64>,
+    pub singularity_margin: Option<f64>,
     pub arrays: Vec<(&'static str, Vec<f64>)>,
 }
 
@@ -165,8 +165,8 @@ pub fn unpack(header: &Float64Array, with_arrays: bool) -> Unpacked {
         residual: h[packed::H_RESIDUAL],
         mesh: (h[packed::H_MESH] >= 0.0).then_some(h[packed::H_MESH]),
         branch: (h[packed::H_BRANCH] >= 0.0).then(|| name(2, h[packed::H_BRANCH])),
-        min_singular_value: (h[packed::H_HAS_MIN_SINGULAR_VALUE] == 1.0)
-            .then_some(h[packed::H_MIN_SINGULAR_VALUE]),
+        singularity_margin: (h[packed::H_HAS_SINGULARITY_MARGIN] == 1.0)
+            .then_some(h[packed::H_SINGULARITY_MARGIN]),
         arrays,
     }
 }
@@ -186,8 +186,8 @@ pub fn assert_is_motion(u: &Unpacked, motion: &se3_motion::Motion, label: &str) 
         "{label}"
     );
     assert_eq!(
-        u.min_singular_value.map(f64::to_bits),
-        motion.min_singular_value.map(f64::to_bits),
+        u.singularity_margin.map(f64::to_bits),
+        motion.singularity_margin.map(f64::to_bits),
         "{label}"
     );
     if u.arrays.is_empty() {
@@ -230,8 +230,8 @@ pub fn to_object(u: &Unpacked) -> JsValue {
     if let Some(branch) = &u.branch {
         set("branch", branch.as_str().into());
     }
-    if let Some(sigma) = u.min_singular_value {
-        set("minSingularValue", sigma.into());
+    if let Some(sigma) = u.singularity_margin {
+        set("singularityMargin", sigma.into());
     }
     for (key, values) in &u.arrays {
         set(key, Float64Array::from(values.as_slice()).into());

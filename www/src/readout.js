@@ -13,6 +13,8 @@ const ms = (value) => (value === null || value === undefined ? '—' : `${value 
 
 /** What `energy` holds: the minimized functional, E (11) for geodesics, L_a (19) for minimum acceleration. */
 export const functionalLabel = (kind) => (kind === 'minimum-acceleration' ? 'accel. L<sub>a</sub> (19)' : 'energy E (11)');
+const MARGIN_TITLE =
+  'how far the projection stayed from a pose where its rotation is not unique: the least λmin(tr(P)I − P), P = RᵀM(t)W, over the motion; 0 means R(t) jumps';
 const functionalTitle = (kind) => (kind === 'minimum-acceleration' ? '∫ aᵀGa + m‖d̈‖² dt, a the covariant acceleration' : '∫ ωᵀGω + m‖ḋ‖² dt');
 
 // Rows marked minor are hidden on a narrow screen until the readout's "more" button shows them (style.css).
@@ -68,7 +70,7 @@ export function createReadout(node) {
         ${row(functionalLabel(motion.kind), fmt(motion.energy, 6), 'energy', functionalTitle(motion.kind), false)}
         ${row('branch', motion.branch ?? '—', 'branch', 'short or long way round to the end rotation')}
         ${motion.method === 'relaxation' ? row('iterations', fmt(motion.iterations), 'iterations') + row('residual', fmt(motion.residual), 'residual') + row('mesh', fmt(motion.mesh), 'mesh') : ''}
-        ${motion.method === 'projection' ? row('σ<sub>min</sub>(M W)', fmt(motion.minSingularValue), 'min-singular', 'nearness to singular: smallest singular value of M(t)W over the motion') : ''}
+        ${motion.method === 'projection' ? row('singularity margin', fmt(motion.singularityMargin), 'singularity-margin', MARGIN_TITLE) : ''}
         ${row('samples', motion.times.length, 'samples')}
         ${row('solve', ms(solveMs), 'solve-ms', 'one solve() call, timed in this page', false)}
         ${row('solve + redraw', '—', 'frame-ms', 'solve, scene and plot update, and render submission')}
@@ -82,7 +84,7 @@ export function createReadout(node) {
         <tr title="${functionalTitle(relaxation.motion.kind)}"><th>${functionalLabel(relaxation.motion.kind)}</th><td data-testid="readout-energy-relaxation">${fmt(relaxation.motion.energy, 6)}</td><td data-testid="readout-energy-projection">${fmt(projection.motion.energy, 6)}</td></tr>
         <tr><th>solve</th><td data-testid="readout-solve-relaxation">${ms(relaxation.ms)}</td><td data-testid="readout-solve-projection">${ms(projection.ms)}</td></tr>
         <tr class="minor"><th>iterations</th><td data-testid="readout-iterations">${fmt(relaxation.motion.iterations)}</td><td>—</td></tr>
-        <tr class="minor" title="nearness to singular: smallest singular value of M(t)W over the motion"><th>σ<sub>min</sub>(M W)</th><td>—</td><td data-testid="readout-min-singular">${fmt(projection.motion.minSingularValue)}</td></tr>
+        <tr class="minor" title="${MARGIN_TITLE}"><th>singularity margin</th><td>—</td><td data-testid="readout-singularity-margin">${fmt(projection.motion.singularityMargin)}</td></tr>
         <tr class="minor"><th>branch</th><td data-testid="readout-branch">${relaxation.motion.branch ?? '—'}</td><td>${projection.motion.branch ?? '—'}</td></tr>
       </table>
       <table>

@@ -33,7 +33,7 @@ void blob;
 const method: Method = motion.method;
 const kind: Kind = motion.kind;
 const branch: Branch | undefined = motion.branch;
-const sigma: number | undefined = motion.minSingularValue;
+const sigma: number | undefined = motion.singularityMargin;
 const summary: MotionSummary = solveInto({ ...problem, body: { box: [2, 10, 2], mass: 12 } }, new Float64Array(16 * 101));
 const energy: number = summary.energy;
 const buffers: MotionBuffers = { quaternions: new Float64Array(4 * 101), positions: new Float64Array(3 * 101), poses: null };
