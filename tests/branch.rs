@@ -1,7 +1,8 @@
 //! The problem's `branch` option: the way round from R(0) to R(1), checked
 //! against computations that do not use the solvers (the long one-parameter
 //! subgroup written here with Rodrigues' formula, RK4 shooting from the
-//! relaxation's own ω(0) in tests/relaxation_support).
+//! relaxation's own ω(0) in tests/relaxation_support, and multi-start RK4
+//! shooting of (20) written here for a minimum-acceleration long way).
 #![cfg(not(target_arch = "wasm32"))]
 
 mod relaxation_support;
@@ -380,5 +381,328 @@ fn the_branch_option_survives_to_json() {
     assert_eq!(
         unset.with_branch(Some(Branch::Long)).unwrap().branch(),
         Some(Branch::Long)
+    );
+}
+
+/// The F1 problem of the session-14 numerics review: an isotropic body (G = I,
+/// m = 1) at rest in space, turning 0.3 rad between its ends with boundary
+/// spins of 2.0 and 0.5 rad/s.
+const F1: &str = r#"{"kind": "minimum-acceleration", "method": "relaxation", "branch": "long",
+    "body": {"inertia": [1, 1, 1], "mass": 1},
+    "start": {"rotation": [0.23506964262627733, 0.014167379457030609, 0.24144937118088752],
+              "position": [0, 0, 0], "velocity": [0, 0, 0],
+              "angularVelocity": [1.7917844067971895, 0.3216139625464879, 0.8282952967713815]},
+    "end": {"rotation": [0.4306461350256691, 0.10274114954542683, 0.029877322741321294],
+            "position": [0, 0, 0], "velocity": [0, 0, 0],
+            "angularVelocity": [-0.27798462182946065, 0.33059548539883016, 0.2518554646225561]},
+    "samples": 1001}"#;
+
+/// A unit quaternion [w, x, y, z].
+type Quaternion = [f64; 4];
+
+fn quaternion_product(a: &Quaternion, b: &Quaternion) -> Quaternion {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+/// One of the two unit quaternions of a rotation matrix (Shepperd's method).
+fn quaternion_of(r: &Matrix3<f64>) -> Quaternion {
+    let t = r.trace();
+    if t > r[(0, 0)].max(r[(1, 1)]).max(r[(2, 2)]) {
+        let s = 2.0 * (1.0 + t).sqrt();
+        [
+            0.25 * s,
+            (r[(2, 1)] - r[(1, 2)]) / s,
+            (r[(0, 2)] - r[(2, 0)]) / s,
+            (r[(1, 0)] - r[(0, 1)]) / s,
+        ]
+    } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
+        let s = 2.0 * (1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]).sqrt();
+        [
+            (r[(2, 1)] - r[(1, 2)]) / s,
+            0.25 * s,
+            (r[(0, 1)] + r[(1, 0)]) / s,
+            (r[(0, 2)] + r[(2, 0)]) / s,
+        ]
+    } else if r[(1, 1)] >= r[(2, 2)] {
+        let s = 2.0 * (1.0 - r[(0, 0)] + r[(1, 1)] - r[(2, 2)]).sqrt();
+        [
+            (r[(0, 2)] - r[(2, 0)]) / s,
+            (r[(0, 1)] + r[(1, 0)]) / s,
+            0.25 * s,
+            (r[(1, 2)] + r[(2, 1)]) / s,
+        ]
+    } else {
+        let s = 2.0 * (1.0 - r[(0, 0)] - r[(1, 1)] + r[(2, 2)]).sqrt();
+        [
+            (r[(1, 0)] - r[(0, 1)]) / s,
+            (r[(0, 2)] + r[(2, 0)]) / s,
+            (r[(1, 2)] + r[(2, 1)]) / s,
+            0.25 * s,
+        ]
+    }
+}
+
+/// The state of a shot: the lift p ∈ SU(2) of R(0)ᵀR(t) (p(0) = 1), ω, ω̇, ω̈,
+/// and the running cost ∫‖ω̇‖² dt.
+#[derive(Clone, Copy)]
+struct Shot {
+    p: Quaternion,
+    w: [Vector3<f64>; 3],
+    cost: f64,
+}
+
+/// The Euler–Lagrange equations (20) for G = I, ω⃛ = −ω × ω̈, with the
+/// kinematics of the lift ṗ = ½ p ⊗ (0, ω) and the cost's integrand.
+fn shot_rate(s: &Shot) -> Shot {
+    let [w, wd, wdd] = s.w;
+    let dp = quaternion_product(&s.p, &[0.0, w.x, w.y, w.z]);
+    Shot {
+        p: dp.map(|c| 0.5 * c),
+        w: [wd, wdd, -w.cross(&wdd)],
+        cost: wd.norm_squared(),
+    }
+}
+
+fn shot_step(s: &Shot, k: &Shot, h: f64) -> Shot {
+    Shot {
+        p: [0, 1, 2, 3].map(|i| s.p[i] + k.p[i] * h),
+        w: [0, 1, 2].map(|i| s.w[i] + k.w[i] * h),
+        cost: s.cost + k.cost * h,
+    }
+}
+
+/// Classical RK4 over [0, 1] from ω(0) = `w0`, (ω̇(0), ω̈(0)) = `x`, p(0) = 1.
+fn shoot(w0: &Vector3<f64>, x: &[f64; 6], steps: usize) -> Shot {
+    let h = 1.0 / steps as f64;
+    let mut s = Shot {
+        p: [1.0, 0.0, 0.0, 0.0],
+        w: [
+            *w0,
+            Vector3::new(x[0], x[1], x[2]),
+            Vector3::new(x[3], x[4], x[5]),
+        ],
+        cost: 0.0,
+    };
+    for _ in 0..steps {
+        let k1 = shot_rate(&s);
+        let k2 = shot_rate(&shot_step(&s, &k1, 0.5 * h));
+        let k3 = shot_rate(&shot_step(&s, &k2, 0.5 * h));
+        let k4 = shot_rate(&shot_step(&s, &k3, h));
+        s = Shot {
+            p: [0, 1, 2, 3]
+                .map(|i| s.p[i] + (k1.p[i] + 2.0 * k2.p[i] + 2.0 * k3.p[i] + k4.p[i]) * (h / 6.0)),
+            w: [0, 1, 2]
+                .map(|i| s.w[i] + (k1.w[i] + k2.w[i] * 2.0 + k3.w[i] * 2.0 + k4.w[i]) * (h / 6.0)),
+            cost: s.cost + (k1.cost + 2.0 * k2.cost + 2.0 * k3.cost + k4.cost) * (h / 6.0),
+        };
+    }
+    s
+}
+
+/// The miss of a shot at t = 1: the rotation error (the vector part of
+/// q_rel⁻¹ p(1), either sign of p(1) accepted) and ω(1) − ω₁; and whether p(1)
+/// is −q_rel, the long way round (see the test).
+fn miss(shot: &Shot, q_rel: &Quaternion, w1: &Vector3<f64>) -> ([f64; 6], bool) {
+    let conj = [q_rel[0], -q_rel[1], -q_rel[2], -q_rel[3]];
+    let e = quaternion_product(&conj, &shot.p);
+    let long = e[0] < 0.0;
+    let sign = if long { -2.0 } else { 2.0 };
+    let dw = shot.w[0] - w1;
+    (
+        [e[1] * sign, e[2] * sign, e[3] * sign, dw.x, dw.y, dw.z],
+        long,
+    )
+}
+
+/// Damped Newton on (ω̇(0), ω̈(0)) with a central-difference Jacobian, so that the
+/// shot meets R(1) and ω(1); the converged initial data, if any.
+fn newton_shooting(
+    w0: &Vector3<f64>,
+    w1: &Vector3<f64>,
+    q_rel: &Quaternion,
+    mut x: [f64; 6],
+    steps: usize,
+) -> Option<[f64; 6]> {
+    let residual = |x: &[f64; 6]| miss(&shoot(w0, x, steps), q_rel, w1).0;
+    let norm = |f: &[f64; 6]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut f = residual(&x);
+    for _ in 0..60 {
+        let size = norm(&f);
+        if !size.is_finite() {
+            return None;
+        }
+        if size < 1e-11 {
+            return Some(x);
+        }
+        let mut jacobian = nalgebra::SMatrix::<f64, 6, 6>::zeros();
+        for c in 0..6 {
+            let step = 1e-6 * (1.0 + x[c].abs());
+            let (mut plus, mut minus) = (x, x);
+            plus[c] += step;
+            minus[c] -= step;
+            let (fp, fm) = (residual(&plus), residual(&minus));
+            for r in 0..6 {
+                jacobian[(r, c)] = (fp[r] - fm[r]) / (2.0 * step);
+            }
+        }
+        let dx = jacobian
+            .lu()
+            .solve(&nalgebra::SVector::<f64, 6>::from_column_slice(&f))?;
+        let mut lambda = 1.0;
+        loop {
+            let trial: [f64; 6] = [0, 1, 2, 3, 4, 5].map(|i| x[i] - lambda * dx[i]);
+            let ft = residual(&trial);
+            if norm(&ft) < size * (1.0 - 1e-4 * lambda) {
+                (x, f) = (trial, ft);
+                break;
+            }
+            lambda *= 0.5;
+            if lambda < 1e-6 {
+                return None;
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn regression_branch_long_minimum_acceleration_returns_the_cheapest_long_extremal() {
+    // Review 14, F1: `"branch": "long"` returned a long-class extremal of (20)
+    // with L_a = 645.31, where multi-start shooting found one with 343.20. The
+    // relaxation's single guess for each winding either left the chart (k = −1)
+    // or converged to the dearer extremal (k = +1). Checked here against
+    // multi-start RK4 shooting of (20) written in this file, and (20) and the
+    // boundary conditions on the returned samples.
+    let motion = solved(F1);
+    assert_eq!(motion.branch, Some(Branch::Long));
+    let r0 = rodrigues(&Vector3::new(
+        0.23506964262627733,
+        0.014167379457030609,
+        0.24144937118088752,
+    ));
+    let r1 = rodrigues(&Vector3::new(
+        0.4306461350256691,
+        0.10274114954542683,
+        0.029877322741321294,
+    ));
+    let w0 = Vector3::new(1.7917844067971895, 0.3216139625464879, 0.8282952967713815);
+    let w1 = Vector3::new(
+        -0.27798462182946065,
+        0.33059548539883016,
+        0.2518554646225561,
+    );
+    // The class of a path from R(0) to R(1) (π₁(SO(3)) = ℤ₂) is where its lift
+    // p(t) to SU(2) from p(0) = 1 ends: at +q_rel, the quaternion of R(0)ᵀR(1)
+    // with a positive scalar part (the short way, turning through θ < π), or
+    // at −q_rel (the long way). The library's windings k are the same classes:
+    // its chart curve τ runs from −s/2 to s/2 with s = (θ + 2πk)n, whose lift
+    // ends at (cos(|s|/2), sin(|s|/2)s/|s|) = (−1)^k q_rel.
+    let mut q_rel = quaternion_of(&(r0.transpose() * r1));
+    if q_rel[0] < 0.0 {
+        q_rel = q_rel.map(|c| -c);
+    }
+    let mut rng = Rng(14_001);
+    let scale = 3.0 + w0.norm() + w1.norm();
+    let mut cheapest_long = f64::INFINITY;
+    for _ in 0..128 {
+        let a = rng.unit() * (8.0 * scale * rng.next_f64());
+        let b = rng.unit() * (4.0 * scale * scale * rng.next_f64());
+        let Some(x) = newton_shooting(&w0, &w1, &q_rel, [a.x, a.y, a.z, b.x, b.y, b.z], 400) else {
+            continue;
+        };
+        // Polish with 10× finer steps, then L_a = ∫‖ω̇‖² (G = I, no translation).
+        let Some(x) = newton_shooting(&w0, &w1, &q_rel, x, 4000) else {
+            continue;
+        };
+        let shot = shoot(&w0, &x, 4000);
+        let (_, long) = miss(&shot, &q_rel, &w1);
+        if long {
+            cheapest_long = cheapest_long.min(shot.cost);
+        }
+    }
+    // The returned motion meets the ends, R and ω, and is of the long class by
+    // its own samples: their rotations' lift, each sample's quaternion taking
+    // the sign nearer the previous one, ends at −q_rel.
+    let n = motion.samples();
+    let omega = |k: usize| vector_at(&motion.angular_velocities, k);
+    let ends = angle_between(&rotation_at(&motion, 0), &r0)
+        .max(angle_between(&rotation_at(&motion, n - 1), &r1))
+        .max((omega(0) - w0).norm())
+        .max((omega(n - 1) - w1).norm());
+    assert!(ends < 1e-9, "the ends are missed by {ends:e}");
+    let mut lift = [1.0, 0.0, 0.0, 0.0];
+    for k in 1..n {
+        let q = quaternion_of(&(r0.transpose() * rotation_at(&motion, k)));
+        let dot: f64 = (0..4).map(|i| q[i] * lift[i]).sum();
+        lift = if dot < 0.0 { q.map(|c| -c) } else { q };
+    }
+    let end: f64 = (0..4).map(|i| lift[i] * q_rel[i]).sum();
+    assert!(
+        end < -0.999_999,
+        "the samples' lift ends at {end} q_rel, not −q_rel"
+    );
+    // (20) on the samples, through its first integral ω̈ + ω × ω̇ = c (section
+    // 3.2): five-point differences over every fifth sample (h = 0.005).
+    let h = 5.0 / (n - 1) as f64;
+    let mut first_integrals = Vec::new();
+    for k in (10..n - 10).step_by(5) {
+        let [m2, m1, w, p1, p2] = [k - 10, k - 5, k, k + 5, k + 10].map(omega);
+        let wd = (m2 - m1 * 8.0 + p1 * 8.0 - p2) / (12.0 * h);
+        let wdd = (-m2 + m1 * 16.0 - w * 30.0 + p1 * 16.0 - p2) / (12.0 * h * h);
+        first_integrals.push(wdd + w.cross(&wd));
+    }
+    let c = first_integrals[first_integrals.len() / 2];
+    let drift = first_integrals
+        .iter()
+        .map(|v| (v - c).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        drift < 1e-5 * c.norm(),
+        "ω̈ + ω × ω̇ drifts by {drift:e} from {c:?}"
+    );
+    // The reported L_a is the samples' own ∫‖ω̇‖² (Simpson, ω̇ by five-point
+    // differences, one-sided at the ends), so comparing it means comparing the curve.
+    let h = 1.0 / (n - 1) as f64;
+    let rate = |k: usize| {
+        let j = k.clamp(2, n - 3);
+        let [a, b, c, d, e] = [j - 2, j - 1, j, j + 1, j + 2].map(omega);
+        // The quartic through samples j − 2 … j + 2, differentiated at sample k.
+        const WEIGHTS: [[f64; 5]; 5] = [
+            [-25.0 / 12.0, 4.0, -3.0, 4.0 / 3.0, -0.25],
+            [-0.25, -5.0 / 6.0, 1.5, -0.5, 1.0 / 12.0],
+            [1.0 / 12.0, -2.0 / 3.0, 0.0, 2.0 / 3.0, -1.0 / 12.0],
+            [-1.0 / 12.0, 0.5, -1.5, 5.0 / 6.0, 0.25],
+            [0.25, -4.0 / 3.0, 3.0, -4.0, 25.0 / 12.0],
+        ];
+        let weights = WEIGHTS[k + 2 - j];
+        (a * weights[0] + b * weights[1] + c * weights[2] + d * weights[3] + e * weights[4]) / h
+    };
+    let samples_cost = (0..n)
+        .map(|k| {
+            let weight = if k == 0 || k == n - 1 {
+                1.0
+            } else {
+                2.0 + 2.0 * (k % 2) as f64
+            };
+            weight * rate(k).norm_squared()
+        })
+        .sum::<f64>()
+        * h
+        / 3.0;
+    assert!(
+        (samples_cost - motion.energy).abs() < 1e-6 * motion.energy,
+        "L_a of the samples {samples_cost}, reported {}",
+        motion.energy
+    );
+    assert!(cheapest_long.is_finite(), "shooting found no long extremal");
+    assert!(
+        motion.energy <= cheapest_long * (1.0 + 1e-6),
+        "branch long: L_a = {} against {cheapest_long} of a long extremal by shooting",
+        motion.energy
     );
 }

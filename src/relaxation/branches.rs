@@ -199,19 +199,21 @@ impl BranchRequest<'_> {
     }
 
     /// A minimum-acceleration problem whose faster boundary spin is at least
-    /// [`FAST_SPIN`]: a turn per unit time or more, where the boundary-value
-    /// problem (20) has several extremals per class and the centred chart's
-    /// Newton iteration finds one of them, not always the cheapest.
-    fn spins_fast(&self) -> bool {
+    /// [`FAST_SPIN`] (a turn per unit time or more), or whose long class alone
+    /// is asked for: where the boundary-value problem (20) has several
+    /// extremals per class and the centred chart's Newton iteration finds one
+    /// of them, not always the cheapest.
+    fn searches_moving_frame(&self, class: Option<Branch>) -> bool {
         matches!(self.ode, Ode::MinimumAcceleration(_))
             && self.kinematics == Kinematics::Exact
-            && self
-                .boundary
-                .start
-                .angular_velocity
-                .norm()
-                .max(self.boundary.end.angular_velocity.norm())
-                >= FAST_SPIN
+            && (class == Some(Branch::Long)
+                || self
+                    .boundary
+                    .start
+                    .angular_velocity
+                    .norm()
+                    .max(self.boundary.end.angular_velocity.norm())
+                    >= FAST_SPIN)
     }
 
     /// A lower bound of the rotational functional over the whole long class.
@@ -304,17 +306,22 @@ impl BranchRequest<'_> {
 
     /// The cheapest candidate of `class` (`None`: of both classes): the search
     /// in the centred chart, and where the boundary spins are fast
-    /// ([`FAST_SPIN`]) the same windings about the relative axis searched again
-    /// in the moving frame. The cheapest converged motion wins, and a class the
-    /// centred search failed on is represented by the moving frame's. A
-    /// moving-frame failure is no error: the centred result stands.
+    /// ([`FAST_SPIN`]) or the long class alone is asked for, the same windings
+    /// about the relative axis searched again in the moving frame, from its own
+    /// guess (the long one-parameter subgroup, deviating to meet the boundary
+    /// spins). The cheapest converged motion wins, and a class the centred
+    /// search failed on is represented by the moving frame's. A moving-frame
+    /// failure is no error: the centred result stands.
     ///
-    /// Regression: with boundary spins of 17 and 11 rad/s, the centred search
+    /// Regressions: with boundary spins of 17 and 11 rad/s, the centred search
     /// returned L_a = 2556 (short class), where the moving frame finds 817
-    /// (long class).
+    /// (long class). With spins of 2.0 and 0.5 rad/s and θ = 0.3 (review 14,
+    /// F1), `"branch": "long"` returned 645.31: the centred k = −1 left the
+    /// chart and k = +1 reached a dearer extremal; the moving frame's k = −1
+    /// reaches the long class's cheapest, 343.20.
     pub(crate) fn solve(&self, class: Option<Branch>) -> Result<BranchSolution, BranchesFailure> {
         let centred = self.search(class, false);
-        if !self.spins_fast() {
+        if !self.searches_moving_frame(class) {
             return centred;
         }
         let (moving, complete) = match self.search(class, true) {

@@ -86,8 +86,9 @@ impl ChartedProblem {
             Kinematics::TruncatedSeries => (r0, Vector3::zeros(), s),
         };
         let mut p = Self::in_chart(boundary, winding, centre, [tau0, tau1], kinematics);
-        // Only with the exact kinematics (the caller's check, `spins_fast`): the
-        // truncated series keeps the paper's chart, whose centre is R(0).
+        // Only with the exact kinematics (the caller's check,
+        // `searches_moving_frame`): the truncated series keeps the paper's
+        // chart, whose centre is R(0).
         if moving {
             p.tau0 = Vector3::zeros();
             p.tau1 = Vector3::zeros();
