@@ -257,6 +257,26 @@ async function overlap(page, a, b) {
   return p.x < q.x + q.width && q.x < p.x + p.width && p.y < q.y + q.height && q.y < p.y + p.height;
 }
 
+// Regression (session 14's review): the view is framed in the area the overlays leave clear, but a readout that
+// grew afterwards (compare mode's second column, or "more") covered the body until F or a resize: on a phone,
+// 82 of fig. 3's 82 poses lay under the readout after "more".
+test('regression: a readout that grew after framing (compare mode, "more") covered the body until F or a resize', async () => {
+  await onPage({ hash: 'paper-fig-3', viewport: { width: 390, height: 844 } }, async (page) => {
+    await choose(page, 'method', 'projection');
+    await page.locator('#frame').click();
+    await settle(page);
+    await assertBodyInClearView(page, 'framed with the one-method readout');
+    await choose(page, 'method', 'compare');
+    await settle(page);
+    await settle(page);
+    await assertBodyInClearView(page, 'compare mode after framing');
+    await page.getByTestId('readout-more').click();
+    await settle(page);
+    await settle(page);
+    await assertBodyInClearView(page, 'compare mode, more');
+  });
+});
+
 // Regressions (session 12's review): the frame button sat on the legend's second line in compare mode; on a
 // phone the readout covered most of the view and the plots were wider than their hosts (the right axis cut off);
 // there, a method change while paused sent the plot cursors to t = 0; the strip's frame count clamped silently;

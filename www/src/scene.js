@@ -211,6 +211,15 @@ export function createStage(host, { avoid = [] } = {}) {
     invalidate();
   }
   new ResizeObserver(resize).observe(host);
+  // An overlay that grows or shrinks (compare mode, "more") changes the clear area: frame the motion in it again.
+  const overlays = new ResizeObserver(() => {
+    const width = Math.max(1, host.clientWidth);
+    const height = Math.max(1, host.clientHeight);
+    if (framed) frame(framed);
+    else centreOn(clearArea(width, height), width, height);
+    invalidate();
+  });
+  for (const node of avoid) overlays.observe(node);
   // A change of devicePixelRatio (browser zoom, moving to another screen) does not resize the host.
   const watchRatio = () => {
     matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', () => {
