@@ -1277,3 +1277,73 @@ proptest! {
         }
     }
 }
+
+/// Review 15, F2: a flat body (G₁ = G₂ + G₃, W of rank 2). The cold start's SVD
+/// built U's third column from rounding noise, so pose 5 of 11 was no rotation
+/// (‖RᵀR − I‖ = 0.985, det 0.17), and the single sweep carried it on to t = 1.
+#[test]
+fn regression_a_flat_bodys_poses_are_rotations_after_a_cold_start() {
+    let rotation = |v: [f64; 3]| so3::exp(&Vector3::from(v));
+    let bc = BoundaryConditions {
+        start: Endpoint {
+            angular_velocity: Vector3::new(
+                -0.823169904118628,
+                -1.16749934659383,
+                -0.2267534981664987,
+            ),
+            ..Endpoint::at_rest(
+                rotation([1.8475512367099316, -1.1178152385814624, -1.8242934473098817]),
+                Vector3::zeros(),
+            )
+        },
+        end: Endpoint {
+            angular_velocity: Vector3::new(
+                -2.768996159534459,
+                -2.577993041660449,
+                2.7619197071413746,
+            ),
+            ..Endpoint::at_rest(
+                rotation([
+                    0.00861590146817459,
+                    1.6306633614278074,
+                    -0.01586933176473382,
+                ]),
+                Vector3::zeros(),
+            )
+        },
+    };
+    let body = Body::from_inertia(
+        [2.7823231679586398, 1.570926133530439, 1.211397034428201],
+        1.0,
+    )
+    .unwrap();
+    let kind = Kind::MinimumAcceleration;
+    let w = body.projection_weight();
+    assert!(w.diagonal().min().abs() < 1e-14, "{w}");
+    let expected: Vec<Matrix3<f64>> = times(11)
+        .map(|t| svd_polar(&(paper_m(kind, &bc, t) * w)).0)
+        .collect();
+    let mut single = build(kind, &body, &bc).unwrap();
+    let singles: Vec<Matrix3<f64>> = times(11).map(|t| single.state(t).rotation).collect();
+    for poses_only in [false, true] {
+        let mut p = build(kind, &body, &bc).unwrap();
+        let swept: Vec<Matrix3<f64>> = uniform_states(&mut p, 11, poses_only)
+            .iter()
+            .map(|s| s.rotation)
+            .collect();
+        for (k, ((a, b), r)) in singles.iter().zip(&swept).zip(&expected).enumerate() {
+            for q in [a, b] {
+                assert!(
+                    (q.transpose() * q - Matrix3::identity()).norm() < 1e-13,
+                    "pose {k}"
+                );
+                assert!((q.determinant() - 1.0).abs() < 1e-13, "pose {k}");
+                assert!(
+                    rotation_error(q, r) < 1e-9,
+                    "pose {k}: {}",
+                    rotation_error(q, r)
+                );
+            }
+        }
+    }
+}

@@ -61,33 +61,35 @@ pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matr
     }
     let sigma = Vector3::new(b.column(0).norm(), b.column(1).norm(), b.column(2).norm());
     let floor = f64::EPSILON * sigma.max();
-    // U's columns: the normalized columns of AV; those of (near) zero σ are
-    // completed to an orthonormal basis from the others.
+    // U's columns: the normalized columns of AV for the two larger σ, and their
+    // cross product for the smallest, signed as its own column. Normalizing that
+    // column instead fails where σ is rounding noise above the floor (a flat
+    // body's M(t)W, rank 2): its direction is then noise, U is not orthogonal,
+    // and neither is the Procrustes R built from it.
+    let small = sigma.imin();
+    let (i, j) = ((small + 1) % 3, (small + 2) % 3);
     let mut u = Matrix3::zeros();
-    let mut known = Vec::with_capacity(3);
-    for i in 0..3 {
-        if sigma[i] > floor {
-            u.set_column(i, &(b.column(i) / sigma[i]));
-            known.push(i);
-        }
+    if sigma[i] > floor && sigma[j] > floor {
+        let ui = b.column(i) / sigma[i];
+        let bj = b.column(j) - ui * ui.dot(&b.column(j));
+        let uj = bj.normalize();
+        let cross = ui.cross(&uj);
+        let sign = if cross.dot(&b.column(small)) < 0.0 { -1.0 } else { 1.0 };
+        u.set_column(i, &ui);
+        u.set_column(j, &uj);
+        u.set_column(small, &(cross * sign));
+        return Some((u, sigma, v));
     }
-    match known.len() {
-        3 => {}
-        2 => {
-            let missing = 3 - known[0] - known[1];
-            let w = u.column(known[0]).cross(&u.column(known[1]));
-            u.set_column(missing, &w);
-        }
-        _ => {
-            let first = known.first().map(|&i| u.column(i).into_owned());
-            let e = first.unwrap_or_else(Vector3::x);
-            let [f, g] = super::smallest_eigenpair::orthonormal_complement(&e);
-            let mut rest = [e, f, g].into_iter().skip(usize::from(first.is_some()));
-            for i in 0..3 {
-                if !known.contains(&i) {
-                    u.set_column(i, &rest.next().unwrap_or(g));
-                }
-            }
+    // Rank one or zero: the known column (if any) completed to an orthonormal basis.
+    let first = (0..3).find(|&k| sigma[k] > floor);
+    let e = first.map_or_else(Vector3::x, |k| b.column(k) / sigma[k]);
+    let [f, g] = super::smallest_eigenpair::orthonormal_complement(&e);
+    let mut rest = [e, f, g].into_iter().skip(usize::from(first.is_some()));
+    for k in 0..3 {
+        if Some(k) == first {
+            u.set_column(k, &e);
+        } else {
+            u.set_column(k, &rest.next().unwrap_or(g));
         }
     }
     Some((u, sigma, v))
@@ -178,6 +180,26 @@ mod tests {
         for k in 0..=32 {
             let t = f64::from(k) / 32.0;
             check(&((s + (e - s) * t) * w));
+        }
+    }
+
+    /// Regression (review 15, F2): a flat body's M(t)W has rank 2, and its third
+    /// column of AV is rounding noise. Where that noise lay above ε·σ₁, U's column
+    /// was the normalized noise, not orthogonal to the others, and a projected
+    /// pose was no rotation (‖RᵀR − I‖ = 0.985, det R = 0.17).
+    #[test]
+    fn regression_u_is_orthogonal_where_the_smallest_singular_value_is_rounding_noise() {
+        let mut random = crate::test_random::Xorshift::new(0x2545_f491_4f6c_dd1d);
+        let mut uniform = move || random.unit() * 2.0 - 1.0;
+        for k in 0..20_000 {
+            let mut v = || Vector3::new(uniform(), uniform(), uniform()) * 3.0;
+            let (p, q) = (crate::so3::exp(&v()), crate::so3::exp(&v()));
+            let noise = [0.0, 1e-17, 3e-16, 1e-15, 1e-14][k % 5];
+            let d = Vector3::new(1.0 + uniform().abs(), 0.5 + uniform().abs(), noise);
+            let a = p * Matrix3::from_diagonal(&d) * q;
+            let (u, s, v) = svd3(&a).expect("settles");
+            assert!((u.transpose() * u - Matrix3::identity()).norm() < 1e-14, "{k}");
+            assert!((u * Matrix3::from_diagonal(&s) * v.transpose() - a).norm() <= 1e-14 * a.norm());
         }
     }
 
