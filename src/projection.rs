@@ -27,8 +27,9 @@
 //! cheap: a pose is only a candidate when Sylvester's criterion cannot show
 //! H − mI positive definite for the running minimum m, and the candidates of a
 //! sweep are resolved at its end, latest first. Between two samples where the
-//! pose turned further than predicted (the maximizer jumped, or nearly), the
-//! least margin between them is searched for as well.
+//! pose turned more than a quarter turn and more than twice their angular
+//! speeds account for (ω spiked between them: the margin dipped, or the
+//! maximizer jumped), the least margin between them is searched for as well.
 //!
 //! The energy, (11) or (19), is integrated over the exact ω(t) and ω̇(t),
 //! independent of the samples: Clenshaw–Curtis with 33 (or 65) nodes, adaptive
@@ -380,18 +381,16 @@ impl Projection {
             .min(self.margin_where_the_sweeps_meet(&forward, &backward));
     }
 
-    /// Where the two sweeps' last poses (adjacent samples) disagree with each
-    /// other's ω, the maximizer jumped between them unseen by either sweep:
-    /// the least margin there; else infinity.
+    /// The least margin between the two sweeps' last poses (adjacent samples)
+    /// where the pose [`chain::jumped`] between them, unseen by either sweep;
+    /// else infinity.
     fn margin_where_the_sweeps_meet(&self, forward: &Chain, backward: &Chain) -> f64 {
         let (Some((tf, rf, wf)), Some((tb, rb, wb))) =
             (forward.warm.previous, backward.warm.previous)
         else {
             return f64::INFINITY;
         };
-        // Second-order Magnus: R(tb) ≈ R(tf) exp((tb − tf)(ω(tf) + ω(tb))/2).
-        let predicted = rf * so3::exp(&((wf + wb) * (0.5 * (tb - tf))));
-        if predicted.dot(&rb) >= warm_start::JUMP_TRACE {
+        if !chain::jumped(&rf, &rb, (tb - tf).abs() * wf.norm().max(wb.norm())) {
             return f64::INFINITY;
         }
         chain::margin_between(&self.curve, tf, tb)
@@ -421,10 +420,12 @@ impl Projection {
     /// M(t)W's singular values σ₁ ≥ σ₂ ≥ σ₃ it is σ₂ + σ₃ where det M(t)W > 0 and
     /// σ₂ − σ₃ where det M(t)W < 0. Where it is 0 the Procrustes maximizer is not
     /// unique and R(t) can jump (by π, about an axis of the tied pair); near 0,
-    /// ω(t) is of the order of its inverse. Between two samples where the pose
-    /// turned further than the samples before predicted, this is also the least
-    /// margin found between them (a golden-section search), so a jump between
-    /// samples shows as a margin near 0.
+    /// ω(t) is of the order of its inverse. Between two consecutive samples
+    /// where the pose turned more than a quarter turn and more than twice their
+    /// angular speeds times the step, this is also the least margin found between
+    /// them (a golden-section search), so a jump between samples that resolve
+    /// the motion otherwise shows as a margin near 0. Steps too coarse for that
+    /// (|ω|·Δt of a quarter turn or more at their ends) can hide a dip.
     pub fn singularity_margin(&self) -> f64 {
         self.chain.min_margin * self.scale
     }

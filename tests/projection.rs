@@ -93,6 +93,46 @@ fn end_margin(w: &Matrix3<f64>) -> f64 {
     d.sum() - d.max()
 }
 
+/// A floor of the margin over t ∈ [0, 1]: σ₂ and σ₃ are 1-Lipschitz in A (Weyl)
+/// and the margin is continuous (σ₃ = 0 where det A changes sign), so between
+/// grid points it lies at most 2‖A(t) − A(tᵢ)‖ below its value at tᵢ; for a
+/// cubic on 20,000 steps, ‖A(t) − A(tᵢ)‖ ≤ 1.5‖A(tᵢ₊₁) − A(tᵢ)‖ there.
+fn margin_floor(kind: Kind, bc: &BoundaryConditions, w: &Matrix3<f64>) -> f64 {
+    let n = 20_000;
+    let grid: Vec<Matrix3<f64>> = (0..=n)
+        .map(|i| paper_m(kind, bc, i as f64 / n as f64) * w)
+        .collect();
+    grid.windows(2)
+        .map(|a| margin(&a[0]) - 3.0 * (a[1] - a[0]).norm())
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The reported margin is the least at the samples; or, where the samples are
+/// too few to resolve the motion (a search between two of them ran), below
+/// that and above the motion's floor. From 31 samples on, the paper's cases are
+/// resolved, and it must be the samples' exactly.
+fn assert_margin(
+    reported: f64,
+    at_samples: f64,
+    samples: usize,
+    floor: impl Fn() -> f64,
+    what: &str,
+) {
+    let tolerance = 1e-12 * at_samples.max(1.0);
+    if (reported - at_samples).abs() < tolerance {
+        return;
+    }
+    assert!(
+        samples < 31,
+        "{what}: {reported} vs {at_samples} at the samples"
+    );
+    let floor = floor();
+    assert!(
+        reported < at_samples && reported >= floor - tolerance,
+        "{what}: {reported} outside [{floor}, {at_samples}]"
+    );
+}
+
 fn times(samples: usize) -> impl Iterator<Item = f64> {
     (0..samples).map(move |k| k as f64 / (samples - 1) as f64)
 }
@@ -152,10 +192,12 @@ fn warm_started_polar_equals_the_svd_polar_on_the_paper_cases() {
                     );
                     assert!((s.rotation.determinant() - 1.0).abs() < 1e-13);
                 }
-                let reported = p.singularity_margin();
-                assert!(
-                    (reported - min_margin).abs() < 1e-12 * min_margin.max(1.0),
-                    "{kind:?} {samples}: {reported} vs {min_margin}"
+                assert_margin(
+                    p.singularity_margin(),
+                    min_margin,
+                    samples,
+                    || margin_floor(kind, &bc, &w),
+                    &format!("{kind:?} {samples}"),
                 );
             }
         }
@@ -712,10 +754,12 @@ fn two_sweep_sampling_equals_the_svd_polar_and_the_single_sweep() {
                             assert!((s.velocity - reference.velocity).norm() < 1e-13);
                         }
                     }
-                    let reported = p.singularity_margin();
-                    assert!(
-                        (reported - min_margin).abs() < 1e-12 * min_margin.max(1.0),
-                        "{kind:?} {samples}: {reported} vs {min_margin}"
+                    assert_margin(
+                        p.singularity_margin(),
+                        min_margin,
+                        samples,
+                        || margin_floor(kind, &bc, &w),
+                        &format!("{kind:?} {samples}"),
                     );
                 }
             }
@@ -1134,8 +1178,8 @@ fn regression_a_jump_of_the_procrustes_maximizer_between_samples_shows_as_a_zero
     let w = body.projection_weight();
     let least = least_margin_over_the_motion(kind, &bc, &w);
     assert!(least < 1e-9, "the case must reach the tie: {least:e}");
-    // From 11 samples on the steps resolve the motion (a predicted turn under
-    // 0.5 rad), so a pose that lands a quarter turn or more off is a jump.
+    // From 11 samples on the steps resolve the motion away from the jump, whose
+    // π turn no angular speed at the samples beside it accounts for.
     for samples in [11, 101, 1001] {
         // What an SVD at the samples sees: a π turn between two, no small margin.
         let polars: Vec<_> = times(samples)
@@ -1256,17 +1300,7 @@ proptest! {
         let at_samples = times(samples)
             .map(|t| margin(&(paper_m(kind, &bc, t) * w)))
             .fold(end_margin(&w), f64::min);
-        // A floor of the margin over [0, 1]: σ₂ and σ₃ are 1-Lipschitz in A (Weyl)
-        // and the margin is continuous (σ₃ = 0 where det A changes sign), so between
-        // grid points it lies at most 2‖A(t) − A(tᵢ)‖ below its value at tᵢ; for a
-        // cubic on 20,000 steps, ‖A(t) − A(tᵢ)‖ ≤ 1.5‖A(tᵢ₊₁) − A(tᵢ)‖ there.
-        let n = 20_000;
-        let grid: Vec<Matrix3<f64>> =
-            (0..=n).map(|i| paper_m(kind, &bc, i as f64 / n as f64) * w).collect();
-        let least = grid
-            .windows(2)
-            .map(|a| margin(&a[0]) - 3.0 * (a[1] - a[0]).norm())
-            .fold(f64::INFINITY, f64::min);
+        let least = margin_floor(kind, &bc, &w);
         let tolerance = 1e-12 * w.norm();
         for poses_only in [false, true] {
             let mut p = build(kind, &body, &bc).unwrap();
@@ -1344,6 +1378,89 @@ fn regression_a_flat_bodys_poses_are_rotations_after_a_cold_start() {
                     rotation_error(q, r)
                 );
             }
+        }
+    }
+}
+
+/// Review 15, F1: the pose turned by about π between two samples, but the search
+/// between them ran in neither sweep: the backward one came from the side of the
+/// dip, where ω (923 rad/s, 1.7e-5 from it) made its predicted step too large to
+/// be trusted, and a geodesic's turn fell between the two sweeps' last poses. The
+/// margin was the samples' least, 67×, 12× and 2× the motion's.
+#[test]
+fn regression_a_dip_beside_a_sample_or_between_the_sweeps_is_searched() {
+    let endpoint = |r: [f64; 3], d: [f64; 3], w: [f64; 3]| Endpoint {
+        angular_velocity: Vector3::from(w),
+        ..Endpoint::at_rest(so3::exp(&Vector3::from(r)), Vector3::from(d))
+    };
+    let (w0, r1) = (
+        [0.06602143477118683, 9.759892760843561, 2.0179470632606673],
+        [0.4, -1.0, 1.7],
+    );
+    let cases = [
+        (
+            Kind::MinimumAcceleration,
+            3001,
+            endpoint([0.0; 3], [0.0; 3], w0),
+            endpoint(
+                r1,
+                [1.0, 2.0, 3.0],
+                [-3.648133049112543, 6.004000089597194, -1.4371979379564164],
+            ),
+        ),
+        (
+            Kind::MinimumAcceleration,
+            5000,
+            endpoint([0.0; 3], [0.0; 3], w0),
+            endpoint(
+                r1,
+                [1.0, 2.0, 3.0],
+                [-3.648497862417454, 6.004000089597194, -1.437183566120755],
+            ),
+        ),
+        (
+            Kind::Geodesic,
+            5000,
+            endpoint(
+                [0.7655308859928956, -1.3047059936845924, 2.6196822062015985],
+                [0.0; 3],
+                [0.0; 3],
+            ),
+            endpoint(
+                [1.7153186947989674, 0.7517113952458692, -0.21878890420388525],
+                [1.0, 2.0, 3.0],
+                [0.0; 3],
+            ),
+        ),
+    ];
+    let body = Body::from_inertia([4.0, 4.0, 4.0], 1.0).unwrap();
+    let w = body.projection_weight();
+    for (kind, samples, start, end) in cases {
+        let bc = BoundaryConditions { start, end };
+        let least = least_margin_over_the_motion(kind, &bc, &w);
+        let at_samples = times(samples)
+            .map(|t| margin(&(paper_m(kind, &bc, t) * w)))
+            .fold(end_margin(&w), f64::min);
+        assert!(
+            at_samples > 1.9 * least,
+            "{kind:?}: {at_samples:e} vs {least:e}"
+        );
+        let mut single = build(kind, &body, &bc).unwrap();
+        for t in times(samples) {
+            single.state(t);
+        }
+        let mut reported = vec![single.singularity_margin()];
+        for poses_only in [false, true] {
+            let mut p = build(kind, &body, &bc).unwrap();
+            uniform_states(&mut p, samples, poses_only);
+            reported.push(p.singularity_margin());
+        }
+        for m in reported {
+            let ratio = m / least;
+            assert!(
+                (0.999_999..1.001).contains(&ratio),
+                "{kind:?} {samples}: {m:e} vs {least:e}"
+            );
         }
     }
 }

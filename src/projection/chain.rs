@@ -143,6 +143,7 @@ impl Chain {
         }
         let a = curve.a(t);
         let a_dot = curve.a_dot(t);
+        let previous = self.warm.previous;
         let polar = self.warm.project(t, &a);
         // (tr(P)I − P) ω = vee(RᵀȦ − ȦᵀR). Where the maximizer is not unique
         // (M(t)W rank ≤ 1, or σ₂ = σ₃ with det < 0) R is one maximizer and ω is
@@ -150,8 +151,11 @@ impl Chain {
         let angular_velocity = polar.solve(&skew_of_tr_mul(&polar.rotation, &a_dot));
         let (rotation, p, defined) = (polar.rotation, polar.p, polar.h.is_some());
         self.account(&p, defined);
-        if let Some(t_prev) = self.warm.jumped_from.take() {
-            self.record_margin(margin_between(curve, t_prev, t), true);
+        if let Some((t_prev, r_prev, w_prev)) = previous {
+            let reach = (t - t_prev).abs() * w_prev.norm().max(angular_velocity.norm());
+            if jumped(&r_prev, &rotation, reach) {
+                self.record_margin(margin_between(curve, t_prev, t), true);
+            }
         }
         self.warm.remember(t, rotation, angular_velocity, defined);
         State {
@@ -200,11 +204,26 @@ pub(super) fn margin_of(a: &Matrix3<f64>) -> f64 {
     middle + smallest.copysign(a.determinant())
 }
 
+/// Whether two consecutive poses `a` and `b` lie further apart than a quarter
+/// turn and than twice `reach`, the larger of their angular speeds times the
+/// time between them. A smooth motion turns by at most the time times its
+/// largest speed in between; past twice the ends' speeds, ω spiked between the
+/// two samples, and since |ω| grows as the inverse of the margin, the margin
+/// dipped there (to 0 where the maximizer jumped by π).
+#[inline]
+pub(super) fn jumped(a: &Matrix3<f64>, b: &Matrix3<f64>, reach: f64) -> bool {
+    // tr(aᵀb) = 1 + 2cos θ: above 1, θ is under a quarter turn.
+    let trace = a.dot(b);
+    if trace >= 1.0 {
+        return false;
+    }
+    let allowed = 2.0 * reach;
+    allowed < std::f64::consts::PI && trace < 1.0 + 2.0 * crate::trig::cos(allowed)
+}
+
 /// The least margin of A(τ) for τ between `t0` and `t1`, by golden-section
-/// search on the cold SVD's margin: where the pose between two samples turned
-/// further than the earlier ones predicted, the Procrustes maximizer came
-/// near (or reached) a point where it is not unique, σ₂ = σ₃ with det A < 0,
-/// and jumped there; the samples on either side see only part of the dip.
+/// search on the cold SVD's margin, where the pose [`jumped`] between those
+/// two samples: the samples on either side see only the flanks of the dip.
 #[cold]
 #[inline(never)]
 pub(super) fn margin_between(curve: &Curve, t0: f64, t1: f64) -> f64 {

@@ -74,7 +74,11 @@ pub(super) fn svd3(a: &Matrix3<f64>) -> Option<(Matrix3<f64>, Vector3<f64>, Matr
         let bj = b.column(j) - ui * ui.dot(&b.column(j));
         let uj = bj.normalize();
         let cross = ui.cross(&uj);
-        let sign = if cross.dot(&b.column(small)) < 0.0 { -1.0 } else { 1.0 };
+        let sign = if cross.dot(&b.column(small)) < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         u.set_column(i, &ui);
         u.set_column(j, &uj);
         u.set_column(small, &(cross * sign));
@@ -198,8 +202,13 @@ mod tests {
             let d = Vector3::new(1.0 + uniform().abs(), 0.5 + uniform().abs(), noise);
             let a = p * Matrix3::from_diagonal(&d) * q;
             let (u, s, v) = svd3(&a).expect("settles");
-            assert!((u.transpose() * u - Matrix3::identity()).norm() < 1e-14, "{k}");
-            assert!((u * Matrix3::from_diagonal(&s) * v.transpose() - a).norm() <= 1e-14 * a.norm());
+            assert!(
+                (u.transpose() * u - Matrix3::identity()).norm() < 1e-14,
+                "{k}"
+            );
+            assert!(
+                (u * Matrix3::from_diagonal(&s) * v.transpose() - a).norm() <= 1e-14 * a.norm()
+            );
         }
     }
 

@@ -9,17 +9,6 @@ use nalgebra::{Matrix3, Vector3};
 /// Poses between re-orthonormalizations of the warm start (rounding drift).
 pub(super) const REORTHONORMALIZE_EVERY: u32 = 32;
 
-/// tr(R̃ᵀR) = 1 + 2cos θ below which a pose R lies more than a quarter turn
-/// from its prediction R̃. Where the maximizer jumps between two poses it
-/// turns by π (from one critical point U diag(±1)Vᵀ to another) or nearly, far
-/// beyond the predictor's error at any sampling that resolves the motion.
-pub(super) const JUMP_TRACE: f64 = 1.0;
-
-/// Predicted turns (rad) up to which a pose beyond [`JUMP_TRACE`] counts as a
-/// jump: the sampling then resolves the motion, and the predictor's error is
-/// far below a quarter turn. Coarser steps can miss by that much on their own.
-pub(super) const RESOLVED_STEP: f64 = 0.5;
-
 /// The previous poses, from which the next one starts.
 #[derive(Debug, Clone, Default)]
 pub(super) struct WarmStart {
@@ -30,9 +19,6 @@ pub(super) struct WarmStart {
     pub(super) since_reorthonormalized: u32,
     /// Where Newton starts for the first pose instead of an SVD.
     pub(super) seed: Option<Matrix3<f64>>,
-    /// The previous pose's time, when the last pose projected lay beyond
-    /// [`JUMP_TRACE`] of its prediction, a step of at most [`RESOLVED_STEP`].
-    pub(super) jumped_from: Option<f64>,
 }
 
 impl WarmStart {
@@ -139,12 +125,9 @@ impl WarmStart {
                 reorthonormalize(&mut r);
                 self.since_reorthonormalized = 0;
             }
-            let (predicted, resolved) = (r, step.norm_squared() < RESOLVED_STEP * RESOLVED_STEP);
-            let polar = newton_polar(&mut r, a).unwrap_or_else(|| self.project_cold(a));
-            if resolved && predicted.dot(&polar.rotation) < JUMP_TRACE {
-                self.jumped_from = Some(t_prev);
+            if let Some(polar) = newton_polar(&mut r, a) {
+                return polar;
             }
-            return polar;
         } else if let Some(mut r) = self.seed.take() {
             if let Some(polar) = newton_polar(&mut r, a) {
                 return polar;
