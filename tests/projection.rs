@@ -1162,6 +1162,28 @@ fn least_margin_over_the_motion(kind: Kind, bc: &BoundaryConditions, w: &Matrix3
     f(0.5 * (lo + hi)).min(f(k as f64 / n as f64))
 }
 
+/// The margins that single `state` calls at the samples and the two sweeps
+/// (states, and poses only) report; the sweeps' states go to `check` first.
+fn margins_of_each_sampler(
+    kind: Kind,
+    body: &Body,
+    bc: &BoundaryConditions,
+    samples: usize,
+    mut check: impl FnMut(&[se3_motion::State]),
+) -> Vec<f64> {
+    let mut single = build(kind, body, bc).unwrap();
+    for t in times(samples) {
+        single.state(t);
+    }
+    let mut reported = vec![single.singularity_margin()];
+    for poses_only in [false, true] {
+        let mut p = build(kind, body, bc).unwrap();
+        check(&uniform_states(&mut p, samples, poses_only));
+        reported.push(p.singularity_margin());
+    }
+    reported
+}
+
 /// F4a: G = 4I spinning at about 10 rad/s. M(t)W reaches σ₂ = σ₃ with det < 0 near
 /// t = 0.526, where the Procrustes maximizer turns by π between two samples. The
 /// smallest singular value there is 3.6e-3 and the margin at the samples is no
@@ -1200,21 +1222,11 @@ fn regression_a_jump_of_the_procrustes_maximizer_between_samples_shows_as_a_zero
             );
         }
         // Single calls, the two sweeps (states and poses only), and `solve`.
-        let mut single = build(kind, &body, &bc).unwrap();
-        for t in times(samples) {
-            single.state(t);
-        }
-        let mut reported = vec![single.singularity_margin()];
-        for poses_only in [false, true] {
-            let mut p = build(kind, &body, &bc).unwrap();
-            for (s, (r, _)) in uniform_states(&mut p, samples, poses_only)
-                .iter()
-                .zip(&polars)
-            {
+        let mut reported = margins_of_each_sampler(kind, &body, &bc, samples, |states| {
+            for (s, (r, _)) in states.iter().zip(&polars) {
                 assert!(rotation_error(&s.rotation, r) < 1e-8, "{samples}");
             }
-            reported.push(p.singularity_margin());
-        }
+        });
         let problem = se3_motion::Problem::new(kind, body, bc)
             .and_then(|p| p.with_method(se3_motion::MethodChoice::Projection))
             .and_then(|p| p.with_samples(samples))
@@ -1397,26 +1409,24 @@ fn regression_a_dip_beside_a_sample_or_between_the_sweeps_is_searched() {
         [0.06602143477118683, 9.759892760843561, 2.0179470632606673],
         [0.4, -1.0, 1.7],
     );
+    // F4a's problem with ω(1) changed in its last digits: the tie becomes a dip.
+    let spinning = |samples: usize, w1: [f64; 3]| {
+        let start = endpoint([0.0; 3], [0.0; 3], w0);
+        (
+            Kind::MinimumAcceleration,
+            samples,
+            start,
+            endpoint(r1, [1.0, 2.0, 3.0], w1),
+        )
+    };
     let cases = [
-        (
-            Kind::MinimumAcceleration,
+        spinning(
             3001,
-            endpoint([0.0; 3], [0.0; 3], w0),
-            endpoint(
-                r1,
-                [1.0, 2.0, 3.0],
-                [-3.648133049112543, 6.004000089597194, -1.4371979379564164],
-            ),
+            [-3.648133049112543, 6.004000089597194, -1.4371979379564164],
         ),
-        (
-            Kind::MinimumAcceleration,
+        spinning(
             5000,
-            endpoint([0.0; 3], [0.0; 3], w0),
-            endpoint(
-                r1,
-                [1.0, 2.0, 3.0],
-                [-3.648497862417454, 6.004000089597194, -1.437183566120755],
-            ),
+            [-3.648497862417454, 6.004000089597194, -1.437183566120755],
         ),
         (
             Kind::Geodesic,
@@ -1445,16 +1455,7 @@ fn regression_a_dip_beside_a_sample_or_between_the_sweeps_is_searched() {
             at_samples > 1.9 * least,
             "{kind:?}: {at_samples:e} vs {least:e}"
         );
-        let mut single = build(kind, &body, &bc).unwrap();
-        for t in times(samples) {
-            single.state(t);
-        }
-        let mut reported = vec![single.singularity_margin()];
-        for poses_only in [false, true] {
-            let mut p = build(kind, &body, &bc).unwrap();
-            uniform_states(&mut p, samples, poses_only);
-            reported.push(p.singularity_margin());
-        }
+        let reported = margins_of_each_sampler(kind, &body, &bc, samples, |_| {});
         for m in reported {
             let ratio = m / least;
             assert!(
