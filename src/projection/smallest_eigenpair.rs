@@ -1,5 +1,6 @@
-//! λ_min of the symmetric factor P and its eigenvector: the smallest singular
-//! value of M(t)W, tracked from pose to pose and proved by Sylvester's criterion.
+//! λ_min of a symmetric 3×3 matrix and its eigenvector, for H = tr(P)I − P: the
+//! projection's singularity margin, tracked from pose to pose and proved by
+//! Sylvester's criterion.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -46,8 +47,8 @@ pub(super) fn track_smallest_eigenpair(
 ///
 /// The trigonometric solution of the characteristic cubic, λ = q + 2ρ cos(φ + 2πk/3)
 /// with cos 3φ = r, is accurate for the eigenvalue that stands apart, but loses
-/// half the digits on a nearly double pair (near r = 1 for the two smallest, as in
-/// the slab, W = diag(2, 50, 2)). There the largest eigenvalue, which stands
+/// half the digits on a nearly double pair (near r = 1 for the two smallest, as for
+/// a rod, W ≈ diag(0, 1, 1), whose H ≈ diag(2, 1, 1)). There the largest eigenvalue, which stands
 /// apart, is deflated: its eigenvector from a cross product of two rows of
 /// P − λ_max I, then the symmetric 2×2 compression on its orthogonal complement
 /// gives the pair stably.
