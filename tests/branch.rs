@@ -570,6 +570,32 @@ fn newton_shooting(
     None
 }
 
+/// The least ∫‖ω̇‖² of the extremals of (20) for G = I that multi-start
+/// shooting finds, [short class, long class] (∞ where it finds none): 128
+/// random (ω̇(0), ω̈(0)) from `seed`, each solved by [`newton_shooting`] with 400
+/// RK4 steps and polished with 4000. The class is where the lift ends: at
+/// q_rel (short) or −q_rel (long), `q_rel` with a positive scalar part.
+fn cheapest_shots(w0: &Vector3<f64>, w1: &Vector3<f64>, q_rel: &Quaternion, seed: u64) -> [f64; 2] {
+    let mut rng = Rng(seed);
+    let scale = 3.0 + w0.norm() + w1.norm();
+    let mut cheapest = [f64::INFINITY; 2];
+    for _ in 0..128 {
+        let a = rng.unit() * (8.0 * scale * rng.next_f64());
+        let b = rng.unit() * (4.0 * scale * scale * rng.next_f64());
+        let Some(x) = newton_shooting(w0, w1, q_rel, [a.x, a.y, a.z, b.x, b.y, b.z], 400) else {
+            continue;
+        };
+        let Some(x) = newton_shooting(w0, w1, q_rel, x, 4000) else {
+            continue;
+        };
+        let shot = shoot(w0, &x, 4000);
+        let (_, long) = miss(&shot, q_rel, w1);
+        let class = usize::from(long);
+        cheapest[class] = cheapest[class].min(shot.cost);
+    }
+    cheapest
+}
+
 #[test]
 fn regression_branch_long_minimum_acceleration_returns_the_cheapest_long_extremal() {
     // Review 14, F1: `"branch": "long"` returned a long-class extremal of (20)
@@ -606,25 +632,7 @@ fn regression_branch_long_minimum_acceleration_returns_the_cheapest_long_extrema
     if q_rel[0] < 0.0 {
         q_rel = q_rel.map(|c| -c);
     }
-    let mut rng = Rng(14_001);
-    let scale = 3.0 + w0.norm() + w1.norm();
-    let mut cheapest_long = f64::INFINITY;
-    for _ in 0..128 {
-        let a = rng.unit() * (8.0 * scale * rng.next_f64());
-        let b = rng.unit() * (4.0 * scale * scale * rng.next_f64());
-        let Some(x) = newton_shooting(&w0, &w1, &q_rel, [a.x, a.y, a.z, b.x, b.y, b.z], 400) else {
-            continue;
-        };
-        // Polish with 10× finer steps, then L_a = ∫‖ω̇‖² (G = I, no translation).
-        let Some(x) = newton_shooting(&w0, &w1, &q_rel, x, 4000) else {
-            continue;
-        };
-        let shot = shoot(&w0, &x, 4000);
-        let (_, long) = miss(&shot, &q_rel, &w1);
-        if long {
-            cheapest_long = cheapest_long.min(shot.cost);
-        }
-    }
+    let [_, cheapest_long] = cheapest_shots(&w0, &w1, &q_rel, 14_001);
     // The returned motion meets the ends, R and ω, and is of the long class by
     // its own samples: their rotations' lift, each sample's quaternion taking
     // the sign nearer the previous one, ends at −q_rel.
@@ -705,4 +713,98 @@ fn regression_branch_long_minimum_acceleration_returns_the_cheapest_long_extrema
         "branch long: L_a = {} against {cheapest_long} of a long extremal by shooting",
         motion.energy
     );
+}
+
+/// Isotropic minimum-acceleration problems with boundary spins below
+/// `FAST_SPIN` (2π rad/s) whose answer without `branch` is the long class:
+/// α (G = αI, m = 1, no translation), then R(0), ω(0), R(1), ω(1) (rotation
+/// vectors, body-frame spins). Drawn from a random sample (α in [0.5, 4.5],
+/// R(0) and the relative turn uniform in angle up to π, spins uniform in
+/// magnitude below 2π).
+const SLOW_SPIN_LONG_WINNERS: [(f64, [[f64; 3]; 4]); 3] = [
+    (
+        1.4878915522778993,
+        [
+            [-1.8505806207566093, 1.339483788945447, -0.7934902964509793],
+            [3.099331317872304, 1.3665924598023274, 2.1704719038509603],
+            [1.259356647456594, -0.07718120629715162, 0.23418807626814936],
+            [
+                -0.2062292515869429,
+                0.08001724330145159,
+                0.16338661129657153,
+            ],
+        ],
+    ),
+    (
+        1.0731802930126246,
+        [
+            [1.1292570047129145, -0.6643243957274518, 0.16027574381875845],
+            [-2.3204160748150016, -1.3125900929411785, 2.5868126248438146],
+            [
+                1.7300144718313524,
+                -1.1560666565738413,
+                -0.42016197392848925,
+            ],
+            [-3.172794149461808, 0.9993896988045272, 4.968389657987198],
+        ],
+    ),
+    (
+        3.2427360026996546,
+        [
+            [
+                -0.2661300279561834,
+                -0.2070757400177944,
+                0.017866540538714167,
+            ],
+            [0.8513285692787083, 4.576579725418008, -0.544976283064142],
+            [-0.3521896104786272, -1.6107582886655023, 1.913336457674826],
+            [
+                -0.012540944409225653,
+                1.8099306282067025,
+                -1.6275922069086648,
+            ],
+        ],
+    ),
+];
+
+#[test]
+fn a_slow_spin_default_long_answer_is_no_dearer_than_shooting_finds() {
+    // Without `branch`, slow spins are searched in the centred chart only (the
+    // moving frame's search runs for fast spins and for "branch": "long"), and
+    // that chart's Newton iteration can end on a dearer long extremal (F1
+    // above). Where the default's answer is long it must still be no dearer
+    // than any extremal of either class that multi-start shooting finds. (In
+    // 9,000 random slow-spin problems, 2,685 with a long answer, the moving
+    // frame's search of both classes never found a cheaper motion for those.)
+    for (i, (alpha, [r0, w0, r1, w1])) in SLOW_SPIN_LONG_WINNERS.into_iter().enumerate() {
+        let json = format!(
+            r#"{{"kind": "minimum-acceleration", "method": "relaxation",
+                "body": {{"inertia": [{alpha}, {alpha}, {alpha}], "mass": 1}},
+                "start": {{"rotation": {r0:?}, "position": [0, 0, 0], "velocity": [0, 0, 0], "angularVelocity": {w0:?}}},
+                "end": {{"rotation": {r1:?}, "position": [0, 0, 0], "velocity": [0, 0, 0], "angularVelocity": {w1:?}}},
+                "samples": 101}}"#
+        );
+        let motion = solved(&json);
+        assert_eq!(motion.branch, Some(Branch::Long), "case {i}");
+        let [w0, w1] = [w0, w1].map(Vector3::from);
+        assert!(w0.norm().max(w1.norm()) < 2.0 * PI, "case {i}: not slow");
+        let mut q_rel = quaternion_of(
+            &(rodrigues(&Vector3::from(r0)).transpose() * rodrigues(&Vector3::from(r1))),
+        );
+        if q_rel[0] < 0.0 {
+            q_rel = q_rel.map(|c| -c);
+        }
+        // L_a = α∫‖ω̇‖² (no translation). From these seeds shooting reaches the
+        // default's own extremal (to 1e-8), so a dearer default answer fails.
+        let [short, long] = cheapest_shots(&w0, &w1, &q_rel, 15_050 + i as u64).map(|c| alpha * c);
+        assert!(
+            long.is_finite(),
+            "case {i}: shooting found no long extremal"
+        );
+        assert!(
+            motion.energy <= short.min(long) * (1.0 + 1e-6),
+            "case {i}: L_a = {} against {short} (short) and {long} (long) by shooting",
+            motion.energy
+        );
+    }
 }
