@@ -382,18 +382,12 @@ impl Projection {
     }
 
     /// The least margin between the two sweeps' last poses (adjacent samples)
-    /// where the pose [`chain::jumped`] between them, unseen by either sweep;
-    /// else infinity.
+    /// where the pose jumped between them, unseen by either sweep; else infinity.
     fn margin_where_the_sweeps_meet(&self, forward: &Chain, backward: &Chain) -> f64 {
-        let (Some((tf, rf, wf)), Some((tb, rb, wb))) =
-            (forward.warm.previous, backward.warm.previous)
-        else {
-            return f64::INFINITY;
-        };
-        if !chain::jumped(&rf, &rb, (tb - tf).abs() * wf.norm().max(wb.norm())) {
-            return f64::INFINITY;
+        match (forward.warm.previous, backward.warm.previous) {
+            (Some(f), Some(b)) => chain::margin_across(&self.curve, f, b),
+            _ => f64::INFINITY,
         }
-        chain::margin_between(&self.curve, tf, tb)
     }
 
     /// `floor` lowered to the margin at the middle sample t, from a cold

@@ -151,11 +151,9 @@ impl Chain {
         let angular_velocity = polar.solve(&skew_of_tr_mul(&polar.rotation, &a_dot));
         let (rotation, p, defined) = (polar.rotation, polar.p, polar.h.is_some());
         self.account(&p, defined);
-        if let Some((t_prev, r_prev, w_prev)) = previous {
-            let reach = (t - t_prev).abs() * w_prev.norm().max(angular_velocity.norm());
-            if jumped(&r_prev, &rotation, reach) {
-                self.record_margin(margin_between(curve, t_prev, t), true);
-            }
+        if let Some(previous) = previous {
+            let margin = margin_across(curve, previous, (t, rotation, angular_velocity));
+            self.record_margin(margin, true);
         }
         self.warm.remember(t, rotation, angular_velocity, defined);
         State {
@@ -204,6 +202,20 @@ pub(super) fn margin_of(a: &Matrix3<f64>) -> f64 {
     middle + smallest.copysign(a.determinant())
 }
 
+/// The least margin between two consecutive poses (t, R, ω) where the pose
+/// [`jumped`] between them (by [`margin_between`]); else infinity.
+pub(super) fn margin_across(
+    curve: &Curve,
+    (t0, r0, w0): (f64, Matrix3<f64>, Vector3<f64>),
+    (t1, r1, w1): (f64, Matrix3<f64>, Vector3<f64>),
+) -> f64 {
+    if jumped(&r0, &r1, (t1 - t0).abs() * w0.norm().max(w1.norm())) {
+        margin_between(curve, t0, t1)
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Whether two consecutive poses `a` and `b` lie further apart than a quarter
 /// turn and than twice `reach`, the larger of their angular speeds times the
 /// time between them. A smooth motion turns by at most the time times its
@@ -211,7 +223,7 @@ pub(super) fn margin_of(a: &Matrix3<f64>) -> f64 {
 /// two samples, and since |ω| grows as the inverse of the margin, the margin
 /// dipped there (to 0 where the maximizer jumped by π).
 #[inline]
-pub(super) fn jumped(a: &Matrix3<f64>, b: &Matrix3<f64>, reach: f64) -> bool {
+fn jumped(a: &Matrix3<f64>, b: &Matrix3<f64>, reach: f64) -> bool {
     // tr(aᵀb) = 1 + 2cos θ: above 1, θ is under a quarter turn.
     let trace = a.dot(b);
     if trace >= 1.0 {
@@ -226,7 +238,7 @@ pub(super) fn jumped(a: &Matrix3<f64>, b: &Matrix3<f64>, reach: f64) -> bool {
 /// two samples: the samples on either side see only the flanks of the dip.
 #[cold]
 #[inline(never)]
-pub(super) fn margin_between(curve: &Curve, t0: f64, t1: f64) -> f64 {
+fn margin_between(curve: &Curve, t0: f64, t1: f64) -> f64 {
     let least = std::cell::Cell::new(f64::INFINITY);
     let margin = |t: f64| {
         let m = margin_of(&curve.a(t));
