@@ -998,3 +998,98 @@ fn regression_near_turn_flat_energy_is_polished_to_a_free_motion() {
     }
     eprintln!("near turns, Euler residual: worst {worst:e}");
 }
+
+/// Regression: a disc or square plate (moments in the ratio a/b = 2) whose ends
+/// differ by a half-turn about its axis missed the end pose by up to 3e-4 rad
+/// under `auto`. Its geodesic, the spin exp(tπê) = exp(2πtê)exp(−πtê), lies
+/// where C exp(−kê) = ±I, and w was rebuilt there from two forms of C exp(−kê)
+/// that differ relatively by ε/|v⃗|. And within 1e-8 rad of such a half-turn
+/// (any ratio), where E is flat in k, the search's point was no root of the
+/// consistency condition: a curve that reaches R1 but is no free motion (Euler
+/// residual 7e-8). Checked: the end pose, Euler's equations, and, for an exact
+/// half-turn about e, the pure spin's energy aπ², which no geodesic undercuts
+/// (every other one about e turns π + 2πj, and the loops through
+/// C exp(−kê) = ±I are consistent only at that spin).
+#[test]
+fn regression_half_turns_about_the_axis_reach_the_end_pose_as_free_motions() {
+    let mut rng = XorShift(0xD15C_0A11_7E5E_2026);
+    let (mut worst_end, mut worst_energy, mut worst_residual) = (0.0_f64, 0.0_f64, 0.0_f64);
+    for (axis, ratio) in [
+        (2, 2.0),
+        (0, 2.0),
+        (1, 2.0),
+        (2, 2.0 - 1e-6),
+        (0, 1.5),
+        (1, 0.5),
+    ] {
+        let body = Axisymmetric {
+            axis,
+            a: 3.0 * ratio,
+            b: 3.0,
+        };
+        let e = body.e();
+        let transverse = Vector3::ith((axis + 1) % 3, 1.0);
+        for tilt in [0.0, 1e-14, 1e-12, 1e-8, 1e-4] {
+            let turn = (e + transverse * tilt).normalize() * PI;
+            for trial in 0..4 {
+                let s0 = if trial == 0 {
+                    Vector3::zeros()
+                } else {
+                    rng.unit() * (PI * rng.next())
+                };
+                let s1 = if trial == 0 {
+                    turn
+                } else {
+                    so3::log(&(so3::exp(&s0) * so3::exp(&turn)))
+                };
+                for branch in [None, Some(Branch::Short), Some(Branch::Long)] {
+                    let mut geodesic = closed_form(&body, &s0, &s1, branch);
+                    let end = so3::angle_between(&geodesic.state(1.0).rotation, &so3::exp(&s1));
+                    worst_end = worst_end.max(end);
+                    // Measured 2.6e-15 (3e-4 before).
+                    assert!(
+                        end < 1e-13,
+                        "{body:?} tilt {tilt} trial {trial} {branch:?}: misses R1 by {end:e}"
+                    );
+                    let w0 = geodesic.state(0.0).angular_velocity;
+                    let w1 = geodesic.state(1.0).angular_velocity;
+                    let (n0, n1) = (w0 - e * w0.dot(&e), w1 - e * w1.dot(&e));
+                    let turned = e.dot(&n0.cross(&n1)).atan2(n0.dot(&n1));
+                    let rate = -(1.0 - body.a / body.b) * w0.dot(&e);
+                    let miss = (turned - rate + PI).rem_euclid(TAU) - PI;
+                    let residual = miss.abs() * n0.norm() / w0.norm().max(1.0);
+                    worst_residual = worst_residual.max(residual);
+                    assert!(
+                        residual < 1e-12,
+                        "{body:?} tilt {tilt} {branch:?}: ω turns by {turned}, Euler {rate}"
+                    );
+                    if tilt == 0.0 && ratio == 2.0 {
+                        let spin = body.a * PI * PI;
+                        let excess = (geodesic.energy() - spin).abs() / spin;
+                        worst_energy = worst_energy.max(excess);
+                        assert!(excess < 1e-12, "{body:?} {branch:?}: {}", geodesic.energy());
+                    }
+                }
+            }
+        }
+    }
+    // The user's path: `auto` on a thin square plate given as a box.
+    let s0 = Vector3::new(
+        0.2916803563558019,
+        -0.03379043476737232,
+        -0.44114520276218416,
+    );
+    let s1 = so3::log(&(so3::exp(&s0) * so3::exp(&Vector3::new(0.0, 0.0, PI))));
+    let json = format!(
+        r#"{{"kind": "geodesic", "body": {{"box": [1, 1, 1e-9], "mass": 1}},
+            "start": {{"rotation": [{:?}, {:?}, {:?}], "position": [0, 0, 0]}},
+            "end": {{"rotation": [{:?}, {:?}, {:?}], "position": [1, 2, 3]}}}}"#,
+        s0.x, s0.y, s0.z, s1.x, s1.y, s1.z
+    );
+    let motion = solve(&Problem::from_json(&json).expect("a valid problem")).expect("a motion");
+    let end = so3::angle_between(&rotation_at(&motion, motion.samples() - 1), &so3::exp(&s1));
+    assert!(end < 1e-13, "auto, plate: misses R1 by {end:e}");
+    eprintln!(
+        "half-turns about the axis: end {worst_end:e} rad, Euler {worst_residual:e}, energy {worst_energy:e}"
+    );
+}

@@ -105,16 +105,37 @@ impl Family {
         }
     }
 
-    /// w at k on the logarithm m: f times the vector part of c ⊗ (cos(k/2), −sin(k/2)e).
+    /// w at k on the logarithm m, and the energy density of its curve.
+    ///
+    /// w is taken from the quaternion (s, v⃗) = c ⊗ (cos(k/2), −sin(k/2)e) itself, as
+    /// (θ + 2πm)v⃗/|v⃗| with θ = 2 atan2(|v⃗|, s), not as f·v⃗ with [`Family::factor`]'s
+    /// f: near ψ = jπ, where |v⃗| is small, f's ρ sin ψ and this v⃗ differ relatively
+    /// by ε/|v⃗|, which f·v⃗ turns into an error of |w| and so into a missed end
+    /// pose (the geodesic of a ratio a/b = 2 lies there: a half-turn about e is
+    /// the spin exp(2πê)exp(−πê)). This w reproduces the quaternion, so
+    /// exp(ŵ)exp(kê) = C to rounding wherever k lies.
     fn point(&self, m: i32, k: f64) -> Option<Point> {
-        let (f, _) = self.factor(m, k)?;
         let (sin, cos) = crate::trig::sin_cos(0.5 * k);
         let (alpha, cv) = self.c;
         let v = cv * cos - (self.e * alpha + cv.cross(&self.e)) * sin;
-        Some(Point {
-            w: v * f,
-            energy: self.energy(m, k),
-        })
+        let s = alpha * cos + cv.dot(&self.e) * sin;
+        let norm = v.norm();
+        // θ + 2πm, for m = −1 as −2 atan2(|v|, −s) (see `factor`).
+        let theta = match m {
+            -1 => -2.0 * norm.atan2(-s),
+            _ => 2.0 * norm.atan2(s) + TAU * f64::from(m),
+        };
+        let w = if norm > 0.0 {
+            v * (theta / norm)
+        } else if theta == 0.0 {
+            Vector3::zeros()
+        } else {
+            return None; // C exp(−kê) = −I or a winding of I: no axis
+        };
+        let along = w.dot(&self.e);
+        let energy =
+            self.a * (along + k) * (along + k) + self.b * (w.norm_squared() - along * along);
+        Some(Point { w, energy })
     }
 
     /// Near k = 2(φ₀ + jπ), the point of logarithm m whose axis has the component
@@ -150,6 +171,11 @@ impl Family {
             (self.e * n_e + direction * transverse) * theta,
             theta,
         )
+    }
+
+    /// Whether k on logarithm m is a root of [`Family::consistency`], to rounding.
+    fn is_geodesic(&self, m: i32, k: f64) -> bool {
+        self.consistency(m, k).abs() <= 1e-12 * (1.0 + k.abs())
     }
 
     /// β(w·e) − k: zero on the geodesics (the consistency of k with w).
@@ -226,6 +252,23 @@ impl AxisymmetricGeodesic {
             energy: f64::INFINITY,
         });
         let (mut m, mut k) = (m, k);
+        if !family.is_geodesic(m, k) {
+            // A spin about e, where E is flat in k: the same curve on every k of the
+            // flat stretch, and (12) holds only where it splits as k = (1 − a/b)ω·e.
+            let spin = point.w.dot(&e) + k;
+            let split = (1.0 - a / b) * spin;
+            for &winding in logarithms {
+                let root = polish(&family, winding, split);
+                if family.is_geodesic(winding, root) {
+                    if let Some(p) = family.point(winding, root) {
+                        if p.energy <= point.energy * (1.0 + 1e-12) {
+                            (point, m, k) = (p, winding, root);
+                            break;
+                        }
+                    }
+                }
+            }
+        }
         if a > b && family.normal2 < 1e-2 {
             // C near a turn about e: an oblate body's loops, by their axis (module docs).
             for &winding in logarithms {
