@@ -111,8 +111,8 @@ impl BoundaryConditions {
         if kind == Kind::MinimumAcceleration && spinning {
             return Ok(());
         }
-        let consequence = "the projection's M(t) is singular at t = 0.5; use \"relaxation\" \
-                           (geodesics, or G = αI), spin an end (minimum acceleration), or";
+        let consequence = "the projection's M(t) is singular at t = 0.5; use \"relaxation\", \
+                           spin an end (minimum acceleration), or";
         match half_turn_angle(&(self.start.rotation.transpose() * self.end.rotation)) {
             Some(theta) => Err(half_turn(theta, consequence)),
             None => Ok(()),

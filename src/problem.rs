@@ -52,9 +52,10 @@
 //!   (both turning directions cost the same), and the closed form and the projection
 //!   (where M(½) is singular) cannot choose either: that is an error on `end.rotation`.
 //!   The relaxation of an anisotropic body compares the candidates and takes the cheaper.
-//! - `closed-form` applies to geodesics of isotropic bodies (G = αI); the relaxation of
-//!   minimum-acceleration motions to isotropic bodies. Other requests are `Unsupported`
-//!   on `method`, naming the method that applies.
+//! - `closed-form` applies to geodesics of isotropic bodies (G = αI) and of bodies with
+//!   two equal principal moments; other requests for it are `Unsupported` on `method`,
+//!   naming the method that applies. The relaxation and the projection apply to every
+//!   body and kind.
 //!
 //! Every error is `field: reason`, the field a dotted path such as
 //! `end.rotation` or `body.inertia[1]`:
@@ -117,8 +118,7 @@ pub const ORTHONORMALITY_TOLERANCE: f64 = 1e-6;
 pub enum MethodChoice {
     /// The closed form for geodesics with G = αI or two equal principal moments
     /// (with the exact kinematics; the truncated series (25) is the
-    /// relaxation's), otherwise the relaxation where it applies (any geodesic;
-    /// minimum acceleration with G = αI), otherwise the projection. Where the
+    /// relaxation's), otherwise the relaxation (any body, both kinds). Where the
     /// relaxation does not converge (the motion leaves the exponential chart
     /// of (7)) and no branch is asked for, the cheapest feasible motion found:
     /// the other class's relaxation if it converged, or the projection
@@ -438,8 +438,7 @@ impl Problem {
                 {
                     Method::ClosedForm
                 }
-                (Kind::Geodesic, false) | (Kind::MinimumAcceleration, true) => Method::Relaxation,
-                (Kind::MinimumAcceleration, false) => Method::Projection,
+                (Kind::Geodesic, false) | (Kind::MinimumAcceleration, _) => Method::Relaxation,
             },
         }
     }
@@ -478,18 +477,13 @@ impl Problem {
                 return Err(Error::unsupported(
                     "method",
                     "the closed form (15)-(18) exists for geodesics only; \
-                     use \"relaxation\" (G = αI) or \"projection\"",
+                     use \"relaxation\" or \"projection\"",
                 ))
             }
             (Method::ClosedForm, Kind::Geodesic) if self.body.symmetry_axis().is_none() => {
                 // The closed form's own checks (G = αI, half-turn): one logarithm,
                 // and the same messages as when it runs.
                 ClosedFormGeodesic::new(&self.body, &self.boundary)?;
-            }
-            (Method::Relaxation, Kind::MinimumAcceleration) if !isotropic => {
-                return Err(crate::relaxation::anisotropic_minimum_acceleration(
-                    &self.body,
-                ));
             }
             _ => {}
         }
@@ -504,8 +498,7 @@ impl Problem {
         if self.branch == Some(Branch::Long) && method == Method::Projection {
             return Err(Error::unsupported(
                 "branch",
-                "only the relaxation (for minimum acceleration, G = αI) and the closed form \
-                 turn the long way round",
+                "only the relaxation and the closed form turn the long way round",
             ));
         }
         Ok(())
@@ -613,9 +606,10 @@ mod tests {
             resolved(Kind::MinimumAcceleration, cube),
             Method::Relaxation
         );
+        // Any G: the relaxation (the projection where it costs less, when solved).
         assert_eq!(
             resolved(Kind::MinimumAcceleration, slab),
-            Method::Projection
+            Method::Relaxation
         );
     }
 }

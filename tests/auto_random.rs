@@ -115,5 +115,5 @@ fn auto_solves_random_problems_and_meets_their_boundary_conditions() {
         methods[Method::Relaxation as usize]
     );
     // Every method is exercised.
-    assert!(methods.iter().all(|&n| n > 100), "{methods:?}");
+    assert!(methods.iter().all(|&n| n > 20), "{methods:?}");
 }

@@ -260,9 +260,7 @@ fn a_branch_that_cannot_be_solved_is_an_error_on_field_branch() {
     let r0 = Vector3::new(0.1, 0.2, 0.3);
     let r1 = Vector3::new(0.5, -0.4, 1.0);
     let (slab, cube) = ([52.0, 4.0, 52.0], [4.0, 4.0, 4.0]);
-    const ONLY: &str =
-        "only the relaxation (for minimum acceleration, G = αI) and the closed form \
-                         turn the long way round";
+    const ONLY: &str = "only the relaxation and the closed form turn the long way round";
     const NONE: &str = "no long way round: the end rotations coincide";
     // (kind, inertia, end rotation, extra fields, code, part of the reason)
     let cases = [
@@ -278,7 +276,7 @@ fn a_branch_that_cannot_be_solved_is_an_error_on_field_branch() {
             "minimum-acceleration",
             slab,
             r1,
-            r#", "branch": "long""#,
+            r#", "method": "projection", "branch": "long""#,
             "unsupported",
             ONLY,
         ),

@@ -596,13 +596,10 @@ fn method_applicability() {
     let e = error(&with(base(), "method", "closed-form".into()));
     assert!(matches!(e, Error::Unsupported { .. }), "{e:?}");
     assert!(e.to_string().contains("geodesics only"), "{e}");
-    // Relaxation of minimum acceleration with anisotropic G points to the projection.
+    // What does apply: the relaxation takes minimum acceleration for any G.
     let anisotropic = with(base(), "body.inertia", json("[52, 4, 52]"));
-    let e = error(&with(anisotropic.clone(), "method", "relaxation".into()));
-    assert!(matches!(e, Error::Unsupported { .. }), "{e:?}");
-    assert!(e.to_string().contains("\"projection\""), "{e}");
-    // What does apply.
-    assert_eq!(accepted(&anisotropic).resolved_method(), Method::Projection);
+    accepted(&with(anisotropic.clone(), "method", "relaxation".into()));
+    assert_eq!(accepted(&anisotropic).resolved_method(), Method::Relaxation);
     assert_eq!(accepted(&brick).resolved_method(), Method::Relaxation);
     let slab = with(geodesic(base()), "body.inertia", json("[52, 4, 52]"));
     assert_eq!(accepted(&slab).resolved_method(), Method::ClosedForm);

@@ -395,20 +395,6 @@ fn one_iteration_is_not_enough() {
 }
 
 #[test]
-fn anisotropic_minimum_acceleration_is_unsupported() {
-    let err = relaxation::solve(
-        Kind::MinimumAcceleration,
-        &slab(),
-        &paper_boundary(Matrix3::identity()),
-        &RelaxationOptions::default(),
-    )
-    .unwrap_err();
-    assert_eq!(err.code(), "unsupported");
-    assert_eq!(err.field(), "method");
-    assert!(err.to_string().contains("projection"));
-}
-
-#[test]
 fn bad_options_are_rejected() {
     let boundary = paper_boundary(Matrix3::identity());
     for (options, field) in [

@@ -6,8 +6,7 @@
 use nalgebra::{Matrix3, Vector3};
 use se3_motion::closed_form::ClosedFormGeodesic;
 use se3_motion::{
-    so3, solve, solve_poses_into, Error, Kind, Method, MethodChoice, Motion, MotionSummary,
-    Problem, RelaxationOptions,
+    so3, solve, solve_poses_into, Error, Kind, Method, MethodChoice, Motion, MotionSummary, Problem,
 };
 
 fn paper(kind: &str, inertia: &str, method: &str, samples: usize) -> Problem {
@@ -46,7 +45,7 @@ fn auto_picks_the_documented_method() {
         ("geodesic", SLAB, Method::ClosedForm),
         ("geodesic", "[3, 4, 5]", Method::Relaxation),
         ("minimum-acceleration", CUBE, Method::Relaxation),
-        ("minimum-acceleration", SLAB, Method::Projection),
+        ("minimum-acceleration", SLAB, Method::Relaxation),
     ];
     for (kind, inertia, method) in cases {
         let m = solved(&paper(kind, inertia, "auto", 11));
@@ -436,20 +435,6 @@ fn regression_not_converged_iterations_read_as_a_total_over_all_solves() {
 fn problem_validation_reports_the_solvers_own_errors() {
     // Problem rejects requests a method cannot serve with the message the
     // method itself would give, so the CLI and JS users see one wording.
-    let p = paper("minimum-acceleration", SLAB, "projection", 11);
-    let e = p
-        .clone()
-        .with_method(MethodChoice::Relaxation)
-        .expect_err("anisotropic minimum acceleration");
-    let direct = se3_motion::relaxation::solve(
-        Kind::MinimumAcceleration,
-        p.body(),
-        p.boundary(),
-        &RelaxationOptions::default(),
-    )
-    .expect_err("the relaxation refuses too");
-    assert_eq!(e, direct);
-
     let g = paper("geodesic", "[3, 4, 5]", "relaxation", 11);
     let e = g
         .clone()

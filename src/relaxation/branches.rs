@@ -15,7 +15,7 @@
 //! best energy found:
 //! - geodesics: any curve of the long class has bi-invariant length ≥ 2π − θ,
 //!   so its rotational energy (11) is ≥ G_min(2π − θ)² (Cauchy–Schwarz);
-//! - minimum acceleration (G = αI): with the spatial angular velocity w = Rω,
+//! - minimum acceleration, G = αI (none for another G): with the spatial angular velocity w = Rω,
 //!   ẇ = Rω̇, so ∫‖ω̇‖² = ∫‖ẇ‖² with w(0), w(1) fixed. Writing
 //!   w = w_lin + u (w_lin linear, u(0) = u(1) = 0) gives
 //!   ∫‖ẇ‖² = ‖w(1) − w(0)‖² + ∫‖u̇‖², and ∫‖u‖ ≤ ‖u‖₂ ≤ ‖u̇‖₂/π (Wirtinger).
@@ -222,6 +222,8 @@ impl BranchRequest<'_> {
         let length = 2.0 * PI - theta;
         match self.ode {
             Ode::Geodesic(_) => self.inertia.min() * length * length,
+            // The bound below is (19)'s for A = ω̇; for another G none is known.
+            Ode::MinimumAcceleration(o) if o.anisotropy.is_some() => 0.0,
             Ode::MinimumAcceleration(_) => {
                 let w0 = self.boundary.start.rotation * self.boundary.start.angular_velocity;
                 let w1 = self.boundary.end.rotation * self.boundary.end.angular_velocity;

@@ -7,12 +7,15 @@
 //!   is the one-parameter subgroup (16), which the guess reproduces exactly.
 //! - Minimum acceleration: boundary velocities λω(0), λω(1). At λ = 0 the
 //!   solution is the geodesic reparametrized by the cubic 3t² − 2t³
-//!   (then ω × ω̈ = 0 and ω⁽³⁾ = 0, so (20) holds), close to the guess.
+//!   (then ω × ω̈ = 0 and ω⁽³⁾ = 0, so (20) holds), close to the guess. An
+//!   anisotropic G is blended from ḡI as for geodesics at the same time, since
+//!   only for G = αI is that curve the solution.
 
 use super::chart::ChartedProblem;
 use super::geodesic::GeodesicOde;
 use super::interpolation::uniform_mesh;
 use super::mesh::{guess, solve_on_mesh, BranchFailure, BranchSolution, Settings};
+use super::minimum_acceleration::{Anisotropy, MinimumAccelerationOde};
 use super::ode::Ode;
 use nalgebra::Vector3;
 
@@ -41,11 +44,23 @@ fn deform(
                 *problem,
             )
         }
-        Ode::MinimumAcceleration(_) => {
+        Ode::MinimumAcceleration(o) => {
             let mut p = *problem;
             p.omega0 *= lambda;
             p.omega1 *= lambda;
-            (*ode, *inertia, p)
+            match o.anisotropy {
+                None => (*ode, *inertia, p),
+                Some(_) => {
+                    let mean = inertia.sum() / 3.0;
+                    let blended = Vector3::repeat(mean) * (1.0 - lambda) + inertia * lambda;
+                    let anisotropy = (lambda > 0.0).then(|| Anisotropy::new(&blended));
+                    (
+                        Ode::MinimumAcceleration(MinimumAccelerationOde { anisotropy, ..*o }),
+                        blended,
+                        p,
+                    )
+                }
+            }
         }
     }
 }

@@ -64,14 +64,22 @@ pub(crate) struct BranchSolution {
     pub(crate) error_estimate: Option<f64>,
 }
 
-/// ωᵀGω (geodesic) or ω̇ᵀGω̇ (minimum acceleration, a = ω̇ for G = αI) of a state.
+/// ωᵀGω (geodesic, (11)) or AᵀGA (minimum acceleration, (19)) of a state, with the
+/// covariant acceleration A = ω̇ + G⁻¹(ω × Gω) (A = ω̇ for G = αI).
 #[inline]
 fn integrand(ode: &Ode, inertia: &Vector3<f64>, x: &[f64]) -> f64 {
-    let o = match ode {
-        Ode::Geodesic(_) => 3,
-        Ode::MinimumAcceleration(_) => 6,
-    };
-    inertia[0] * x[o] * x[o] + inertia[1] * x[o + 1] * x[o + 1] + inertia[2] * x[o + 2] * x[o + 2]
+    let quadratic =
+        |v: &[f64]| inertia[0] * v[0] * v[0] + inertia[1] * v[1] * v[1] + inertia[2] * v[2] * v[2];
+    match ode {
+        Ode::Geodesic(_) => quadratic(&x[3..6]),
+        Ode::MinimumAcceleration(o) => match &o.anisotropy {
+            None => quadratic(&x[6..9]),
+            Some(c) => {
+                let a = c.covariant_acceleration(&x[3..6], &x[6..9]);
+                quadratic(a.as_slice())
+            }
+        },
+    }
 }
 
 /// Damped Newton on the mesh `t` from `y` (boundary values are imposed here).

@@ -1,6 +1,7 @@
 //! The relaxation method (section 4.1): the Euler–Lagrange boundary-value
-//! problem, (12) with (7) for geodesics (any valid G) and (20) with (7) for
-//! minimum-acceleration motions (G = αI), solved by fourth-order collocation
+//! problem, (12) with (7) for geodesics and, for minimum-acceleration motions,
+//! (20) with (7) for G = αI and its extension to any G derived in
+//! `minimum_acceleration` (beyond the paper), solved by fourth-order collocation
 //! and damped Newton with a block-banded linear solver.
 //!
 //! Internals, one concern per file:
@@ -57,7 +58,7 @@ use branches::BranchRequest;
 use geodesic::GeodesicOde;
 use interpolation::MeshSolution;
 use mesh::{BranchFailure, BranchFailureReason, BranchSolution, Settings, MAX_AUTO_MESH};
-use minimum_acceleration::MinimumAccelerationOde;
+use minimum_acceleration::{Anisotropy, MinimumAccelerationOde};
 use nalgebra::{Matrix3, Vector3};
 use newton::{FailureReason, LinearSolver};
 use ode::Ode;
@@ -183,8 +184,8 @@ impl RelaxedMotion {
 }
 
 /// Solves the Euler–Lagrange boundary-value problem of `kind`: (12)+(7) for
-/// geodesics (any valid G), (20)+(7) for minimum acceleration (G = αI only;
-/// otherwise `Unsupported` on field `method`, pointing to the projection).
+/// geodesics, (20)+(7) for minimum acceleration (for G ≠ αI the
+/// Euler–Lagrange equations of (19) derived in `minimum_acceleration`); any valid G.
 ///
 /// Both branches of the logarithm are considered and the cheaper motion is
 /// returned (see [`RelaxedMotion::branch`]).
@@ -267,22 +268,6 @@ fn no_long_way() -> Error {
         "branch",
         "no long way round: the end rotations coincide (within 1e-6 rad) with no spin at \
          the ends, or the kinematics is the truncated series (25)",
-    )
-}
-
-/// `Unsupported` on `method`: minimum acceleration (20) is the paper's for G = αI only.
-pub(crate) fn anisotropic_minimum_acceleration(body: &Body) -> Error {
-    let g = body.inertia();
-    Error::unsupported(
-        "method",
-        format!(
-            "minimum-acceleration motions of an anisotropic body (G = [{}, {}, {}]) are \
-             not in the paper's method: the relaxation solves (20), which holds for \
-             G = αI only; use \"projection\"",
-            Plain(g.x),
-            Plain(g.y),
-            Plain(g.z)
-        ),
     )
 }
 
@@ -397,15 +382,11 @@ fn solve_with(
     let inertia = body.inertia();
     let ode = match kind {
         Kind::Geodesic => Ode::Geodesic(GeodesicOde::new(&inertia, options.kinematics)),
-        Kind::MinimumAcceleration => {
-            if !body.is_isotropic() {
-                return Err(alone(anisotropic_minimum_acceleration(body)));
-            }
-            Ode::MinimumAcceleration(MinimumAccelerationOde {
-                kinematics: options.kinematics,
-                frame: Vector3::zeros(),
-            })
-        }
+        Kind::MinimumAcceleration => Ode::MinimumAcceleration(MinimumAccelerationOde {
+            kinematics: options.kinematics,
+            frame: Vector3::zeros(),
+            anisotropy: (!body.is_isotropic()).then(|| Anisotropy::new(&inertia)),
+        }),
     };
     let relative = boundary.start.rotation.transpose() * boundary.end.rotation;
     let short = so3::log(&relative);

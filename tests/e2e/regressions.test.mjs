@@ -200,18 +200,23 @@ test('regression: compare mode took the largest angle at the samples only (3.89e
   });
 });
 
-test('regression: compare mode showed nothing new when one method could not run (minimum acceleration of the slab, the long way)', async () => {
+test('regression: compare mode showed nothing new when one method could not run (a spin too fast for the relaxation, the long way)', async () => {
   await onPage({ hash: 'paper-fig-3' }, async (page) => {
     const drawn = () => page.evaluate(() => window.se3demo.motions.map((m) => `${m.method} ${m.kind}`));
-    // The relaxation's minimum acceleration needs G = αI: the projection alone, solid, and a note.
+    // Both methods take the slab's minimum acceleration (the relaxation, any G).
     await choose(page, 'kind', 'minimum-acceleration');
+    assert.deepEqual(await drawn(), ['relaxation minimum-acceleration', 'projection minimum-acceleration']);
+    assert.equal(await state(page), 'ok');
+    // At 100 rad/s the relaxation does not converge: the projection alone, solid, and a note.
+    await setField(page, 'start-angularVelocity-0', 100);
     assert.deepEqual(await drawn(), ['projection minimum-acceleration']);
     assert.equal(await state(page), 'warning');
-    assert.match(await text(page, 'status'), /not drawn: relaxation: .*G = αI/);
-    assert.match(await text(page, 'readout-not-drawn'), /^relaxation: does not apply here/);
+    assert.match(await text(page, 'status'), /not drawn: relaxation: .*did not converge/);
+    assert.match(await text(page, 'readout-not-drawn'), /^relaxation: did not converge/);
     assert.match(await text(page, 'readout-method'), /projection/);
     assert.ok(shareOfHue(await canvasPixels(page, 'regression-compare-projection.png'), ...CYAN) > 0.002, 'the projection is not drawn solid');
     assert.equal(await page.locator('.field-message:not(:empty)').count(), 0, 'a field shows an error');
+    await setField(page, 'start-angularVelocity-0', 1);
     // The projection has no long way round: the relaxation alone.
     await choose(page, 'kind', 'geodesic');
     await choose(page, 'branch', 'long');

@@ -132,8 +132,9 @@ async function main() {
 
   /**
    * Solves the panel's problem; on any error shows it beside its field and keeps the last good motion. In compare
-   * mode a method that cannot take this problem (the relaxation's minimum acceleration needs G = αI, the
-   * projection has no long way round) leaves the other one drawn, with a note; bad input fails both.
+   * mode a method that cannot take this problem (the relaxation does not converge for boundary spins far beyond
+   * a turn per unit time, the projection has no long way round) leaves the other one drawn, with a note; bad
+   * input fails both.
    */
   function solveNow() {
     const { params, errors } = controls.read();
