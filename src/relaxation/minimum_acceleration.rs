@@ -62,64 +62,91 @@ impl Anisotropy {
         Vector3::new(k.x * u.y * v.z, k.y * u.z * v.x, k.z * u.x * v.y)
     }
 
-    /// D(u, v) = G⁻¹(Gu × v) − u × v.
-    fn d(&self, u: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    /// The bilinear `form` at (u, v), with the product rule for the tangents.
+    // Out of line, as `jerk`: one copy of each form for the fifteen uses.
+    #[inline(never)]
+    fn bilinear(&self, form: Form, u: Dual, v: Dual) -> Dual {
         let (p, q) = (&self.p, &self.q);
-        Vector3::new(
-            p.x * u.y * v.z - q.x * u.z * v.y,
-            p.y * u.z * v.x - q.y * u.x * v.z,
-            p.z * u.x * v.y - q.z * u.y * v.x,
-        )
+        let at = |u: &Vector3<f64>, v: &Vector3<f64>| match form {
+            Form::Euler => self.euler(u, v),
+            // D(u, v) = G⁻¹(Gu × v) − u × v.
+            Form::D => Vector3::new(
+                p.x * u.y * v.z - q.x * u.z * v.y,
+                p.y * u.z * v.x - q.y * u.x * v.z,
+                p.z * u.x * v.y - q.z * u.y * v.x,
+            ),
+            Form::Cross => u.cross(v),
+            // F(ω, A)ᵢ = −(pᵢωⱼ² + qᵢωₗ²)Aᵢ = (|ω|² − ωᵀGω/Gᵢ)Aᵢ, here with u = ω² (componentwise).
+            Form::F => Vector3::new(
+                -(p.x * u.y + q.x * u.z) * v.x,
+                -(p.y * u.z + q.y * u.x) * v.y,
+                -(p.z * u.x + q.z * u.y) * v.z,
+            ),
+        };
+        Dual {
+            v: at(&u.v, &v.v),
+            d: at(&u.d, &v.v) + at(&u.v, &v.d),
+        }
     }
 
-    /// F(ω, A)ᵢ = −(pᵢωⱼ² + qᵢωₗ²)Aᵢ, i.e. (|ω|² − ωᵀGω/Gᵢ)Aᵢ, trilinear as F(ω, ω′, A).
-    fn f(&self, w: &Vector3<f64>, v: &Vector3<f64>, a: &Vector3<f64>) -> Vector3<f64> {
-        let (p, q) = (&self.p, &self.q);
-        Vector3::new(
-            -(p.x * w.y * v.y + q.x * w.z * v.z) * a.x,
-            -(p.y * w.z * v.z + q.y * w.x * v.x) * a.y,
-            -(p.z * w.x * v.x + q.z * w.y * v.y) * a.z,
-        )
-    }
-
-    /// ω⁽³⁾ at (ω, ω̇, ω̈) and, for a tangent (dω, dω̇, dω̈), its derivative
-    /// along it (every term is a polynomial: the product rule, term by term).
+    /// ω⁽³⁾ at (ω, ω̇, ω̈) and its derivative along their tangents (forward mode:
+    /// every term is a polynomial).
     // Out of line: inlined into both calls it would be several KB of the `.wasm`.
     #[inline(never)]
-    fn jerk(&self, x: [&Vector3<f64>; 3], dx: [&Vector3<f64>; 3]) -> (Vector3<f64>, Vector3<f64>) {
-        let ([w, w1, w2], [dw, dw1, dw2]) = (x, dx);
-        let e = |u: &Vector3<f64>, v: &Vector3<f64>| self.euler(u, v);
-        // A = ω̇ − E(ω, ω), Ȧ = ω̈ − E(ω̇, ω) − E(ω, ω̇), ë = E(ω̈, ω) + 2E(ω̇, ω̇) + E(ω, ω̈).
-        let a = w1 - e(w, w);
-        let da = dw1 - e(dw, w) - e(w, dw);
-        let a1 = w2 - e(w1, w) - e(w, w1);
-        let da1 = dw2 - e(dw1, w) - e(w1, dw) - e(dw, w1) - e(w, dw1);
-        let ee = e(w2, w) + e(w1, w1) * 2.0 + e(w, w2);
-        let dee = e(dw2, w) + e(w2, dw) + (e(dw1, w1) + e(w1, dw1)) * 2.0 + e(dw, w2) + e(w, dw2);
-        let wa = w.cross(&a);
-        let dwa = dw.cross(&a) + w.cross(&da);
-        let value = self.d(w1, &a)
-            + self.d(w, &a1)
-            + self.d(&a1, w)
-            + self.d(&wa, w)
-            + a1.cross(w)
-            + self.f(w, w, &a)
-            + ee;
-        let tangent = self.d(dw1, &a)
-            + self.d(w1, &da)
-            + self.d(dw, &a1)
-            + self.d(w, &da1)
-            + self.d(&da1, w)
-            + self.d(&a1, dw)
-            + self.d(&dwa, w)
-            + self.d(&wa, dw)
-            + da1.cross(w)
-            + a1.cross(dw)
-            + self.f(dw, w, &a)
-            + self.f(w, dw, &a)
-            + self.f(w, w, &da)
-            + dee;
-        (value, tangent)
+    fn jerk(&self, w: Dual, w1: Dual, w2: Dual) -> Dual {
+        let b = |form, u, v| self.bilinear(form, u, v);
+        let a = w1 - b(Form::Euler, w, w);
+        let a1 = w2 - b(Form::Euler, w1, w) - b(Form::Euler, w, w1);
+        let ee = b(Form::Euler, w2, w) + b(Form::Euler, w1, w1).scale(2.0) + b(Form::Euler, w, w2);
+        let wa = b(Form::Cross, w, a);
+        let squares = Dual::new(w.v.component_mul(&w.v), w.v.component_mul(&w.d) * 2.0);
+        b(Form::D, w1, a)
+            + b(Form::D, w, a1)
+            + b(Form::D, a1, w)
+            + b(Form::D, wa, w)
+            + b(Form::Cross, a1, w)
+            + b(Form::F, squares, a)
+            + ee
+    }
+}
+
+/// The forms of [`Anisotropy::bilinear`].
+#[derive(Debug, Clone, Copy)]
+enum Form {
+    Euler,
+    D,
+    Cross,
+    F,
+}
+
+/// A vector and its derivative along one tangent.
+#[derive(Debug, Clone, Copy)]
+struct Dual {
+    v: Vector3<f64>,
+    d: Vector3<f64>,
+}
+
+impl Dual {
+    fn new(v: Vector3<f64>, d: Vector3<f64>) -> Self {
+        Dual { v, d }
+    }
+
+    fn scale(self, s: f64) -> Dual {
+        Dual::new(self.v * s, self.d * s)
+    }
+}
+
+impl std::ops::Add for Dual {
+    type Output = Dual;
+    fn add(self, o: Dual) -> Dual {
+        Dual::new(self.v + o.v, self.d + o.d)
+    }
+}
+
+impl std::ops::Sub for Dual {
+    type Output = Dual;
+    fn sub(self, o: Dual) -> Dual {
+        Dual::new(self.v - o.v, self.d - o.d)
     }
 }
 
@@ -154,11 +181,13 @@ impl MinimumAccelerationOde {
         let relative = omega - u;
         let w1 = Vector3::new(x[6], x[7], x[8]);
         let w2 = Vector3::new(x[9], x[10], x[11]);
-        let zero = Vector3::zeros();
         let w3 = match &self.anisotropy {
             // (20): ω⁽³⁾ = −ω × ω̈.
             None => -omega.cross(&w2),
-            Some(c) => c.jerk([&omega, &w1, &w2], [&zero, &zero, &zero]).0,
+            Some(c) => {
+                let at = |v| Dual::new(v, Vector3::zeros());
+                c.jerk(at(omega), at(w1), at(w2)).v
+            }
         };
         f[3..9].copy_from_slice(&x[6..12]);
         f[9..12].copy_from_slice(w3.as_slice());
@@ -196,10 +225,12 @@ impl MinimumAccelerationOde {
                     Some(c) => {
                         // Column by column: the derivative along each unit tangent.
                         for column in 0..9 {
-                            let mut basis = [zero; 3];
+                            let mut basis = [Vector3::zeros(); 3];
                             basis[column / 3][column % 3] = 1.0;
-                            let (_, d) =
-                                c.jerk([&omega, &w1, &w2], [&basis[0], &basis[1], &basis[2]]);
+                            let [b0, b1, b2] = basis;
+                            let d = c
+                                .jerk(Dual::new(omega, b0), Dual::new(w1, b1), Dual::new(w2, b2))
+                                .d;
                             for i in 0..3 {
                                 jac[(9 + i) * N + 3 + column] = d[i];
                             }
@@ -259,8 +290,7 @@ mod tests {
             Vector3::new(0.5, 1.9, -1.2),
             Vector3::new(-2.1, 0.8, 0.6),
         );
-        let zero = Vector3::zeros();
-        let (jerk, _) = c.jerk([&w, &w1, &w2], [&zero, &zero, &zero]);
-        assert_eq!(jerk, -w.cross(&w2));
+        let at = |v| Dual::new(v, Vector3::zeros());
+        assert_eq!(c.jerk(at(w), at(w1), at(w2)).v, -w.cross(&w2));
     }
 }
