@@ -19,8 +19,14 @@
 //!   ẇ = Rω̇, so ∫‖ω̇‖² = ∫‖ẇ‖² with w(0), w(1) fixed. Writing
 //!   w = w_lin + u (w_lin linear, u(0) = u(1) = 0) gives
 //!   ∫‖ẇ‖² = ‖w(1) − w(0)‖² + ∫‖u̇‖², and ∫‖u‖ ≤ ‖u‖₂ ≤ ‖u̇‖₂/π (Wirtinger).
-//!   A long-class curve needs ∫‖w‖ ≥ 2π − θ, and ∫‖w‖ ≤ ∫‖w_lin‖ + ∫‖u‖, so
-//!   (19) ≥ α(‖w(1) − w(0)‖² + π² max(0, 2π − θ − ∫‖w_lin‖)²).
+//!   The curve R_lin of spatial spin w_lin from R(0) ends, lifted to SU(2), at
+//!   some p; R_linᵀR has body spin Rᵀu, so a curve R of spin w ends within
+//!   ∫‖u‖ of p (bi-invariant distance, in rotation angle: 2π between −q and q).
+//!   Reaching R(1) in the long class needs ∫‖u‖ ≥ d_L, the distance from p to
+//!   that class's lift of R(1), so (19) ≥ α(‖w(1) − w(0)‖² + π²d_L²). Since
+//!   d_L ≥ 2π − θ − ∫‖w_lin‖, this is no weaker than the bound from the long
+//!   class's length alone (∫‖w‖ ≥ 2π − θ), and far stronger where the boundary
+//!   spins carry the body the short way round.
 //!
 //! A geodesic that costs more than one of the bi-invariant curves R(0)exp(t·s_k)
 //! (feasible, so the minimizer costs no more) is another extremal, which Newton can
@@ -46,8 +52,19 @@ use super::ode::Ode;
 use super::options::Kinematics;
 use crate::boundary::BoundaryConditions;
 use crate::motion::Branch;
+use crate::so3;
 use nalgebra::Vector3;
 use std::f64::consts::PI;
+
+/// The product ab of quaternions `[x, y, z, w]`.
+fn quaternion_product(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    let (u, v) = (
+        Vector3::new(a[0], a[1], a[2]),
+        Vector3::new(b[0], b[1], b[2]),
+    );
+    let vector = v * a[3] + u * b[3] + u.cross(&v);
+    [vector.x, vector.y, vector.z, a[3] * b[3] - u.dot(&v)]
+}
 
 /// Relative margin by which a coarse candidate's energy must exceed the best
 /// to be discarded without refinement (the coarse energy is far more accurate).
@@ -216,26 +233,44 @@ impl BranchRequest<'_> {
                     >= FAST_SPIN)
     }
 
-    /// A lower bound of the rotational functional over the whole long class.
+    /// A lower bound of the rotational functional over the whole long class
+    /// (see the module's docs).
     fn long_class_bound(&self) -> f64 {
         let theta = self.short.norm();
-        let length = 2.0 * PI - theta;
         match self.ode {
-            Ode::Geodesic(_) => self.inertia.min() * length * length,
+            Ode::Geodesic(_) => {
+                let length = 2.0 * PI - theta;
+                self.inertia.min() * length * length
+            }
             Ode::MinimumAcceleration(_) => {
-                let w0 = self.boundary.start.rotation * self.boundary.start.angular_velocity;
+                let r0 = self.boundary.start.rotation;
+                let w0 = r0 * self.boundary.start.angular_velocity;
                 let w1 = self.boundary.end.rotation * self.boundary.end.angular_velocity;
-                // ‖w_lin(t)‖ is convex in t, so the trapezoid rule overestimates
-                // its integral, keeping the bound a bound.
-                const PANELS: usize = 64;
-                let norm_at = |k: usize| (w0 + (w1 - w0) * (k as f64 / PANELS as f64)).norm();
-                let mut travel = 0.5 * (norm_at(0) + norm_at(PANELS));
-                for k in 1..PANELS {
-                    travel += norm_at(k);
+                // p for the spin constant on each panel (w_lin at its midpoint), a
+                // product of exact steps. That spin is within ∫‖·‖ = ‖Δw‖/(4·PANELS)
+                // of w_lin, subtracted from d_L to keep the bound a bound.
+                const PANELS: usize = 32;
+                let h = 1.0 / PANELS as f64;
+                let mut p = [0.0, 0.0, 0.0, 1.0];
+                for k in 0..PANELS {
+                    let step = (w0 + (w1 - w0) * ((k as f64 + 0.5) * h)) * h;
+                    let angle = step.norm();
+                    let (sin, cos) = crate::trig::sin_cos(0.5 * angle);
+                    let v = if angle > 0.0 {
+                        step * (sin / angle)
+                    } else {
+                        step
+                    };
+                    p = quaternion_product(&[v.x, v.y, v.z, cos], &p);
                 }
-                travel /= PANELS as f64;
-                let deficit = (length - travel).max(0.0);
-                self.inertia.min() * ((w1 - w0).norm_squared() + PI * PI * deficit * deficit)
+                // R(1) = exp(R(0)·short)R(0): the short class's lift of R(1)R(0)ᵀ
+                // is q = (R(0)·short) as a quaternion (w ≥ 0), the long one's −q,
+                // and d_L is the angle of (−q)⁻¹p.
+                let q = so3::rotation_vector_to_quaternion(&(r0 * self.short));
+                let e = quaternion_product(&[-q[0], -q[1], -q[2], q[3]], &p);
+                let d_long = 2.0 * Vector3::new(e[0], e[1], e[2]).norm().atan2(-e[3]);
+                let reach = (d_long - (w1 - w0).norm() * (0.25 * h)).max(0.0);
+                self.inertia.min() * ((w1 - w0).norm_squared() + PI * PI * reach * reach)
             }
         }
     }
@@ -320,11 +355,12 @@ impl BranchRequest<'_> {
     /// chart and k = +1 reached a dearer extremal; the moving frame's k = −1
     /// reaches the long class's cheapest, 343.20.
     pub(crate) fn solve(&self, class: Option<Branch>) -> Result<BranchSolution, BranchesFailure> {
-        let centred = self.search(class, false);
+        let long_bound = self.long_class_bound();
+        let centred = self.search(class, false, long_bound);
         if !self.searches_moving_frame(class) {
             return centred;
         }
-        let (moving, complete) = match self.search(class, true) {
+        let (moving, complete) = match self.search(class, true, long_bound) {
             Ok(e) => (Some(e), true),
             Err((_, _, other)) => (other.map(|o| *o), false),
         };
@@ -345,6 +381,7 @@ impl BranchRequest<'_> {
     /// The cheapest candidate of `class` (`None`: of both classes) in the
     /// centred chart, or with `moving` in the moving frame (there without the
     /// continuation and k = −2 passes, which cost much and found little more).
+    /// `long_bound` is [`Self::long_class_bound`].
     ///
     /// Newton from the guess is tried on every candidate first; the (costly)
     /// continuation only on failed candidates whose class is neither
@@ -358,6 +395,7 @@ impl BranchRequest<'_> {
         &self,
         class: Option<Branch>,
         moving: bool,
+        long_bound: f64,
     ) -> Result<BranchSolution, BranchesFailure> {
         let mut best: Option<BranchSolution> = None;
         let mut converged = [false; 2];
@@ -396,7 +434,7 @@ impl BranchRequest<'_> {
             for (candidate, earlier) in todo {
                 let branch = candidate.branch();
                 if let (Some(b), Branch::Long) = (&best, branch) {
-                    if self.long_class_bound() > b.rotational {
+                    if long_bound > b.rotational {
                         continue;
                     }
                 }
@@ -464,7 +502,7 @@ impl BranchRequest<'_> {
         // A failed candidate is tolerable only if its class is represented or excluded.
         for (branch, failure) in failures {
             let excluded = match (&best, branch) {
-                (Some(b), Branch::Long) => self.long_class_bound() > b.rotational,
+                (Some(b), Branch::Long) => long_bound > b.rotational,
                 _ => false,
             };
             if !converged[class_index(branch)] && !excluded {
@@ -473,5 +511,115 @@ impl BranchRequest<'_> {
             }
         }
         best.ok_or((class.unwrap_or(Branch::Short), UNSOLVED, None))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::Endpoint;
+    use crate::relaxation::minimum_acceleration::MinimumAccelerationOde;
+    use crate::relaxation::newton::LinearSolver;
+    use crate::test_random::Xorshift;
+
+    /// [`BranchRequest::long_class_bound`] of G = αI between R(0), R(1)
+    /// (rotation vectors) with body spins ω(0), ω(1), and (19) of the long
+    /// class's answer (both charts), if it converged.
+    fn bound_and_long_answer(
+        alpha: f64,
+        [r0, w0, r1, w1]: [Vector3<f64>; 4],
+    ) -> (f64, Option<f64>) {
+        let at = |r: &Vector3<f64>, w: Vector3<f64>| Endpoint {
+            angular_velocity: w,
+            ..Endpoint::at_rest(so3::exp(r), Vector3::zeros())
+        };
+        let boundary = BoundaryConditions {
+            start: at(&r0, w0),
+            end: at(&r1, w1),
+        };
+        let ode = Ode::MinimumAcceleration(MinimumAccelerationOde {
+            kinematics: Kinematics::Exact,
+            frame: Vector3::zeros(),
+        });
+        let inertia = Vector3::repeat(alpha);
+        let request = BranchRequest {
+            ode: &ode,
+            inertia: &inertia,
+            boundary: &boundary,
+            short: so3::log(&(boundary.start.rotation.transpose() * boundary.end.rotation)),
+            kinematics: Kinematics::Exact,
+            mesh: None,
+            settings: Settings {
+                tolerance: 1e-10,
+                max_iterations: 50,
+                solver: LinearSolver::BlockBanded,
+            },
+        };
+        let long = request.solve(Some(Branch::Long)).ok().map(|s| s.rotational);
+        (request.long_class_bound(), long)
+    }
+
+    #[test]
+    fn the_long_class_bound_is_below_its_answers() {
+        // Two where the bound was tightest in 9,000 random problems (98.8% of
+        // the answer: the linear spatial spin nearly reaches R(1) the long way
+        // round), then random ones (slow and fast spins, any relative turn).
+        let mut cases = vec![
+            (
+                1.0677307699993985,
+                [
+                    [-1.455749217242293, -0.5621111124191028, 0.23948904446166247],
+                    [-1.826630114498645, -0.6770310891307342, 0.8446519057335109],
+                    [-0.24534912740384138, 1.459862032587681, -1.2917371099428958],
+                    [-3.2427147220770154, -4.642742626153492, -0.4766894609028843],
+                ]
+                .map(Vector3::from),
+            ),
+            (
+                1.2486549181131132,
+                [
+                    [-1.3794684920814364, 0.44920955210150637, -1.540748791101673],
+                    [
+                        -0.35056191739524467,
+                        0.15221713403106507,
+                        0.13836081991905208,
+                    ],
+                    [0.5589105879490303, 2.9705187728369915, 0.6680722163594894],
+                    [-3.954243571287711, 2.5211134852655728, 3.8320627422293527],
+                ]
+                .map(Vector3::from),
+            ),
+        ];
+        let mut random = Xorshift::new(0x16_b0_0d);
+        let mut vector = |size: f64| {
+            Vector3::new(random.unit(), random.unit(), random.unit())
+                .map(|c| size * (2.0 * c - 1.0))
+        };
+        for k in 0..24 {
+            let spin = if k % 3 == 0 { 12.0 } else { 3.5 };
+            cases.push((
+                0.5 + vector(2.0).x.abs(),
+                [vector(1.8), vector(spin), vector(1.8), vector(spin)],
+            ));
+        }
+        let mut solved = 0;
+        for (i, (alpha, ends)) in cases.into_iter().enumerate() {
+            let (bound, long) = bound_and_long_answer(alpha, ends);
+            assert!(bound.is_finite() && bound > 0.0, "case {i}: bound {bound}");
+            if let Some(long) = long {
+                solved += 1;
+                assert!(
+                    bound <= long,
+                    "case {i}: bound {bound} above the answer {long}"
+                );
+                if i < 2 {
+                    assert!(
+                        bound > 0.95 * long,
+                        "case {i}: bound {bound}, answer {long}"
+                    );
+                }
+            }
+        }
+        assert!(solved >= 20, "only {solved} long answers");
     }
 }
