@@ -596,6 +596,61 @@ fn cheapest_shots(w0: &Vector3<f64>, w1: &Vector3<f64>, q_rel: &Quaternion, seed
     cheapest
 }
 
+/// The quaternion of R(0)ᵀR(1) with a positive scalar part.
+///
+/// The class of a path from R(0) to R(1) (π₁(SO(3)) = ℤ₂) is where its lift
+/// p(t) to SU(2) from p(0) = 1 ends: at +q_rel (the short way, turning through
+/// θ < π), or at −q_rel (the long way). The library's windings k are the same
+/// classes: its chart curve τ runs from −s/2 to s/2 with s = (θ + 2πk)n, whose
+/// lift ends at (cos(|s|/2), sin(|s|/2)s/|s|) = (−1)^k q_rel.
+fn relative_quaternion(r0: &Matrix3<f64>, r1: &Matrix3<f64>) -> Quaternion {
+    let q_rel = quaternion_of(&(r0.transpose() * r1));
+    if q_rel[0] < 0.0 {
+        q_rel.map(|c| -c)
+    } else {
+        q_rel
+    }
+}
+
+/// The largest miss of the motion's end rotations and spins.
+fn ends_missed_by(
+    motion: &Motion,
+    [r0, r1]: [&Matrix3<f64>; 2],
+    [w0, w1]: [&Vector3<f64>; 2],
+) -> f64 {
+    let n = motion.samples();
+    let omega = |k: usize| vector_at(&motion.angular_velocities, k);
+    angle_between(&rotation_at(motion, 0), r0)
+        .max(angle_between(&rotation_at(motion, n - 1), r1))
+        .max((omega(0) - w0).norm())
+        .max((omega(n - 1) - w1).norm())
+}
+
+/// p(1)·q_rel for the lift of the motion's samples R(0)ᵀR(t_k), each sample's
+/// quaternion taking the sign nearer the previous one: 1 for the short class,
+/// −1 for the long one.
+fn lift_end(motion: &Motion, r0: &Matrix3<f64>, q_rel: &Quaternion) -> f64 {
+    let mut lift = [1.0, 0.0, 0.0, 0.0];
+    for k in 1..motion.samples() {
+        let q = quaternion_of(&(r0.transpose() * rotation_at(motion, k)));
+        let dot: f64 = (0..4).map(|i| q[i] * lift[i]).sum();
+        lift = if dot < 0.0 { q.map(|c| -c) } else { q };
+    }
+    (0..4).map(|i| lift[i] * q_rel[i]).sum()
+}
+
+/// An isotropic minimum-acceleration problem (G = αI, m = 1, no translation)
+/// from α and the rotation vectors and body-frame spins R(0), ω(0), R(1), ω(1).
+fn isotropic_minimum_acceleration(alpha: f64, [r0, w0, r1, w1]: [[f64; 3]; 4]) -> String {
+    format!(
+        r#"{{"kind": "minimum-acceleration", "method": "relaxation",
+            "body": {{"inertia": [{alpha}, {alpha}, {alpha}], "mass": 1}},
+            "start": {{"rotation": {r0:?}, "position": [0, 0, 0], "velocity": [0, 0, 0], "angularVelocity": {w0:?}}},
+            "end": {{"rotation": {r1:?}, "position": [0, 0, 0], "velocity": [0, 0, 0], "angularVelocity": {w1:?}}},
+            "samples": 101}}"#
+    )
+}
+
 #[test]
 fn regression_branch_long_minimum_acceleration_returns_the_cheapest_long_extremal() {
     // Review 14, F1: `"branch": "long"` returned a long-class extremal of (20)
@@ -622,34 +677,15 @@ fn regression_branch_long_minimum_acceleration_returns_the_cheapest_long_extrema
         0.33059548539883016,
         0.2518554646225561,
     );
-    // The class of a path from R(0) to R(1) (π₁(SO(3)) = ℤ₂) is where its lift
-    // p(t) to SU(2) from p(0) = 1 ends: at +q_rel, the quaternion of R(0)ᵀR(1)
-    // with a positive scalar part (the short way, turning through θ < π), or
-    // at −q_rel (the long way). The library's windings k are the same classes:
-    // its chart curve τ runs from −s/2 to s/2 with s = (θ + 2πk)n, whose lift
-    // ends at (cos(|s|/2), sin(|s|/2)s/|s|) = (−1)^k q_rel.
-    let mut q_rel = quaternion_of(&(r0.transpose() * r1));
-    if q_rel[0] < 0.0 {
-        q_rel = q_rel.map(|c| -c);
-    }
+    let q_rel = relative_quaternion(&r0, &r1);
     let [_, cheapest_long] = cheapest_shots(&w0, &w1, &q_rel, 14_001);
     // The returned motion meets the ends, R and ω, and is of the long class by
-    // its own samples: their rotations' lift, each sample's quaternion taking
-    // the sign nearer the previous one, ends at −q_rel.
+    // its own samples: their rotations' lift ends at −q_rel.
     let n = motion.samples();
     let omega = |k: usize| vector_at(&motion.angular_velocities, k);
-    let ends = angle_between(&rotation_at(&motion, 0), &r0)
-        .max(angle_between(&rotation_at(&motion, n - 1), &r1))
-        .max((omega(0) - w0).norm())
-        .max((omega(n - 1) - w1).norm());
+    let ends = ends_missed_by(&motion, [&r0, &r1], [&w0, &w1]);
     assert!(ends < 1e-9, "the ends are missed by {ends:e}");
-    let mut lift = [1.0, 0.0, 0.0, 0.0];
-    for k in 1..n {
-        let q = quaternion_of(&(r0.transpose() * rotation_at(&motion, k)));
-        let dot: f64 = (0..4).map(|i| q[i] * lift[i]).sum();
-        lift = if dot < 0.0 { q.map(|c| -c) } else { q };
-    }
-    let end: f64 = (0..4).map(|i| lift[i] * q_rel[i]).sum();
+    let end = lift_end(&motion, &r0, &q_rel);
     assert!(
         end < -0.999_999,
         "the samples' lift ends at {end} q_rel, not −q_rel"
@@ -777,23 +813,14 @@ fn a_slow_spin_default_long_answer_is_no_dearer_than_shooting_finds() {
     // 9,000 random slow-spin problems, 2,685 with a long answer, the moving
     // frame's search of both classes never found a cheaper motion for those.)
     for (i, (alpha, [r0, w0, r1, w1])) in SLOW_SPIN_LONG_WINNERS.into_iter().enumerate() {
-        let json = format!(
-            r#"{{"kind": "minimum-acceleration", "method": "relaxation",
-                "body": {{"inertia": [{alpha}, {alpha}, {alpha}], "mass": 1}},
-                "start": {{"rotation": {r0:?}, "position": [0, 0, 0], "velocity": [0, 0, 0], "angularVelocity": {w0:?}}},
-                "end": {{"rotation": {r1:?}, "position": [0, 0, 0], "velocity": [0, 0, 0], "angularVelocity": {w1:?}}},
-                "samples": 101}}"#
-        );
-        let motion = solved(&json);
+        let motion = solved(&isotropic_minimum_acceleration(alpha, [r0, w0, r1, w1]));
         assert_eq!(motion.branch, Some(Branch::Long), "case {i}");
         let [w0, w1] = [w0, w1].map(Vector3::from);
         assert!(w0.norm().max(w1.norm()) < 2.0 * PI, "case {i}: not slow");
-        let mut q_rel = quaternion_of(
-            &(rodrigues(&Vector3::from(r0)).transpose() * rodrigues(&Vector3::from(r1))),
+        let q_rel = relative_quaternion(
+            &rodrigues(&Vector3::from(r0)),
+            &rodrigues(&Vector3::from(r1)),
         );
-        if q_rel[0] < 0.0 {
-            q_rel = q_rel.map(|c| -c);
-        }
         // L_a = α∫‖ω̇‖² (no translation). From these seeds shooting reaches the
         // default's own extremal (to 1e-8), so a dearer default answer fails.
         let [short, long] = cheapest_shots(&w0, &w1, &q_rel, 15_050 + i as u64).map(|c| alpha * c);
@@ -805,6 +832,82 @@ fn a_slow_spin_default_long_answer_is_no_dearer_than_shooting_finds() {
             motion.energy <= short.min(long) * (1.0 + 1e-6),
             "case {i}: L_a = {} against {short} (short) and {long} (long) by shooting",
             motion.energy
+        );
+    }
+}
+
+/// Isotropic minimum-acceleration problems with slow boundary spins whose
+/// answer without `branch` was the short class although the long class has a
+/// cheaper extremal (review 16), in the format of [`SLOW_SPIN_LONG_WINNERS`],
+/// each with a seed from which [`cheapest_shots`] reaches that extremal (from
+/// others it finds only dearer ones of both classes).
+/// Found by a random search (α in [0.5, 4.5], R(0) uniform in angle up to π,
+/// the relative turn θ in [0.15, 0.25] or [0.1, 0.35], spins uniform in
+/// magnitude in [3.5, 2π)): 3 of 15,000 such problems, and 1 of 45,000 with
+/// θ and the spins as in [`SLOW_SPIN_LONG_WINNERS`], by 0.01%.
+const SHORT_ANSWERS_WITH_A_CHEAPER_LONG_CLASS: [(f64, [[f64; 3]; 4], u64); 2] = [
+    (
+        3.2215659832191994,
+        [
+            [0.6661920886623903, -0.066227836747611, 1.3777915470669162],
+            [2.4193643803767877, -5.587659091042424, 0.02286989069514039],
+            [0.7141614057608504, -0.07380540149298516, 1.1945004618834232],
+            [5.323381966224878, 2.974949070310769, -1.3670077002022025],
+        ],
+        16_004,
+    ),
+    (
+        2.563177681494095,
+        [
+            [-0.4752321506578873, -0.967529204540551, 2.6609557829492516],
+            [4.4680757301346095, -0.7428254512281747, 4.244976768490041],
+            [-0.7121157898170714, -0.6638824062898514, 2.469753012419156],
+            [4.191957307644707, -0.4047638418239474, -4.28479773512136],
+        ],
+        16_102,
+    ),
+];
+
+#[test]
+fn regression_default_minimum_acceleration_searches_the_long_class_when_short_wins() {
+    // Review 16: without `branch`, slow spins were searched in the centred
+    // chart only, where one long winding left the chart and the other reached
+    // a far dearer extremal of (20); the default returned the short class,
+    // L_a = 912.97 and 659.31, where long extremals of 631.93 and 576.94
+    // exist (and `"branch": "long"`, which also searches the moving frame,
+    // found them). Checked against multi-start RK4 shooting of (20), and the
+    // boundary conditions and the class on the returned samples.
+    for (i, (alpha, [r0, w0, r1, w1], seed)) in SHORT_ANSWERS_WITH_A_CHEAPER_LONG_CLASS
+        .into_iter()
+        .enumerate()
+    {
+        let motion = solved(&isotropic_minimum_acceleration(alpha, [r0, w0, r1, w1]));
+        let [r0, r1] = [r0, r1].map(|r| rodrigues(&Vector3::from(r)));
+        let [w0, w1] = [w0, w1].map(Vector3::from);
+        assert!(w0.norm().max(w1.norm()) < 2.0 * PI, "case {i}: not slow");
+        let ends = ends_missed_by(&motion, [&r0, &r1], [&w0, &w1]);
+        assert!(ends < 1e-9, "case {i}: the ends are missed by {ends:e}");
+        let q_rel = relative_quaternion(&r0, &r1);
+        // L_a = α∫‖ω̇‖² (no translation). The old answers, short, cost 44%
+        // and 14% more than the long extremal shooting reaches.
+        let [short, long] = cheapest_shots(&w0, &w1, &q_rel, seed).map(|c| alpha * c);
+        assert!(
+            motion.energy <= short.min(long) * (1.0 + 1e-6),
+            "case {i}: L_a = {} ({:?}) against {long} (long) and {short} (short) by shooting",
+            motion.energy,
+            motion.branch
+        );
+        // The answer is that extremal of (20), not merely as cheap.
+        assert!(
+            (motion.energy - long).abs() < 1e-6 * long,
+            "case {i}: L_a = {} against {long} of the long extremal by shooting",
+            motion.energy
+        );
+        assert_eq!(motion.branch, Some(Branch::Long), "case {i}");
+        let end = lift_end(&motion, &r0, &q_rel);
+        assert!(
+            end < -0.999_999,
+            "case {i}: the samples' lift ends at {end} q_rel, not −q_rel"
         );
     }
 }

@@ -348,19 +348,34 @@ impl BranchRequest<'_> {
     /// search failed on is represented by the moving frame's. A moving-frame
     /// failure is no error: the centred result stands.
     ///
+    /// Without a class asked for and with slow spins, a short winner of the
+    /// centred search is also challenged by the moving frame's long windings
+    /// where [`Self::long_class_bound`] is below its cost (19); their coarse
+    /// solutions are screened against it, so only a candidate that may win is
+    /// refined.
+    ///
     /// Regressions: with boundary spins of 17 and 11 rad/s, the centred search
     /// returned L_a = 2556 (short class), where the moving frame finds 817
     /// (long class). With spins of 2.0 and 0.5 rad/s and θ = 0.3 (review 14,
     /// F1), `"branch": "long"` returned 645.31: the centred k = −1 left the
     /// chart and k = +1 reached a dearer extremal; the moving frame's k = −1
-    /// reaches the long class's cheapest, 343.20.
+    /// reaches the long class's cheapest, 343.20. With spins of 6.2 and 6.0
+    /// rad/s and θ = 0.34 (review 16), the default returned the short class's
+    /// 659.31 where the moving frame's k = +1 reaches a long extremal of 576.94.
     pub(crate) fn solve(&self, class: Option<Branch>) -> Result<BranchSolution, BranchesFailure> {
         let long_bound = self.long_class_bound();
-        let centred = self.search(class, false, long_bound);
-        if !self.searches_moving_frame(class) {
-            return centred;
-        }
-        let (moving, complete) = match self.search(class, true, long_bound) {
+        let centred = self.search(class, false, f64::INFINITY, long_bound);
+        let (moving_class, ceiling) = if self.searches_moving_frame(class) {
+            (class, f64::INFINITY)
+        } else {
+            match &centred {
+                Ok(b) if self.challenges_short_winner(class, b, long_bound) => {
+                    (Some(Branch::Long), b.rotational)
+                }
+                _ => return centred,
+            }
+        };
+        let (moving, complete) = match self.search(moving_class, true, ceiling, long_bound) {
             Ok(e) => (Some(e), true),
             Err((_, _, other)) => (other.map(|o| *o), false),
         };
@@ -378,9 +393,30 @@ impl BranchRequest<'_> {
             .ok_or((class.unwrap_or(Branch::Short), UNSOLVED, None))
     }
 
+    /// Whether the moving frame's long windings are searched after the
+    /// centred search of both classes (slow spins) found `winner`: a
+    /// minimum-acceleration motion (exact kinematics) of the short class that
+    /// the long class's lower bound does not exclude. The centred chart's
+    /// long guesses can leave the chart or reach a dearer extremal of (20)
+    /// while a cheaper one exists (review 16).
+    fn challenges_short_winner(
+        &self,
+        class: Option<Branch>,
+        winner: &BranchSolution,
+        long_bound: f64,
+    ) -> bool {
+        class.is_none()
+            && matches!(self.ode, Ode::MinimumAcceleration(_))
+            && self.kinematics == Kinematics::Exact
+            && winner.problem.branch == Branch::Short
+            && long_bound < winner.rotational
+    }
+
     /// The cheapest candidate of `class` (`None`: of both classes) in the
     /// centred chart, or with `moving` in the moving frame (there without the
     /// continuation and k = −2 passes, which cost much and found little more).
+    /// Candidates are screened against `ceiling` as against the best found, so
+    /// that only one that may cost less than the caller's motion is refined;
     /// `long_bound` is [`Self::long_class_bound`].
     ///
     /// Newton from the guess is tried on every candidate first; the (costly)
@@ -395,9 +431,14 @@ impl BranchRequest<'_> {
         &self,
         class: Option<Branch>,
         moving: bool,
+        ceiling: f64,
         long_bound: f64,
     ) -> Result<BranchSolution, BranchesFailure> {
         let mut best: Option<BranchSolution> = None;
+        // The cost to beat: the best found, or the caller's.
+        let cap = |best: &Option<BranchSolution>| {
+            best.as_ref().map_or(ceiling, |b| b.rotational.min(ceiling))
+        };
         let mut converged = [false; 2];
         let mut failures: Vec<(Branch, BranchFailure)> = Vec::new();
         let class_index = |b: Branch| usize::from(b == Branch::Long);
@@ -433,10 +474,8 @@ impl BranchRequest<'_> {
             };
             for (candidate, earlier) in todo {
                 let branch = candidate.branch();
-                if let (Some(b), Branch::Long) = (&best, branch) {
-                    if long_bound > b.rotational {
-                        continue;
-                    }
+                if branch == Branch::Long && long_bound > cap(&best) {
+                    continue;
                 }
                 let attempt = match (earlier, pass) {
                     (None, 2) => self
@@ -458,11 +497,9 @@ impl BranchRequest<'_> {
                         continue;
                     }
                 };
-                if let Some(b) = &best {
-                    if coarse.rotational > b.rotational * (1.0 + SCREEN_MARGIN) {
-                        converged[class_index(branch)] = true;
-                        continue;
-                    }
+                if coarse.rotational > cap(&best) * (1.0 + SCREEN_MARGIN) {
+                    converged[class_index(branch)] = true;
+                    continue;
                 }
                 match self.finish(coarse) {
                     Ok(s) => {
