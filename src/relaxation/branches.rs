@@ -350,9 +350,9 @@ impl BranchRequest<'_> {
     ///
     /// Without a class asked for and with slow spins, a short winner of the
     /// centred search is also challenged by the moving frame's long windings
-    /// where [`Self::long_class_bound`] is below its cost (19); their coarse
-    /// solutions are screened against it, so only a candidate that may win is
-    /// refined.
+    /// where [`Self::long_class_bound`] is below its cost (19). Either way the
+    /// moving frame's coarse candidates are screened against the centred
+    /// winner's cost, so only one that may win is refined.
     ///
     /// Regressions: with boundary spins of 17 and 11 rad/s, the centred search
     /// returned L_a = 2556 (short class), where the moving frame finds 817
@@ -365,15 +365,12 @@ impl BranchRequest<'_> {
     pub(crate) fn solve(&self, class: Option<Branch>) -> Result<BranchSolution, BranchesFailure> {
         let long_bound = self.long_class_bound();
         let centred = self.search(class, false, f64::INFINITY, long_bound);
-        let (moving_class, ceiling) = if self.searches_moving_frame(class) {
-            (class, f64::INFINITY)
-        } else {
-            match &centred {
-                Ok(b) if self.challenges_short_winner(class, b, long_bound) => {
-                    (Some(Branch::Long), b.rotational)
-                }
-                _ => return centred,
-            }
+        // The moving frame's candidates need only beat the centred winner.
+        let ceiling = centred.as_ref().map_or(f64::INFINITY, |b| b.rotational);
+        let moving_class = match &centred {
+            _ if self.searches_moving_frame(class) => class,
+            Ok(b) if self.challenges_short_winner(class, b, long_bound) => Some(Branch::Long),
+            _ => return centred,
         };
         let (moving, complete) = match self.search(moving_class, true, ceiling, long_bound) {
             Ok(e) => (Some(e), true),
