@@ -20,10 +20,7 @@ mod relaxation_support;
 use nalgebra::{Matrix3, Vector3};
 use relaxation_support::*;
 use se3_motion::projection::Projection;
-use se3_motion::{
-    relaxation, solve, Body, BoundaryConditions, Kind, Method, Problem, RelaxationOptions,
-    Trajectory,
-};
+use se3_motion::{solve, Body, BoundaryConditions, Method, Problem, Trajectory};
 use std::f64::consts::PI;
 
 /// Gauss–Legendre nodes on [0, 1] (8 points, 40 panels), away from the ends so
@@ -151,26 +148,6 @@ fn body(g: [f64; 3]) -> Body {
     Body::from_inertia(g, 12.0).unwrap()
 }
 
-fn relax(body: &Body, boundary: &BoundaryConditions) -> relaxation::RelaxedMotion {
-    relaxation::solve(
-        Kind::MinimumAcceleration,
-        body,
-        boundary,
-        &RelaxationOptions::default(),
-    )
-    .unwrap()
-}
-
-fn assert_boundary_met(motion: &mut dyn Trajectory, boundary: &BoundaryConditions) {
-    let (s0, s1) = (motion.state(0.0), motion.state(1.0));
-    assert!(angle_between(&s0.rotation, &boundary.start.rotation) < 1e-12);
-    assert!(angle_between(&s1.rotation, &boundary.end.rotation) < 1e-12);
-    assert!((s0.angular_velocity - boundary.start.angular_velocity).norm() < 1e-12);
-    assert!((s1.angular_velocity - boundary.end.angular_velocity).norm() < 1e-12);
-    assert!((s1.position - boundary.end.position).norm() < 1e-12);
-    assert!((s1.velocity - boundary.end.velocity).norm() < 1e-12);
-}
-
 /// The boundary problems of the checks: the paper's (section 5), from rest to
 /// rest, and random ends with spins up to 3 rad per unit time.
 fn boundaries() -> Vec<BoundaryConditions> {
@@ -203,7 +180,7 @@ fn anisotropic_minimum_acceleration_is_stationary_under_every_variation() {
         let g = anisotropic.inertia();
         let isotropic = body([g.sum() / 3.0; 3]);
         for (case, boundary) in boundaries().iter().enumerate() {
-            let mut motion = relax(&anisotropic, boundary);
+            let mut motion = relax_minimum_acceleration(&anisotropic, boundary);
             assert_boundary_met(&mut motion, boundary);
             let stationary = stationarity(&mut motion, &g);
             worst = worst.max(stationary);
@@ -229,7 +206,7 @@ fn anisotropic_minimum_acceleration_is_stationary_under_every_variation() {
             );
             // Feasible curves that are not its extremals: cost more, and are not stationary.
             let mut projection = Projection::minimum_acceleration(&anisotropic, boundary).unwrap();
-            let mut round = relax(&isotropic, boundary);
+            let mut round = relax_minimum_acceleration(&isotropic, boundary);
             for (name, other) in [
                 ("projection", &mut projection as &mut dyn Trajectory),
                 ("isotropic", &mut round),

@@ -955,6 +955,19 @@ fn near_turns_about_the_axis_take_the_exact_minimizer_both_ways_round() {
     eprintln!("near turns: worst {worst:e} rad over {compared}");
 }
 
+/// How far ω(0) → ω(1) is from a free motion of the body: Euler's equations
+/// keep ω·e and turn the rest of ω about e at the rate −(1 − a/b) ω·e. The
+/// angle is resolved to ε/|ω⊥|, so |ω⊥|/|ω| scales it. Returns (residual,
+/// the angle turned, the rate).
+fn euler_residual(body: &Axisymmetric, w0: &Vector3<f64>, w1: &Vector3<f64>) -> (f64, f64, f64) {
+    let e = body.e();
+    let (n0, n1) = (w0 - e * w0.dot(&e), w1 - e * w1.dot(&e));
+    let turned = e.dot(&n0.cross(&n1)).atan2(n0.dot(&n1));
+    let rate = -(1.0 - body.a / body.b) * w0.dot(&e);
+    let miss = (turned - rate + PI).rem_euclid(TAU) - PI;
+    (miss.abs() * n0.norm() / w0.norm().max(1.0), turned, rate)
+}
+
 /// Regression: near a turn about the axis the energy can be nearly flat along
 /// the family, and the search's point then lay up to 3.5e-5 in k from the
 /// geodesic, outside the polish's bracket; the closed form returned a curve
@@ -978,17 +991,11 @@ fn regression_near_turn_flat_energy_is_polished_to_a_free_motion() {
             };
             let end = so3::angle_between(&geodesic.state(1.0).rotation, &so3::exp(&s1));
             assert!(end < 1e-13, "case {case} {branch:?}: misses R1 by {end:e}");
-            let e = body.e();
             let (w0, w1) = (
                 geodesic.state(0.0).angular_velocity,
                 geodesic.state(1.0).angular_velocity,
             );
-            let (n0, n1) = (w0 - e * w0.dot(&e), w1 - e * w1.dot(&e));
-            let turned = e.dot(&n0.cross(&n1)).atan2(n0.dot(&n1));
-            let rate = -(1.0 - body.a / body.b) * w0.dot(&e);
-            let miss = (turned - rate + PI).rem_euclid(TAU) - PI;
-            // The angle is resolved to ε/|ω⊥|; the scale makes it relative.
-            let residual = miss.abs() * n0.norm() / w0.norm().max(1.0);
+            let (residual, turned, rate) = euler_residual(&body, &w0, &w1);
             worst = worst.max(residual);
             assert!(
                 residual < 1e-12,
@@ -1051,13 +1058,11 @@ fn regression_half_turns_about_the_axis_reach_the_end_pose_as_free_motions() {
                         end < 1e-13,
                         "{body:?} tilt {tilt} trial {trial} {branch:?}: misses R1 by {end:e}"
                     );
-                    let w0 = geodesic.state(0.0).angular_velocity;
-                    let w1 = geodesic.state(1.0).angular_velocity;
-                    let (n0, n1) = (w0 - e * w0.dot(&e), w1 - e * w1.dot(&e));
-                    let turned = e.dot(&n0.cross(&n1)).atan2(n0.dot(&n1));
-                    let rate = -(1.0 - body.a / body.b) * w0.dot(&e);
-                    let miss = (turned - rate + PI).rem_euclid(TAU) - PI;
-                    let residual = miss.abs() * n0.norm() / w0.norm().max(1.0);
+                    let (w0, w1) = (
+                        geodesic.state(0.0).angular_velocity,
+                        geodesic.state(1.0).angular_velocity,
+                    );
+                    let (residual, turned, rate) = euler_residual(&body, &w0, &w1);
                     worst_residual = worst_residual.max(residual);
                     assert!(
                         residual < 1e-12,

@@ -12,28 +12,6 @@ use se3_motion::{
 };
 use std::f64::consts::PI;
 
-fn solve(body: &Body, boundary: &BoundaryConditions) -> relaxation::RelaxedMotion {
-    relaxation::solve(
-        Kind::MinimumAcceleration,
-        body,
-        boundary,
-        &RelaxationOptions::default(),
-    )
-    .unwrap()
-}
-
-fn assert_boundary_met(motion: &mut relaxation::RelaxedMotion, boundary: &BoundaryConditions) {
-    let (s0, s1) = (motion.state(0.0), motion.state(1.0));
-    assert!(angle_between(&s0.rotation, &boundary.start.rotation) < 1e-12);
-    assert!(angle_between(&s1.rotation, &boundary.end.rotation) < 1e-12);
-    assert!((s0.angular_velocity - boundary.start.angular_velocity).norm() < 1e-12);
-    assert!((s1.angular_velocity - boundary.end.angular_velocity).norm() < 1e-12);
-    assert!((s0.position - boundary.start.position).norm() < 1e-12);
-    assert!((s1.position - boundary.end.position).norm() < 1e-12);
-    assert!((s0.velocity - boundary.start.velocity).norm() < 1e-12);
-    assert!((s1.velocity - boundary.end.velocity).norm() < 1e-12);
-}
-
 /// Shooting (20) from the relaxation's (R, ω, ω̇, ω̈)(0): agreement at every
 /// sample and landing on R(1), ω(1).
 fn assert_matches_shooting(
@@ -72,7 +50,7 @@ fn assert_matches_shooting(
 #[test]
 fn cube_meets_its_four_boundary_conditions_and_matches_shooting() {
     let boundary = paper_boundary(Matrix3::identity());
-    let mut motion = solve(&cube(), &boundary);
+    let mut motion = relax_minimum_acceleration(&cube(), &boundary);
     assert_eq!(motion.branch, Branch::Short);
     assert_boundary_met(&mut motion, &boundary);
     for samples in [2, 101, 10_001] {
@@ -85,7 +63,7 @@ fn cube_satisfies_the_first_integral_of_equation_20() {
     // (20) integrates to ω̈ + ω × ω̇ = c; check c is constant, with ω̇, ω̈ from
     // central differences of the sampled ω.
     let boundary = paper_boundary(Matrix3::identity());
-    let mut motion = solve(&cube(), &boundary);
+    let mut motion = relax_minimum_acceleration(&cube(), &boundary);
     let h = 1e-3;
     let mut constants = Vec::new();
     for k in 1..20 {
@@ -143,7 +121,7 @@ fn random_rotations_match_shooting() {
                 velocity: Vector3::zeros(),
             },
         };
-        let mut motion = solve(&body, &boundary);
+        let mut motion = relax_minimum_acceleration(&body, &boundary);
         assert_boundary_met(&mut motion, &boundary);
         assert_matches_shooting(&mut motion, &boundary, [2, 101, 10_001][i % 3]);
     }
@@ -180,7 +158,7 @@ fn spinning_boundary() -> BoundaryConditions {
 fn long_branch_is_detected_and_cheaper() {
     let boundary = spinning_boundary();
     let options = RelaxationOptions::default();
-    let mut best = solve(&cube(), &boundary);
+    let mut best = relax_minimum_acceleration(&cube(), &boundary);
     assert_eq!(best.branch, Branch::Long);
     let short = relaxation::solve_branch(
         Kind::MinimumAcceleration,
@@ -230,7 +208,7 @@ fn equal_end_rotations_with_spin_turn_about_the_spin_axis() {
     let boundary = |end: Matrix3<f64>| spin_between(spin, end);
     let exact = 12.0 * (2.0 * PI - 4.0).powi(2);
     let same = boundary(Matrix3::identity());
-    let mut turned = solve(&unit, &same);
+    let mut turned = relax_minimum_acceleration(&unit, &same);
     assert_eq!(turned.branch, Branch::Long);
     assert!(
         (turned.energy - exact).abs() < 1e-6 * exact,
@@ -245,7 +223,7 @@ fn equal_end_rotations_with_spin_turn_about_the_spin_axis() {
         Vector3::new(3e-7, 0.0, 0.0),
     ] {
         let nearby = boundary(rodrigues(&tiny));
-        let mut motion = solve(&unit, &nearby);
+        let mut motion = relax_minimum_acceleration(&unit, &nearby);
         assert_eq!(motion.branch, Branch::Long, "{tiny:?}");
         assert!(
             (motion.energy - exact).abs() < 1e-3 * exact,
@@ -301,7 +279,7 @@ fn nearly_equal_end_rotations_with_spin_are_solved() {
     let mut energies = Vec::new();
     for epsilon in [0.0, 1e-7, 1e-6, 1e-5, relative.norm(), 1e-4, 1e-3] {
         let problem = boundary(epsilon);
-        let mut motion = solve(&body, &problem);
+        let mut motion = relax_minimum_acceleration(&body, &problem);
         assert_boundary_met(&mut motion, &problem);
         assert_matches_shooting(&mut motion, &problem, 101);
         energies.push((epsilon, motion.energy));
@@ -336,7 +314,7 @@ fn near_half_turn_relative_rotations_work() {
                 velocity: Vector3::zeros(),
             },
         };
-        let mut motion = solve(&cube(), &boundary);
+        let mut motion = relax_minimum_acceleration(&cube(), &boundary);
         assert_boundary_met(&mut motion, &boundary);
         assert_matches_shooting(&mut motion, &boundary, 101);
     }
@@ -456,7 +434,7 @@ fn left_invariance_of_minimum_acceleration() {
     // velocities ḋ and leaves the body-frame ω alone; the motion must be A₀·A(t).
     let mut rng = Rng(31);
     let boundary = paper_boundary(rng.rotation());
-    let mut m1 = solve(&cube(), &boundary);
+    let mut m1 = relax_minimum_acceleration(&cube(), &boundary);
     for _ in 0..4 {
         let r_a = rng.rotation();
         let d_a = rng.unit() * 7.0;
@@ -474,7 +452,7 @@ fn left_invariance_of_minimum_acceleration() {
                 ..boundary.end
             },
         };
-        let mut m2 = solve(&cube(), &moved);
+        let mut m2 = relax_minimum_acceleration(&cube(), &moved);
         assert_eq!(m1.branch, m2.branch);
         assert!((m1.energy - m2.energy).abs() < 1e-7 * m1.energy);
         for k in 0..=20 {
@@ -549,7 +527,7 @@ fn regression_fast_spins_take_the_cheaper_extremal_of_the_moving_frame() {
         long.energy,
         short.energy
     );
-    let mut cheapest = solve(&body, &boundary);
+    let mut cheapest = relax_minimum_acceleration(&body, &boundary);
     assert_eq!(cheapest.branch, Branch::Long);
     assert!((cheapest.energy - long.energy).abs() < 1e-9 * long.energy);
     assert_matches_shooting(&mut cheapest, &boundary, 101);

@@ -576,6 +576,7 @@ mod tests {
         let ode = Ode::MinimumAcceleration(MinimumAccelerationOde {
             kinematics: Kinematics::Exact,
             frame: Vector3::zeros(),
+            anisotropy: None,
         });
         let inertia = Vector3::repeat(alpha);
         let request = BranchRequest {

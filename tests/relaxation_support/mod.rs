@@ -4,7 +4,9 @@
 #![allow(dead_code)]
 
 use nalgebra::{Matrix3, Vector3};
-use se3_motion::{so3, Body, BoundaryConditions, Endpoint};
+use se3_motion::{
+    relaxation, so3, Body, BoundaryConditions, Endpoint, Kind, RelaxationOptions, Trajectory,
+};
 use std::f64::consts::PI;
 
 pub fn hat(w: &Vector3<f64>) -> Matrix3<f64> {
@@ -51,6 +53,33 @@ pub fn paper_boundary(start_rotation: Matrix3<f64>) -> BoundaryConditions {
             velocity: Vector3::new(1.0, 5.0, 3.0),
         },
     }
+}
+
+/// The relaxation's minimum-acceleration motion with the default options.
+pub fn relax_minimum_acceleration(
+    body: &Body,
+    boundary: &BoundaryConditions,
+) -> relaxation::RelaxedMotion {
+    relaxation::solve(
+        Kind::MinimumAcceleration,
+        body,
+        boundary,
+        &RelaxationOptions::default(),
+    )
+    .unwrap()
+}
+
+/// A minimum-acceleration motion meets all four boundary conditions (to 1e-12).
+pub fn assert_boundary_met(motion: &mut dyn Trajectory, boundary: &BoundaryConditions) {
+    let (s0, s1) = (motion.state(0.0), motion.state(1.0));
+    assert!(angle_between(&s0.rotation, &boundary.start.rotation) < 1e-12);
+    assert!(angle_between(&s1.rotation, &boundary.end.rotation) < 1e-12);
+    assert!((s0.angular_velocity - boundary.start.angular_velocity).norm() < 1e-12);
+    assert!((s1.angular_velocity - boundary.end.angular_velocity).norm() < 1e-12);
+    assert!((s0.position - boundary.start.position).norm() < 1e-12);
+    assert!((s1.position - boundary.end.position).norm() < 1e-12);
+    assert!((s0.velocity - boundary.start.velocity).norm() < 1e-12);
+    assert!((s1.velocity - boundary.end.velocity).norm() < 1e-12);
 }
 
 pub fn slab() -> Body {
