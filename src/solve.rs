@@ -70,7 +70,7 @@ impl Solved {
     /// extremal, unless the projection (feasible, and cheap beside it) costs
     /// less. For G ≠ αI no lower bound excludes a class, so the search is
     /// weaker than for G = αI; on 480 random such problems the projection was
-    /// the cheaper for 2 (and half as cheap at the median for the rest).
+    /// the cheaper for 2 (for the rest it cost twice the relaxation's L_a at the median).
     fn cheaper_than_projection(problem: &Problem, relaxed: RelaxedMotion) -> Solved {
         let guarded = problem.method() == MethodChoice::Auto
             && problem.kind() == Kind::MinimumAcceleration

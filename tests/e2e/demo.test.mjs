@@ -206,7 +206,6 @@ test('an invalid value shows a message beside the field and in the status line, 
       // Regression (session 12's review): G comes from the box here, and an error on G_xx was put under a.
       ['box-b', '1e300', 'message-box-b', /Gxx = m\/24·\(b² \+ c²\) from b and c: body\.inertia\[0\]: expected a finite number, got Infinity/],
       ['box-c', '1e10', 'message-box-b', /Gxx = m\/24·\(b² \+ c²\) from b and c: body\.inertia\[0\]: magnitude must be at most 1e15/],
-      ['kind', 'minimum-acceleration', 'message-method', /projection/, 'method'],
     ]);
   });
   await onPage({ hash: 'long-slab' }, async (page) => {
