@@ -256,14 +256,7 @@ impl BranchRequest<'_> {
                 let mut p = [0.0, 0.0, 0.0, 1.0];
                 for k in 0..PANELS {
                     let step = (w0 + (w1 - w0) * ((k as f64 + 0.5) * h)) * h;
-                    let angle = step.norm();
-                    let (sin, cos) = crate::trig::sin_cos(0.5 * angle);
-                    let v = if angle > 0.0 {
-                        step * (sin / angle)
-                    } else {
-                        step
-                    };
-                    p = quaternion_product(&[v.x, v.y, v.z, cos], &p);
+                    p = quaternion_product(&so3::rotation_vector_to_quaternion(&step), &p);
                 }
                 // R(1) = exp(R(0)·short)R(0): the short class's lift of R(1)R(0)ᵀ
                 // is q = (R(0)·short) as a quaternion (w ≥ 0), the long one's −q,

@@ -52,8 +52,8 @@ impl Anisotropy {
 
     /// A = ω̇ − E(ω, ω), the covariant acceleration of (19).
     pub(crate) fn covariant_acceleration(&self, w: &[f64], w1: &[f64]) -> Vector3<f64> {
-        let w = Vector3::from_column_slice(w);
-        Vector3::from_column_slice(w1) - self.euler(&w, &w)
+        Vector3::from_column_slice(w1)
+            - crate::body::euler_rate(&self.euler, &Vector3::from_column_slice(w))
     }
 
     /// E(u, v)ᵢ = kᵢuⱼvₗ: the Euler rate is E(ω, ω).
