@@ -12,6 +12,7 @@
 //! controls, and no user code runs here (api.js reads and writes the caller's
 //! buffers itself), so bad input never traps or poisons the module.
 
+mod allocator;
 pub mod buffer;
 pub mod error;
 pub mod packed;

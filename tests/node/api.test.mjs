@@ -42,10 +42,8 @@ test('the installed package ships only what users need, with its types and licen
   assert.ok(!existsSync(join(installed, 'src')), 'no Rust sources in the package');
   assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
   const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;
-  // The issue's target: ≤ 200 KB. Held as 200,000 bytes until session 15; minimum acceleration of any
-  // body and the default relaxation's long-class challenge (session 16) took it past that, so this
-  // checks 200 KiB = 204,800 bytes, the other reading (BENCHMARKS.md says by how much the first is missed).
-  assert.ok(wasmBytes <= 200 * 1024, `.wasm is ${wasmBytes} bytes`);
+  // The issue's target, ≤ 200 KB, read strictly: 200,000 bytes, not 200 KiB.
+  assert.ok(wasmBytes <= 200_000, `.wasm is ${wasmBytes} bytes`);
   // Every runtime export is declared in the types.
   const types = readFileSync(join(installed, manifest.types), 'utf8');
   for (const name of Object.keys(pkg)) {
