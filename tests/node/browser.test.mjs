@@ -23,6 +23,8 @@ const page = `<!doctype html>
   catch (e) { out.beforeInit = { isClass: e instanceof Se3MotionError, code: e.code, field: e.field, message: e.message }; }
   try { await init('/missing.wasm'); out.badInit = 'no error'; }
   catch (e) { out.badInit = { isClass: e instanceof Se3MotionError, code: e.code, field: e.field, message: e.message, cause: e.cause instanceof Error }; }
+  try { solve(problem); out.afterBadInit = 'no error'; }
+  catch (e) { out.afterBadInit = { code: e.code, message: e.message }; }
   const first = init();
   out.samePromise = first === init();
   await Promise.all([first, init()]);
@@ -81,6 +83,9 @@ test('plain ESM in Chromium: init once, then solve and solveInto', async () => {
   assert.equal(result.badInit.code, 'not-initialized');
   assert.equal(result.badInit.cause, true);
   assert.match(result.badInit.message, /^init: could not load the WebAssembly module from \/missing\.wasm: /);
+  // Regression (review of the package, session 17): solve() after a failed init() said only "not loaded yet".
+  assert.equal(result.afterBadInit.code, 'not-initialized');
+  assert.equal(result.afterBadInit.message, result.badInit.message);
   assert.equal(result.samePromise, true);
   assert.equal(result.isFloat64, true);
   assert.equal(result.poses.length, 16 * 11);
@@ -115,6 +120,25 @@ test('bundled by Vite (production build): the .wasm is emitted as an asset and l
   assert.deepEqual(errors, []);
   const { solve } = await import('se3-motion');
   assert.deepEqual(result.poses, Array.from(solve(slabProblem({ samples: 11 })).poses));
+});
+
+test('regression: bundled by esbuild without the .wasm, init() says to import it and pass its URL', async () => {
+  const esbuild = await import(pathToFileURL(join(repo, 'node_modules', 'esbuild', 'lib', 'main.js')).href);
+  const app = join(project, 'esbuild-no-wasm');
+  await mkdir(app, { recursive: true });
+  await writeFile(join(app, 'index.html'), '<!doctype html><script type="module" src="./out/main.js"></script>');
+  await writeFile(
+    join(app, 'main.js'),
+    `import { init } from 'se3-motion';
+     init().then(() => { window.result = 'loaded'; }, (e) => { window.result = { field: e.field, message: e.message }; });`,
+  );
+  await esbuild.build({ entryPoints: [join(app, 'main.js')], bundle: true, platform: 'browser', format: 'esm', outdir: join(app, 'out'), logLevel: 'silent' });
+  const tab = await browser.newPage();
+  await tab.goto(`http://127.0.0.1:${server.address().port}/esbuild-no-wasm/index.html`);
+  await tab.waitForFunction(() => window.result !== undefined, null, { timeout: 30_000 });
+  const result = await tab.evaluate(() => window.result);
+  assert.equal(result.field, 'init');
+  assert.match(result.message, /^init: could not load the WebAssembly module from .*se3_motion_bg\.wasm: .*import se3-motion\/se3_motion_bg\.wasm as a file and pass its URL to `init\(…\)`$/);
 });
 
 test('bundled by esbuild: the .wasm imported as a file and passed to init()', async () => {

@@ -35,6 +35,16 @@ test('TypeScript 5.6 checks the example against the types@<5.7 declarations', ()
   }
 });
 
+// Regression (review of the package, session 17): typesVersions mapped every subpath to the main
+// declarations, so under moduleResolution "node" (which reads typesVersions, not exports) the .wasm
+// subpath had "no default export". Now it maps the main entry and the .wasm subpath only.
+test('regression: TypeScript 5.6 with moduleResolution node resolves the .wasm subpath to its own declarations', () => {
+  const result = spawnSync(process.execPath, [tsc56, '--project', join(types, 'tsconfig.node10.json'), '--traceResolution'], { encoding: 'utf8' });
+  assert.equal(result.status, 0, result.stdout.split('\n').filter((l) => l.includes('error')).join('\n'));
+  assert.match(result.stdout, /'se3-motion' was successfully resolved to '[^']*npm\/dist\/index-ts5\.6\.d\.ts'/);
+  assert.match(result.stdout, /'se3-motion\/se3_motion_bg\.wasm' was successfully resolved to '[^']*npm\/wasm\.d\.ts'/);
+});
+
 test('the types@<5.7 declarations are index.d.ts with its generic typed arrays spelled plainly', () => {
   const installed = dirname(fileURLToPath(import.meta.resolve('se3-motion/package.json')));
   const modern = readFileSync(join(installed, 'npm', 'index.d.ts'), 'utf8');
