@@ -114,6 +114,7 @@ fn auto_solves_random_problems_and_meets_their_boundary_conditions() {
         methods[Method::Projection as usize],
         methods[Method::Relaxation as usize]
     );
-    // Every method is exercised.
-    assert!(methods.iter().all(|&n| n > 20), "{methods:?}");
+    // Every method is exercised (the projection least since session 17, when the
+    // relaxation's turns about the mean spin solved most of its fast-spin fallbacks).
+    assert!(methods.iter().all(|&n| n >= 10), "{methods:?}");
 }

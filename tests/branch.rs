@@ -235,13 +235,14 @@ fn regression_the_default_relaxation_seeds_a_failed_long_way_and_returns_the_che
 #[test]
 fn a_failed_long_way_beside_a_converged_short_one_offers_branch_short() {
     // Minimum acceleration of a spinning isotropic body (spins of 10-19 rad/s):
-    // no seed applies, and the long way leaves the chart.
+    // no seed applies, and the long way leaves the chart. (Since session 17 the
+    // turns about the mean spin solve both ways of the case this test had.)
     let json = r#"{"kind": "minimum-acceleration", "method": "relaxation",
         "body": {"inertia": [1, 1, 1], "mass": 1},
-        "start": {"rotation": [0.2856, 0.7492, -0.9527], "position": [0, 0, 0],
-                  "angularVelocity": [2.959, 7.5, 8.124], "velocity": [0, 0, 0]},
-        "end": {"rotation": [-1.3526, -0.8009, 1.449], "position": [1, 0, 0],
-                "angularVelocity": [11.903, -11.046, 8.101], "velocity": [0, 0, 0]},
+        "start": {"rotation": [1.4867, 0.9524, 1.5044], "position": [0, 0, 0],
+                  "angularVelocity": [1.324, 14.919, 10.58], "velocity": [0, 0, 0]},
+        "end": {"rotation": [-0.9287, 1.9989, -1.0542], "position": [1, 0, 0],
+                "angularVelocity": [-11.765, 7.56, -11.849], "velocity": [0, 0, 0]},
         "samples": 21}"#;
     let error = solve(&Problem::from_json(json).unwrap()).expect_err("the long way fails");
     assert!(matches!(error, Error::NotConverged { .. }), "{error}");

@@ -469,7 +469,9 @@ fn left_invariance_of_minimum_acceleration() {
 /// Regression: boundary spins of 17 and 11 rad/s. The search in the centred
 /// chart returned the short class's extremal, L_a = 2556; the long class has one
 /// costing 817, which Newton reaches only from the moving frame's guess (R(0)
-/// exp(tŝ) and the deviation from it). Both are checked as extremals of (20)
+/// exp(tŝ) and the deviation from it). Since session 17 the short class's two
+/// turns about the mean spin (tests/fast_spins.rs) reach a short extremal
+/// cheaper still. Both classes' answers are checked as extremals of (20)
 /// by RK4 shooting from their initial states and meet every boundary condition;
 /// the search must return the cheaper, and each class alone what it found.
 #[test]
@@ -521,14 +523,20 @@ fn regression_fast_spins_take_the_cheaper_extremal_of_the_moving_frame() {
         assert_boundary_met(motion, &boundary);
         assert_matches_shooting(motion, &boundary, 101);
     }
+    // The centred chart's short extremal, 2556, is no answer of either.
     assert!(
-        long.energy < 0.5 * short.energy,
+        long.energy < 0.5 * 2556.0 && short.energy < 0.5 * 2556.0,
         "long {} short {}",
         long.energy,
         short.energy
     );
+    let (class, least) = if short.energy < long.energy {
+        (Branch::Short, short.energy)
+    } else {
+        (Branch::Long, long.energy)
+    };
     let mut cheapest = relax_minimum_acceleration(&body, &boundary);
-    assert_eq!(cheapest.branch, Branch::Long);
-    assert!((cheapest.energy - long.energy).abs() < 1e-9 * long.energy);
+    assert_eq!(cheapest.branch, class);
+    assert!((cheapest.energy - least).abs() < 1e-9 * least);
     assert_matches_shooting(&mut cheapest, &boundary, 101);
 }

@@ -8,7 +8,10 @@
 //! the body already spins along n). Where the ends' rotations nearly coincide
 //! (θ < [`SPIN_TURN_ANGLE`]) a minimum-acceleration motion's long class is also
 //! tried as k = ±1 full turns about the boundary spin's axis, and below
-//! [`LONG_MIN_ANGLE`], where n is undefined, only so. Each candidate is solved
+//! [`LONG_MIN_ANGLE`], where n is undefined, only so. Where the ends' mean
+//! spin turns the body at least once, a minimum-acceleration motion is also
+//! tried as the two nearest whole numbers of turns about that spin, in the
+//! moving frame (one of each class). Each candidate is solved
 //! and the cheapest returned, its class reported as [`Branch`].
 //!
 //! A candidate is skipped when a lower bound for its whole class exceeds the
@@ -66,6 +69,14 @@ fn quaternion_product(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
     [vector.x, vector.y, vector.z, a[3] * b[3] - u.dot(&v)]
 }
 
+/// The cheaper of two solutions (by the rotational functional), if any.
+fn cheapest(solutions: [Option<BranchSolution>; 2]) -> Option<BranchSolution> {
+    solutions
+        .into_iter()
+        .flatten()
+        .min_by(|a, b| a.rotational.total_cmp(&b.rotational))
+}
+
 /// Relative margin by which a coarse candidate's energy must exceed the best
 /// to be discarded without refinement (the coarse energy is far more accurate).
 pub(crate) const SCREEN_MARGIN: f64 = 1e-2;
@@ -100,13 +111,25 @@ const NO_CANDIDATE: BranchFailure = BranchFailure {
     residual: 0.0,
 };
 
+/// What a candidate's winding k turns about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum About {
+    /// The relative rotation's axis: s = (θ + 2πk)n.
+    RelativeAxis,
+    /// The boundary spin's axis, for nearly coinciding ends ([`BranchRequest::spin_axis`]).
+    SpinAxis,
+    /// The ends' mean spin, k full turns in the moving frame ([`BranchRequest::mean_spin`]).
+    MeanSpin,
+}
+
 /// A candidate of the branch search: winding k about the relative rotation's
-/// axis (in the centred chart, or with `moving`, in the moving frame), or k
-/// full turns about the boundary spin's axis.
+/// axis (in the centred chart, or with `moving`, in the moving frame), k
+/// full turns about the boundary spin's axis, or k full turns about the mean
+/// spin in the moving frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct Candidate {
     winding: i32,
-    about_spin: bool,
+    about: About,
     moving: bool,
 }
 
@@ -114,7 +137,7 @@ impl Candidate {
     fn about_relative_axis(winding: i32) -> Self {
         Candidate {
             winding,
-            about_spin: false,
+            about: About::RelativeAxis,
             moving: false,
         }
     }
@@ -143,8 +166,14 @@ pub(crate) struct BranchRequest<'a> {
 
 impl BranchRequest<'_> {
     fn problem(&self, c: Candidate) -> ChartedProblem {
-        match self.spin_axis() {
-            Some(axis) if c.about_spin => {
+        match (c.about, self.spin_axis()) {
+            (About::MeanSpin, _) => ChartedProblem::turns_in_moving_frame(
+                self.boundary,
+                &self.mean_spin().normalize(),
+                &self.short,
+                c.winding,
+            ),
+            (About::SpinAxis, Some(axis)) => {
                 ChartedProblem::full_turn(self.boundary, &axis, c.winding, self.kinematics)
             }
             _ => ChartedProblem::new(
@@ -181,6 +210,20 @@ impl BranchRequest<'_> {
             .map(|w| w.normalize())
     }
 
+    /// The ends' mean spatial spin (R(0)ω(0) + R(1)ω(1))/2: the spin of the
+    /// one-parameter subgroup that a minimum-acceleration motion between fast,
+    /// similar spins follows. Its turns ‖·‖/2π are how often the motion winds,
+    /// which the windings about the relative axis (k = −2 … 1) do not reach
+    /// beyond one turn.
+    ///
+    /// Regression: a cube spinning freely at 10 rad/s about z (ω(0) = ω(1),
+    /// R(1) = exp(10ẑ), L_a = 0) was returned with L_a = 1895, wound −1 turns
+    /// about the relative axis instead of 2 about z.
+    fn mean_spin(&self) -> Vector3<f64> {
+        let (start, end) = (&self.boundary.start, &self.boundary.end);
+        (start.rotation * start.angular_velocity + end.rotation * end.angular_velocity) * 0.5
+    }
+
     /// The candidates to consider for a class (`None`: both classes).
     fn candidates(&self, class: Option<Branch>, moving: bool) -> Vec<Candidate> {
         let about_relative_axis = |winding| Candidate {
@@ -193,24 +236,42 @@ impl BranchRequest<'_> {
         }
         // The paper's truncated series (25) is kept only to reproduce the
         // paper, which solved the short branch alone.
-        if class == Some(Branch::Short) || self.kinematics != Kinematics::Exact {
+        if self.kinematics != Kinematics::Exact {
             return out;
         }
-        let long: &[i32] = match self.ode {
-            Ode::Geodesic(_) => &[-1],
-            Ode::MinimumAcceleration(_) => &[-1, 1],
-        };
-        // Below LONG_MIN_ANGLE the relative rotation has no axis.
-        if self.short.norm() >= LONG_MIN_ANGLE {
-            out.extend(long.iter().map(|&k| about_relative_axis(k)));
+        if class != Some(Branch::Short) {
+            let long: &[i32] = match self.ode {
+                Ode::Geodesic(_) => &[-1],
+                Ode::MinimumAcceleration(_) => &[-1, 1],
+            };
+            // Below LONG_MIN_ANGLE the relative rotation has no axis.
+            if self.short.norm() >= LONG_MIN_ANGLE {
+                out.extend(long.iter().map(|&k| about_relative_axis(k)));
+            }
+            // The full turns about the spin axis have no moving-frame twin.
+            if self.spin_axis().is_some() && !moving {
+                out.extend(long.iter().map(|&winding| Candidate {
+                    winding,
+                    about: About::SpinAxis,
+                    moving: false,
+                }));
+            }
         }
-        // The full turns about the spin axis have no moving-frame twin.
-        if self.spin_axis().is_some() && !moving {
-            out.extend(long.iter().map(|&winding| Candidate {
-                winding,
-                about_spin: true,
-                moving: false,
-            }));
+        // The two turn counts either side of the mean spin's, one of each
+        // class, where it turns at least once.
+        let turns = self.mean_spin().norm() / (2.0 * PI);
+        if moving && matches!(self.ode, Ode::MinimumAcceleration(_)) && turns >= 1.0 {
+            let below = turns.min(f64::from(i32::MAX - 1)) as i32;
+            out.extend(
+                [below, below + 1]
+                    .into_iter()
+                    .filter(|&k| class.is_none_or(|c| branch_of(k) == c))
+                    .map(|winding| Candidate {
+                        winding,
+                        about: About::MeanSpin,
+                        moving: true,
+                    }),
+            );
         }
         out
     }
@@ -373,16 +434,24 @@ impl BranchRequest<'_> {
         };
         let centred = match centred {
             Ok(b) => Some(b),
-            // A complete moving-frame search represents (or excludes) every class
-            // asked for, the one the centred search failed on too.
-            Err((_, _, other)) if complete => other.map(|o| *o),
-            Err(e) => return Err(e),
+            Err((failed, failure, other)) => {
+                let other = other.map(|o| *o);
+                // A complete moving-frame search represents (or excludes) every
+                // class asked for, the one the centred search failed on too; an
+                // incomplete one may still represent that class while the
+                // centred search represents the other.
+                let represented = complete
+                    || (other.is_some()
+                        && moving.as_ref().is_some_and(|m| m.problem.branch == failed));
+                if !represented {
+                    // The cheapest motion of the other class either search found.
+                    let other = cheapest([other, moving.filter(|m| m.problem.branch != failed)]);
+                    return Err((failed, failure, other.map(Box::new)));
+                }
+                other
+            }
         };
-        [centred, moving]
-            .into_iter()
-            .flatten()
-            .min_by(|a, b| a.rotational.total_cmp(&b.rotational))
-            .ok_or((class.unwrap_or(Branch::Short), UNSOLVED, None))
+        cheapest([centred, moving]).ok_or((class.unwrap_or(Branch::Short), UNSOLVED, None))
     }
 
     /// Whether the moving frame's long windings are searched after the

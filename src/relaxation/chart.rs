@@ -117,6 +117,35 @@ impl ChartedProblem {
         Self::in_chart(boundary, winding, centre, [-s * 0.5, tau1], kinematics)
     }
 
+    /// k ≥ 1 full turns about a spin in the moving frame, for fast boundary
+    /// spins: with F = R(0)exp(ŝhort/2), the midpoint of the short geodesic,
+    /// R(t) = F exp(−ŝ/2) exp((t − ½)ŝ) exp(τ̂(t)) = F exp(tŝ) exp(τ̂(t)),
+    /// s = 2πk·a and a the unit `spatial_axis` seen from F, so that the frame
+    /// is F at both ends and τ runs from −short/2 to short/2. Reversing time
+    /// (ends swapped, spins negated) gives −s and the same F: the mirrored
+    /// problem in the mirrored chart. The frame's k turns are a loop of class
+    /// k mod 2 and τ stays in a simply connected ball, so the curve's class is
+    /// `branch_of(k)`.
+    pub(crate) fn turns_in_moving_frame(
+        boundary: &BoundaryConditions,
+        spatial_axis: &Vector3<f64>,
+        short: &Vector3<f64>,
+        winding: i32,
+    ) -> Self {
+        let middle = boundary.start.rotation * so3::exp(&(short * 0.5));
+        let s = middle.transpose() * spatial_axis * (2.0 * PI * f64::from(winding));
+        let centre = middle * so3::exp(&(-s * 0.5));
+        let mut p = Self::in_chart(
+            boundary,
+            winding,
+            centre,
+            [-short * 0.5, short * 0.5],
+            Kinematics::Exact,
+        );
+        p.frame = s;
+        p
+    }
+
     /// Winding k in the chart centred at `centre`, with τ(0), τ(1) = `tau`.
     fn in_chart(
         boundary: &BoundaryConditions,

@@ -139,11 +139,26 @@ pub fn shoot_geodesic(
     samples: usize,
     steps_per_sample: usize,
 ) -> Vec<Matrix3<f64>> {
+    shoot_free_motion(g, r0, w0, samples, steps_per_sample)
+        .into_iter()
+        .map(|(r, _)| r)
+        .collect()
+}
+
+/// The same, returning (R, ω): the torque-free motion of the body, whose
+/// covariant acceleration ω̇ + G⁻¹(ω × Gω) vanishes, so (19) is 0 on it.
+pub fn shoot_free_motion(
+    g: &Vector3<f64>,
+    r0: &Matrix3<f64>,
+    w0: &Vector3<f64>,
+    samples: usize,
+    steps_per_sample: usize,
+) -> Vec<(Matrix3<f64>, Vector3<f64>)> {
     let rhs = |r: &Matrix3<f64>, w: &Vector3<f64>| {
         let gw = w.component_mul(g);
         (r * hat(w), -w.cross(&gw).component_div(g))
     };
-    let mut out = vec![*r0];
+    let mut out = vec![(*r0, *w0)];
     let (mut r, mut w) = (*r0, *w0);
     let h = 1.0 / ((samples - 1) * steps_per_sample) as f64;
     for _ in 1..samples {
@@ -156,7 +171,7 @@ pub fn shoot_geodesic(
             w += (k1w + k2w * 2.0 + k3w * 2.0 + k4w) * (h / 6.0);
         }
         r = orthonormalize(&r);
-        out.push(r);
+        out.push((r, w));
     }
     out
 }
