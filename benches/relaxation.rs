@@ -1,5 +1,6 @@
-//! Relaxation benchmarks (criterion, native only): the paper's slab geodesic
-//! and cube minimum-acceleration motion at the default (automatic) mesh,
+//! Relaxation benchmarks (criterion, native only): the paper's slab geodesic,
+//! cube minimum-acceleration motion and slab minimum-acceleration motion (G ≠ αI)
+//! at the default (automatic) mesh,
 //! fixed meshes of 100, 1,000 and 10,000 points (linear growth), and the same
 //! slab solve with the dense O((MN)³) Newton step of the paper's section 6.
 
@@ -21,6 +22,19 @@ fn bench(c: &mut Criterion) {
             relaxation::solve(
                 Kind::MinimumAcceleration,
                 &cube,
+                black_box(&boundary),
+                &default,
+            )
+            .unwrap()
+        })
+    });
+
+    // G ≠ αI: the Euler–Lagrange equations of `minimum_acceleration` (beyond the paper).
+    c.bench_function("relaxation/slab-minimum-acceleration/default", |b| {
+        b.iter(|| {
+            relaxation::solve(
+                Kind::MinimumAcceleration,
+                &slab,
                 black_box(&boundary),
                 &default,
             )

@@ -56,57 +56,78 @@ impl Anisotropy {
             - crate::body::euler_rate(&self.euler, &Vector3::from_column_slice(w))
     }
 
-    /// E(u, v)ᵢ = kᵢuⱼvₗ: the Euler rate is E(ω, ω).
-    fn euler(&self, u: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-        let k = &self.euler;
-        Vector3::new(k.x * u.y * v.z, k.y * u.z * v.x, k.z * u.x * v.y)
-    }
-
     /// The bilinear `form` at (u, v), with the product rule for the tangents.
-    // Out of line, as `jerk`: one copy of each form for the fifteen uses.
+    // Out of line, as `jerk`: one copy for the thirteen uses (per K).
     #[inline(never)]
-    fn bilinear(&self, form: Form, u: Dual, v: Dual) -> Dual {
-        let (p, q) = (&self.p, &self.q);
-        let at = |u: &Vector3<f64>, v: &Vector3<f64>| match form {
-            Form::Euler => self.euler(u, v),
-            // D(u, v) = G⁻¹(Gu × v) − u × v.
-            Form::D => Vector3::new(
-                p.x * u.y * v.z - q.x * u.z * v.y,
-                p.y * u.z * v.x - q.y * u.x * v.z,
-                p.z * u.x * v.y - q.z * u.y * v.x,
-            ),
-            Form::Cross => u.cross(v),
-            // F(ω, A)ᵢ = −(pᵢωⱼ² + qᵢωₗ²)Aᵢ = (|ω|² − ωᵀGω/Gᵢ)Aᵢ, here with u = ω² (componentwise).
-            Form::F => Vector3::new(
-                -(p.x * u.y + q.x * u.z) * v.x,
-                -(p.y * u.z + q.y * u.x) * v.y,
-                -(p.z * u.x + q.z * u.y) * v.z,
-            ),
+    fn bilinear<const K: usize>(&self, form: Form, u: &Dual<K>, v: &Dual<K>) -> Dual<K> {
+        // Euler, D and × are all Bᵢ(u, v) = αᵢuⱼvₗ − βᵢuₗvⱼ, (i, j, l) cyclic:
+        // E(u, v)ᵢ = kᵢuⱼvₗ; D(u, v) = G⁻¹(Gu × v) − u × v, α = p, β = q; u × v, α = β = 1.
+        // One branch-free form, inlined into the product rule's nineteen uses.
+        let one = Vector3::repeat(1.0);
+        let (alpha, beta) = match form {
+            Form::Euler => (&self.euler, &Vector3::zeros()),
+            Form::D => (&self.p, &self.q),
+            Form::Cross => (&one, &one),
+        };
+        let at = |u: &Vector3<f64>, v: &Vector3<f64>| {
+            Vector3::new(
+                alpha.x * u.y * v.z - beta.x * u.z * v.y,
+                alpha.y * u.z * v.x - beta.y * u.x * v.z,
+                alpha.z * u.x * v.y - beta.z * u.y * v.x,
+            )
         };
         Dual {
             v: at(&u.v, &v.v),
-            d: at(&u.d, &v.v) + at(&u.v, &v.d),
+            d: std::array::from_fn(|k| at(&u.d[k], &v.v) + at(&u.v, &v.d[k])),
         }
     }
 
-    /// ω⁽³⁾ at (ω, ω̇, ω̈) and its derivative along their tangents (forward mode:
-    /// every term is a polynomial).
+    /// F(ω, A)ᵢ = −(pᵢωⱼ² + qᵢωₗ²)Aᵢ = (|ω|² − ωᵀGω/Gᵢ)Aᵢ, with its tangents.
+    fn f_form<const K: usize>(&self, w: &Dual<K>, a: &Dual<K>) -> Dual<K> {
+        let (p, q) = (&self.p, &self.q);
+        // The coefficient c(ω)ᵢ = −(pᵢωⱼ² + qᵢωₗ²) and its derivative along ω's tangent t.
+        let c = |u: &Vector3<f64>| {
+            -Vector3::new(
+                p.x * u.y + q.x * u.z,
+                p.y * u.z + q.y * u.x,
+                p.z * u.x + q.z * u.y,
+            )
+        };
+        let squares = w.v.component_mul(&w.v);
+        let cw = c(&squares);
+        Dual {
+            v: cw.component_mul(&a.v),
+            d: std::array::from_fn(|k| {
+                c(&(w.v.component_mul(&w.d[k]) * 2.0)).component_mul(&a.v)
+                    + cw.component_mul(&a.d[k])
+            }),
+        }
+    }
+
+    /// ω⁽³⁾ at (ω, ω̇, ω̈) and, with K tangents, its derivatives along them
+    /// (forward mode: every term is a polynomial). K = 0 is the value alone,
+    /// K = 9 the Jacobian's columns, all nine carried through one evaluation
+    /// so that the value is computed once.
     // Out of line: inlined into both calls it would be several KB of the `.wasm`.
     #[inline(never)]
-    fn jerk(&self, w: Dual, w1: Dual, w2: Dual) -> Dual {
-        let b = |form, u, v| self.bilinear(form, u, v);
-        let a = w1 - b(Form::Euler, w, w);
-        let a1 = w2 - b(Form::Euler, w1, w) - b(Form::Euler, w, w1);
-        let ee = b(Form::Euler, w2, w) + b(Form::Euler, w1, w1).scale(2.0) + b(Form::Euler, w, w2);
-        let wa = b(Form::Cross, w, a);
-        let squares = Dual::new(w.v.component_mul(&w.v), w.v.component_mul(&w.d) * 2.0);
-        b(Form::D, w1, a)
-            + b(Form::D, w, a1)
-            + b(Form::D, a1, w)
-            + b(Form::D, wa, w)
-            + b(Form::Cross, a1, w)
-            + b(Form::F, squares, a)
-            + ee
+    fn jerk<const K: usize>(&self, w: &Dual<K>, w1: &Dual<K>, w2: &Dual<K>) -> Dual<K> {
+        let b = |form, u: &Dual<K>, v: &Dual<K>| self.bilinear(form, u, v);
+        let a = w1 - &b(Form::Euler, w, w);
+        let a1 = &(w2 - &b(Form::Euler, w1, w)) - &b(Form::Euler, w, w1);
+        let ee =
+            &(&b(Form::Euler, w2, w) + &b(Form::Euler, w1, w1).scale(2.0)) + &b(Form::Euler, w, w2);
+        let wa = b(Form::Cross, w, &a);
+        let terms = [
+            b(Form::D, w1, &a),
+            b(Form::D, w, &a1),
+            b(Form::D, &a1, w),
+            b(Form::D, &wa, w),
+            b(Form::Cross, &a1, w),
+            self.f_form(w, &a),
+        ];
+        // Summed in the order of the module's Ä + ë.
+        let sum = terms[1..].iter().fold(terms[0], |sum, t| &sum + t);
+        &sum + &ee
     }
 }
 
@@ -116,38 +137,56 @@ enum Form {
     Euler,
     D,
     Cross,
-    F,
 }
 
-/// A vector and its derivative along one tangent.
+/// A vector and its derivatives along K tangents.
 #[derive(Debug, Clone, Copy)]
-struct Dual {
+struct Dual<const K: usize> {
     v: Vector3<f64>,
-    d: Vector3<f64>,
+    d: [Vector3<f64>; K],
 }
 
-impl Dual {
-    fn new(v: Vector3<f64>, d: Vector3<f64>) -> Self {
-        Dual { v, d }
-    }
-
-    fn scale(self, s: f64) -> Dual {
-        Dual::new(self.v * s, self.d * s)
-    }
-}
-
-impl std::ops::Add for Dual {
-    type Output = Dual;
-    fn add(self, o: Dual) -> Dual {
-        Dual::new(self.v + o.v, self.d + o.d)
+impl<const K: usize> Dual<K> {
+    fn scale(self, s: f64) -> Self {
+        Dual {
+            v: self.v * s,
+            d: self.d.map(|d| d * s),
+        }
     }
 }
 
-impl std::ops::Sub for Dual {
-    type Output = Dual;
-    fn sub(self, o: Dual) -> Dual {
-        Dual::new(self.v - o.v, self.d - o.d)
+impl<const K: usize> std::ops::Add for &Dual<K> {
+    type Output = Dual<K>;
+    fn add(self, o: &Dual<K>) -> Dual<K> {
+        Dual {
+            v: self.v + o.v,
+            d: std::array::from_fn(|k| self.d[k] + o.d[k]),
+        }
     }
+}
+
+impl<const K: usize> std::ops::Sub for &Dual<K> {
+    type Output = Dual<K>;
+    fn sub(self, o: &Dual<K>) -> Dual<K> {
+        Dual {
+            v: self.v - o.v,
+            d: std::array::from_fn(|k| self.d[k] - o.d[k]),
+        }
+    }
+}
+
+/// (ω, ω̇, ω̈) with the nine unit tangents of the Jacobian's columns 3..12.
+fn with_unit_tangents(w: [Vector3<f64>; 3]) -> [Dual<9>; 3] {
+    std::array::from_fn(|block| Dual {
+        v: w[block],
+        d: std::array::from_fn(|k| {
+            let mut e = Vector3::zeros();
+            if k / 3 == block {
+                e[k % 3] = 1.0;
+            }
+            e
+        }),
+    })
 }
 
 /// Right-hand side f_a of (23).
@@ -181,12 +220,21 @@ impl MinimumAccelerationOde {
         let relative = omega - u;
         let w1 = Vector3::new(x[6], x[7], x[8]);
         let w2 = Vector3::new(x[9], x[10], x[11]);
-        let w3 = match &self.anisotropy {
+        // With a Jacobian, the anisotropic ω⁽³⁾ comes with its derivatives (below).
+        let jerk = match (&self.anisotropy, jac.is_some()) {
+            (Some(c), true) => {
+                let [a, b, d] = with_unit_tangents([omega, w1, w2]);
+                Some(c.jerk(&a, &b, &d))
+            }
+            _ => None,
+        };
+        let w3 = match (&self.anisotropy, &jerk) {
             // (20): ω⁽³⁾ = −ω × ω̈.
-            None => -omega.cross(&w2),
-            Some(c) => {
-                let at = |v| Dual::new(v, Vector3::zeros());
-                c.jerk(at(omega), at(w1), at(w2)).v
+            (None, _) => -omega.cross(&w2),
+            (Some(_), Some(j)) => j.v,
+            (Some(c), None) => {
+                let at = |v| Dual { v, d: [] };
+                c.jerk(&at(omega), &at(w1), &at(w2)).v
             }
         };
         f[3..9].copy_from_slice(&x[6..12]);
@@ -210,7 +258,7 @@ impl MinimumAccelerationOde {
                         jac[i * N + 3 + j] = dw[(i, j)];
                     }
                 }
-                match &self.anisotropy {
+                match &jerk {
                     None => {
                         // ∂(−ω × ω̈)/∂ω = (ω̈)^, ∂(−ω × ω̈)/∂ω̈ = −ω̂.
                         let d_w = so3::hat(&w2);
@@ -222,15 +270,9 @@ impl MinimumAccelerationOde {
                             }
                         }
                     }
-                    Some(c) => {
-                        // Column by column: the derivative along each unit tangent.
-                        for column in 0..9 {
-                            let mut basis = [Vector3::zeros(); 3];
-                            basis[column / 3][column % 3] = 1.0;
-                            let [b0, b1, b2] = basis;
-                            let d = c
-                                .jerk(Dual::new(omega, b0), Dual::new(w1, b1), Dual::new(w2, b2))
-                                .d;
+                    // Column by column: the derivative along each unit tangent.
+                    Some(j) => {
+                        for (column, d) in j.d.iter().enumerate() {
                             for i in 0..3 {
                                 jac[(9 + i) * N + 3 + column] = d[i];
                             }
@@ -290,7 +332,7 @@ mod tests {
             Vector3::new(0.5, 1.9, -1.2),
             Vector3::new(-2.1, 0.8, 0.6),
         );
-        let at = |v| Dual::new(v, Vector3::zeros());
-        assert_eq!(c.jerk(at(w), at(w1), at(w2)).v, -w.cross(&w2));
+        let at = |v| Dual { v, d: [] };
+        assert_eq!(c.jerk(&at(w), &at(w1), &at(w2)).v, -w.cross(&w2));
     }
 }
