@@ -33,10 +33,12 @@
 //! reach near a half-turn: then every candidate is solved again by continuation
 //! from G = mean·I, where those curves are the geodesics, and the cheapest kept.
 //!
-//! Every candidate is first solved on the initial mesh; a further candidate
-//! is carried to the final mesh (the requested one, or the automatic
-//! refinement) only when its energy there is within [`SCREEN_MARGIN`] of the
-//! best. A candidate whose Newton iteration fails (also after continuation)
+//! Every candidate is first solved on the initial mesh; the converged ones are
+//! then carried to the final mesh (the requested one, or the automatic
+//! refinement) cheapest first, a further one only when its energy there is
+//! within [`SCREEN_MARGIN`] of the best (where the bound may exclude a long
+//! candidate, those waiting are refined before it: the bound compares with
+//! refined energies). A candidate whose Newton iteration fails (also after continuation)
 //! is an error unless its class is excluded by the bound or represented by
 //! another candidate that converged. For minimum
 //! acceleration, a short class that failed at k = 0 is tried once more at
@@ -85,6 +87,21 @@ pub(crate) const SPIN_TURN_ANGLE: f64 = 1e-2;
 /// From this boundary spin (rad per unit time) on, a minimum-acceleration
 /// motion's windings are also solved in the moving frame (see [`super::chart`]).
 pub(crate) const FAST_SPIN: f64 = 2.0 * PI;
+
+// Tests compare the search with the same search unpruned: no bound, no screening.
+#[cfg(test)]
+thread_local! {
+    static UNPRUNED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether candidates may be skipped by [`BranchRequest::long_class_bound`]
+/// or by [`SCREEN_MARGIN`] (always, but in a test's unpruned reference).
+fn pruning() -> bool {
+    #[cfg(test)]
+    return !UNPRUNED.with(std::cell::Cell::get);
+    #[cfg(not(test))]
+    true
+}
 
 /// The failure of a candidate that was not solved (no iterate, no residual).
 const UNSOLVED: BranchFailure = BranchFailure {
@@ -433,7 +450,6 @@ impl BranchRequest<'_> {
         };
         let mut converged = [false; 2];
         let mut failures: Vec<(Branch, BranchFailure)> = Vec::new();
-        let class_index = |b: Branch| usize::from(b == Branch::Long);
         let mut pending: Vec<(Candidate, BranchFailure)> = Vec::new();
         let candidates = self.candidates(class, moving);
         if candidates.is_empty() {
@@ -464,10 +480,23 @@ impl BranchRequest<'_> {
                     }
                 }
             };
+            // Converged coarse candidates wait here to be refined cheapest first
+            // (see `refine_cheapest_first`).
+            let mut screened: Vec<(Branch, BranchSolution)> = Vec::new();
             for (candidate, earlier) in todo {
                 let branch = candidate.branch();
-                if branch == Branch::Long && long_bound > cap(&best) {
-                    continue;
+                if branch == Branch::Long && long_bound > 0.0 && pruning() {
+                    // The bound compares with refined energies: refine the waiting first.
+                    self.refine_cheapest_first(
+                        &mut screened,
+                        ceiling,
+                        &mut best,
+                        &mut converged,
+                        &mut failures,
+                    );
+                    if long_bound > cap(&best) {
+                        continue;
+                    }
                 }
                 let attempt = match (earlier, pass) {
                     (None, 2) => self
@@ -476,8 +505,8 @@ impl BranchRequest<'_> {
                     (None, _) => self.coarse(candidate),
                     (Some(f), _) => self.coarse_by_continuation(candidate, f),
                 };
-                let coarse = match attempt {
-                    Ok(c) => c,
+                match attempt {
+                    Ok(c) => screened.push((branch, c)),
                     Err(e) => {
                         // Without the later passes (the moving frame's search), a
                         // candidate that failed in the first is a failure of its class.
@@ -486,23 +515,16 @@ impl BranchRequest<'_> {
                         } else {
                             failures.push((branch, e));
                         }
-                        continue;
                     }
-                };
-                if coarse.rotational > cap(&best) * (1.0 + SCREEN_MARGIN) {
-                    converged[class_index(branch)] = true;
-                    continue;
-                }
-                match self.finish(coarse) {
-                    Ok(s) => {
-                        converged[class_index(branch)] = true;
-                        if best.as_ref().is_none_or(|b| s.rotational < b.rotational) {
-                            best = Some(s);
-                        }
-                    }
-                    Err(e) => failures.push((branch, e)),
                 }
             }
+            self.refine_cheapest_first(
+                &mut screened,
+                ceiling,
+                &mut best,
+                &mut converged,
+                &mut failures,
+            );
         }
         // Newton can converge to a geodesic of the class that is not its minimizer
         // (the boundary-value problem has several solutions for an anisotropic body
@@ -541,13 +563,57 @@ impl BranchRequest<'_> {
         }
         best.ok_or((class.unwrap_or(Branch::Short), UNSOLVED, None))
     }
+
+    /// Carries the `screened` coarse candidates (emptied) to their final mesh
+    /// cheapest first, each only if its coarse energy is within
+    /// [`SCREEN_MARGIN`] of the best refined one (or of `ceiling`), keeping the
+    /// cheapest in `best`. In the order solved, a candidate beaten by a later one
+    /// of the same pass was refined first: the short class's k = 0 in most
+    /// anisotropic problems of `tests/auto_random.rs` where a long winding won.
+    fn refine_cheapest_first(
+        &self,
+        screened: &mut Vec<(Branch, BranchSolution)>,
+        ceiling: f64,
+        best: &mut Option<BranchSolution>,
+        converged: &mut [bool; 2],
+        failures: &mut Vec<(Branch, BranchFailure)>,
+    ) {
+        // Selection, not sort: a few candidates, and less code in the `.wasm`.
+        while let Some(i) = (0..screened.len()).min_by(|&a, &b| {
+            screened[a]
+                .1
+                .rotational
+                .total_cmp(&screened[b].1.rotational)
+        }) {
+            let (branch, coarse) = screened.remove(i);
+            let cap = best.as_ref().map_or(ceiling, |b| b.rotational.min(ceiling));
+            if coarse.rotational > cap * (1.0 + SCREEN_MARGIN) && pruning() {
+                converged[class_index(branch)] = true;
+                continue;
+            }
+            match self.finish(coarse) {
+                Ok(s) => {
+                    converged[class_index(branch)] = true;
+                    if best.as_ref().is_none_or(|b| s.rotational < b.rotational) {
+                        *best = Some(s);
+                    }
+                }
+                Err(e) => failures.push((branch, e)),
+            }
+        }
+    }
+}
+
+/// 0 for the short class, 1 for the long.
+fn class_index(b: Branch) -> usize {
+    usize::from(b == Branch::Long)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::boundary::Endpoint;
-    use crate::relaxation::minimum_acceleration::MinimumAccelerationOde;
+    use crate::relaxation::minimum_acceleration::{Anisotropy, MinimumAccelerationOde};
     use crate::relaxation::newton::LinearSolver;
     use crate::test_random::Xorshift;
 
@@ -651,5 +717,86 @@ mod tests {
             }
         }
         assert!(solved >= 20, "only {solved} long answers");
+    }
+
+    /// A minimum-acceleration request for body `g` between rotation vectors
+    /// r0, r1 with body spins w0, w1, at the default settings.
+    fn solve_minimum_acceleration(
+        g: Vector3<f64>,
+        [r0, w0, r1, w1]: [Vector3<f64>; 4],
+    ) -> Option<f64> {
+        let at = |r: &Vector3<f64>, w: Vector3<f64>| Endpoint {
+            angular_velocity: w,
+            ..Endpoint::at_rest(so3::exp(r), Vector3::zeros())
+        };
+        let boundary = BoundaryConditions {
+            start: at(&r0, w0),
+            end: at(&r1, w1),
+        };
+        let isotropic = g.x == g.y && g.y == g.z;
+        let ode = Ode::MinimumAcceleration(MinimumAccelerationOde {
+            kinematics: Kinematics::Exact,
+            frame: Vector3::zeros(),
+            anisotropy: (!isotropic).then(|| Anisotropy::new(&g)),
+        });
+        let request = BranchRequest {
+            ode: &ode,
+            inertia: &g,
+            boundary: &boundary,
+            short: so3::log(&(boundary.start.rotation.transpose() * boundary.end.rotation)),
+            kinematics: Kinematics::Exact,
+            mesh: None,
+            settings: Settings {
+                tolerance: 1e-10,
+                max_iterations: 50,
+                solver: LinearSolver::BlockBanded,
+            },
+        };
+        request.solve(None).ok().map(|s| s.rotational)
+    }
+
+    /// Refining the screened candidates cheapest first, the screening margin and
+    /// the long-class bound lose no cheaper answer: over random bodies (most
+    /// anisotropic) and boundary values, the search returns the same energy as,
+    /// or less than, the same search with every converged candidate refined
+    /// and nothing excluded.
+    #[test]
+    fn the_pruned_search_returns_no_dearer_motion_than_the_unpruned() {
+        let mut random = Xorshift::new(0x5ea_2c4);
+        let mut vector = |size: f64| {
+            Vector3::new(random.unit(), random.unit(), random.unit())
+                .map(|c| size * (2.0 * c - 1.0))
+        };
+        let (mut compared, mut equal) = (0, 0);
+        for k in 0..30 {
+            // Box-like moments (the triangle inequality), every fifth G = αI.
+            let size = vector(1.0).map(|c| 10f64.powf(1.5 * c));
+            let g = if k % 5 == 0 {
+                Vector3::repeat(size.x)
+            } else {
+                Vector3::new(size.y + size.z, size.x + size.z, size.x + size.y)
+            };
+            let spin = [0.5, 2.0, 7.0][k % 3];
+            let ends = [vector(1.8), vector(spin), vector(1.8), vector(spin)];
+            let pruned = solve_minimum_acceleration(g, ends);
+            UNPRUNED.with(|u| u.set(true));
+            let unpruned = solve_minimum_acceleration(g, ends);
+            UNPRUNED.with(|u| u.set(false));
+            if let (Some(p), Some(u)) = (pruned, unpruned) {
+                compared += 1;
+                assert!(
+                    p <= u * (1.0 + 1e-9),
+                    "case {k}, G = {g:?}: pruned {p}, unpruned {u}"
+                );
+                if p == u {
+                    equal += 1;
+                }
+            } else {
+                // The pruned search solves whatever the unpruned one does.
+                assert!(pruned.is_some() || unpruned.is_none(), "case {k}");
+            }
+        }
+        assert!(compared >= 25, "only {compared} compared");
+        assert!(equal >= 20, "only {equal} equal");
     }
 }
