@@ -585,7 +585,11 @@ impl BranchRequest<'_> {
                 .rotational
                 .total_cmp(&screened[b].1.rotational)
         }) {
-            let (branch, coarse) = screened.remove(i);
+            let last = screened.len() - 1;
+            screened.swap(i, last);
+            let Some((branch, coarse)) = screened.pop() else {
+                break;
+            };
             let cap = best.as_ref().map_or(ceiling, |b| b.rotational.min(ceiling));
             if coarse.rotational > cap * (1.0 + SCREEN_MARGIN) && pruning() {
                 converged[class_index(branch)] = true;

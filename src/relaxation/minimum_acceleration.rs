@@ -83,6 +83,7 @@ impl Anisotropy {
     }
 
     /// F(ω, A)ᵢ = −(pᵢωⱼ² + qᵢωₗ²)Aᵢ = (|ω|² − ωᵀGω/Gᵢ)Aᵢ, with its tangents.
+    #[inline(never)]
     fn f_form<const K: usize>(&self, w: &Dual<K>, a: &Dual<K>) -> Dual<K> {
         let (p, q) = (&self.p, &self.q);
         // The coefficient c(ω)ᵢ = −(pᵢωⱼ² + qᵢωₗ²) and its derivative along ω's tangent t.
@@ -106,16 +107,16 @@ impl Anisotropy {
 
     /// ω⁽³⁾ at (ω, ω̇, ω̈) and, with K tangents, its derivatives along them
     /// (forward mode: every term is a polynomial). K = 0 is the value alone,
-    /// K = 9 the Jacobian's columns, all nine carried through one evaluation
-    /// so that the value is computed once.
+    /// K = 3 three of the Jacobian's columns, carried through one evaluation.
     // Out of line: inlined into both calls it would be several KB of the `.wasm`.
     #[inline(never)]
     fn jerk<const K: usize>(&self, w: &Dual<K>, w1: &Dual<K>, w2: &Dual<K>) -> Dual<K> {
         let b = |form, u: &Dual<K>, v: &Dual<K>| self.bilinear(form, u, v);
         let a = w1 - &b(Form::Euler, w, w);
         let a1 = &(w2 - &b(Form::Euler, w1, w)) - &b(Form::Euler, w, w1);
-        let ee =
-            &(&b(Form::Euler, w2, w) + &b(Form::Euler, w1, w1).scale(2.0)) + &b(Form::Euler, w, w2);
+        // ë = E(ω̈, ω) + 2E(ω̇, ω̇) + E(ω, ω̈), the doubling as a sum (exact either way).
+        let e11 = b(Form::Euler, w1, w1);
+        let ee = &(&b(Form::Euler, w2, w) + &(&e11 + &e11)) + &b(Form::Euler, w, w2);
         let wa = b(Form::Cross, w, &a);
         let terms = [
             b(Form::D, w1, &a),
@@ -146,17 +147,10 @@ struct Dual<const K: usize> {
     d: [Vector3<f64>; K],
 }
 
-impl<const K: usize> Dual<K> {
-    fn scale(self, s: f64) -> Self {
-        Dual {
-            v: self.v * s,
-            d: self.d.map(|d| d * s),
-        }
-    }
-}
-
+// The operations out of line: inlined at every use they would add KBs to the `.wasm`.
 impl<const K: usize> std::ops::Add for &Dual<K> {
     type Output = Dual<K>;
+    #[inline(never)]
     fn add(self, o: &Dual<K>) -> Dual<K> {
         Dual {
             v: self.v + o.v,
@@ -167,6 +161,7 @@ impl<const K: usize> std::ops::Add for &Dual<K> {
 
 impl<const K: usize> std::ops::Sub for &Dual<K> {
     type Output = Dual<K>;
+    #[inline(never)]
     fn sub(self, o: &Dual<K>) -> Dual<K> {
         Dual {
             v: self.v - o.v,
@@ -175,18 +170,14 @@ impl<const K: usize> std::ops::Sub for &Dual<K> {
     }
 }
 
-/// (ω, ω̇, ω̈) with the nine unit tangents of the Jacobian's columns 3..12.
-fn with_unit_tangents(w: [Vector3<f64>; 3]) -> [Dual<9>; 3] {
-    std::array::from_fn(|block| Dual {
-        v: w[block],
-        d: std::array::from_fn(|k| {
-            let mut e = Vector3::zeros();
-            if k / 3 == block {
-                e[k % 3] = 1.0;
-            }
-            e
-        }),
-    })
+/// (ω, ω̇, ω̈) with the unit tangents of one of them (`block`: 0, 1 or 2).
+fn with_unit_tangents(w: [Vector3<f64>; 3], block: usize) -> [Dual<3>; 3] {
+    let mut out = w.map(|v| Dual {
+        v,
+        d: [Vector3::zeros(); 3],
+    });
+    out[block].d = [Vector3::x(), Vector3::y(), Vector3::z()];
+    out
 }
 
 /// Right-hand side f_a of (23).
@@ -221,17 +212,19 @@ impl MinimumAccelerationOde {
         let w1 = Vector3::new(x[6], x[7], x[8]);
         let w2 = Vector3::new(x[9], x[10], x[11]);
         // With a Jacobian, the anisotropic ω⁽³⁾ comes with its derivatives (below).
+        // Three passes of three tangents each (∂/∂ω, ∂/∂ω̇, ∂/∂ω̈): nine in one pass
+        // would be faster still, but several KB more of the `.wasm`.
         let jerk = match (&self.anisotropy, jac.is_some()) {
-            (Some(c), true) => {
-                let [a, b, d] = with_unit_tangents([omega, w1, w2]);
-                Some(c.jerk(&a, &b, &d))
-            }
+            (Some(c), true) => Some([0, 1, 2].map(|block| {
+                let [a, b, d] = with_unit_tangents([omega, w1, w2], block);
+                c.jerk(&a, &b, &d)
+            })),
             _ => None,
         };
         let w3 = match (&self.anisotropy, &jerk) {
             // (20): ω⁽³⁾ = −ω × ω̈.
             (None, _) => -omega.cross(&w2),
-            (Some(_), Some(j)) => j.v,
+            (Some(_), Some(j)) => j[0].v,
             (Some(c), None) => {
                 let at = |v| Dual { v, d: [] };
                 c.jerk(&at(omega), &at(w1), &at(w2)).v
@@ -272,7 +265,8 @@ impl MinimumAccelerationOde {
                     }
                     // Column by column: the derivative along each unit tangent.
                     Some(j) => {
-                        for (column, d) in j.d.iter().enumerate() {
+                        let columns = j.iter().flat_map(|pass| &pass.d);
+                        for (column, d) in columns.enumerate() {
                             for i in 0..3 {
                                 jac[(9 + i) * N + 3 + column] = d[i];
                             }
