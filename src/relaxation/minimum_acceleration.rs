@@ -130,6 +130,25 @@ impl Anisotropy {
         let sum = terms[1..].iter().fold(terms[0], |sum, t| &sum + t);
         &sum + &ee
     }
+
+    /// ∂ω⁽³⁾/∂ω̈ along the unit vectors (in `d`): ω̈ enters the module's ω⁽³⁾
+    /// only through Ȧ = ω̈ − … and ë = E(ω̈, ω) + … + E(ω, ω̈), linearly, so the
+    /// derivative along t is D(ω, t) + D(t, ω) + t × ω + E(t, ω) + E(ω, t),
+    /// five of the forms instead of the jerk's thirteen.
+    fn jerk_along_second_derivative(&self, w: &Vector3<f64>) -> Dual<3> {
+        let w = Dual {
+            v: *w,
+            d: [Vector3::zeros(); 3],
+        };
+        let t = Dual {
+            v: Vector3::zeros(),
+            d: [Vector3::x(), Vector3::y(), Vector3::z()],
+        };
+        let b = |form, u: &Dual<3>, v: &Dual<3>| self.bilinear(form, u, v);
+        let d = &b(Form::D, &w, &t) + &b(Form::D, &t, &w);
+        let e = &b(Form::Euler, &t, &w) + &b(Form::Euler, &w, &t);
+        &(&d + &b(Form::Cross, &t, &w)) + &e
+    }
 }
 
 /// The forms of [`Anisotropy::bilinear`].
@@ -170,7 +189,7 @@ impl<const K: usize> std::ops::Sub for &Dual<K> {
     }
 }
 
-/// (ω, ω̇, ω̈) with the unit tangents of one of them (`block`: 0, 1 or 2).
+/// (ω, ω̇, ω̈) with the unit tangents of one of them (`block`: 0 or 1).
 fn with_unit_tangents(w: [Vector3<f64>; 3], block: usize) -> [Dual<3>; 3] {
     let mut out = w.map(|v| Dual {
         v,
@@ -212,13 +231,17 @@ impl MinimumAccelerationOde {
         let w1 = Vector3::new(x[6], x[7], x[8]);
         let w2 = Vector3::new(x[9], x[10], x[11]);
         // With a Jacobian, the anisotropic ω⁽³⁾ comes with its derivatives (below).
-        // Three passes of three tangents each (∂/∂ω, ∂/∂ω̇, ∂/∂ω̈): nine in one pass
-        // would be faster still, but several KB more of the `.wasm`.
+        // Passes of three tangents each, ∂/∂ω and ∂/∂ω̇ (nine in one pass would be
+        // faster still, but several KB more of the `.wasm`), and ∂/∂ω̈ of the
+        // affine dependence.
         let jerk = match (&self.anisotropy, jac.is_some()) {
-            (Some(c), true) => Some([0, 1, 2].map(|block| {
-                let [a, b, d] = with_unit_tangents([omega, w1, w2], block);
-                c.jerk(&a, &b, &d)
-            })),
+            (Some(c), true) => {
+                let [j0, j1] = [0, 1].map(|block| {
+                    let [a, b, d] = with_unit_tangents([omega, w1, w2], block);
+                    c.jerk(&a, &b, &d)
+                });
+                Some([j0, j1, c.jerk_along_second_derivative(&omega)])
+            }
             _ => None,
         };
         let w3 = match (&self.anisotropy, &jerk) {
