@@ -259,7 +259,11 @@ impl BranchRequest<'_> {
                 let length = 2.0 * PI - theta;
                 self.inertia.min() * length * length
             }
-            // The bound below is (19)'s for A = ω̇; for another G none is known.
+            // The bound below is (19)'s for A = ω̇; for another G none is known that
+            // excludes anything: torque-free motion has A = 0, so spin costs nothing.
+            // (From A = G⁻¹RᵀL̇, L = RGω, (19) ≥ (‖ΔL‖² + π²·max(0, G_min(2π − θ) −
+            // ∫‖L_lin‖)²)/G_max is a bound, but it excluded no candidate of the
+            // slab or of the 480 anisotropic problems of tests/auto_random.rs.)
             Ode::MinimumAcceleration(o) if o.anisotropy.is_some() => 0.0,
             Ode::MinimumAcceleration(_) => {
                 let r0 = self.boundary.start.rotation;

@@ -57,12 +57,12 @@ impl Anisotropy {
     }
 
     /// The bilinear `form` at (u, v), with the product rule for the tangents.
-    // Out of line, as `jerk`: one copy for the thirteen uses (per K).
+    // Out of line, as `jerk`: one copy (per K) for all its uses.
     #[inline(never)]
     fn bilinear<const K: usize>(&self, form: Form, u: &Dual<K>, v: &Dual<K>) -> Dual<K> {
         // Euler, D and × are all Bᵢ(u, v) = αᵢuⱼvₗ − βᵢuₗvⱼ, (i, j, l) cyclic:
         // E(u, v)ᵢ = kᵢuⱼvₗ; D(u, v) = G⁻¹(Gu × v) − u × v, α = p, β = q; u × v, α = β = 1.
-        // One branch-free form, inlined into the product rule's nineteen uses.
+        // One branch-free form, inlined into the product rule's 1 + 2K uses.
         let one = Vector3::repeat(1.0);
         let (alpha, beta) = match form {
             Form::Euler => (&self.euler, &Vector3::zeros()),
