@@ -56,57 +56,98 @@ impl Anisotropy {
             - crate::body::euler_rate(&self.euler, &Vector3::from_column_slice(w))
     }
 
-    /// E(u, v)ᵢ = kᵢuⱼvₗ: the Euler rate is E(ω, ω).
-    fn euler(&self, u: &Vector3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
-        let k = &self.euler;
-        Vector3::new(k.x * u.y * v.z, k.y * u.z * v.x, k.z * u.x * v.y)
-    }
-
     /// The bilinear `form` at (u, v), with the product rule for the tangents.
-    // Out of line, as `jerk`: one copy of each form for the fifteen uses.
+    // Out of line, as `jerk`: one copy (per K) for all its uses.
     #[inline(never)]
-    fn bilinear(&self, form: Form, u: Dual, v: Dual) -> Dual {
-        let (p, q) = (&self.p, &self.q);
-        let at = |u: &Vector3<f64>, v: &Vector3<f64>| match form {
-            Form::Euler => self.euler(u, v),
-            // D(u, v) = G⁻¹(Gu × v) − u × v.
-            Form::D => Vector3::new(
-                p.x * u.y * v.z - q.x * u.z * v.y,
-                p.y * u.z * v.x - q.y * u.x * v.z,
-                p.z * u.x * v.y - q.z * u.y * v.x,
-            ),
-            Form::Cross => u.cross(v),
-            // F(ω, A)ᵢ = −(pᵢωⱼ² + qᵢωₗ²)Aᵢ = (|ω|² − ωᵀGω/Gᵢ)Aᵢ, here with u = ω² (componentwise).
-            Form::F => Vector3::new(
-                -(p.x * u.y + q.x * u.z) * v.x,
-                -(p.y * u.z + q.y * u.x) * v.y,
-                -(p.z * u.x + q.z * u.y) * v.z,
-            ),
+    fn bilinear<const K: usize>(&self, form: Form, u: &Dual<K>, v: &Dual<K>) -> Dual<K> {
+        // Euler, D and × are all Bᵢ(u, v) = αᵢuⱼvₗ − βᵢuₗvⱼ, (i, j, l) cyclic:
+        // E(u, v)ᵢ = kᵢuⱼvₗ; D(u, v) = G⁻¹(Gu × v) − u × v, α = p, β = q; u × v, α = β = 1.
+        // One branch-free form, inlined into the product rule's 1 + 2K uses.
+        let one = Vector3::repeat(1.0);
+        let (alpha, beta) = match form {
+            Form::Euler => (&self.euler, &Vector3::zeros()),
+            Form::D => (&self.p, &self.q),
+            Form::Cross => (&one, &one),
+        };
+        let at = |u: &Vector3<f64>, v: &Vector3<f64>| {
+            Vector3::new(
+                alpha.x * u.y * v.z - beta.x * u.z * v.y,
+                alpha.y * u.z * v.x - beta.y * u.x * v.z,
+                alpha.z * u.x * v.y - beta.z * u.y * v.x,
+            )
         };
         Dual {
             v: at(&u.v, &v.v),
-            d: at(&u.d, &v.v) + at(&u.v, &v.d),
+            d: std::array::from_fn(|k| at(&u.d[k], &v.v) + at(&u.v, &v.d[k])),
         }
     }
 
-    /// ω⁽³⁾ at (ω, ω̇, ω̈) and its derivative along their tangents (forward mode:
-    /// every term is a polynomial).
+    /// F(ω, A)ᵢ = −(pᵢωⱼ² + qᵢωₗ²)Aᵢ = (|ω|² − ωᵀGω/Gᵢ)Aᵢ, with its tangents.
+    #[inline(never)]
+    fn f_form<const K: usize>(&self, w: &Dual<K>, a: &Dual<K>) -> Dual<K> {
+        let (p, q) = (&self.p, &self.q);
+        // The coefficient c(ω)ᵢ = −(pᵢωⱼ² + qᵢωₗ²) and its derivative along ω's tangent t.
+        let c = |u: &Vector3<f64>| {
+            -Vector3::new(
+                p.x * u.y + q.x * u.z,
+                p.y * u.z + q.y * u.x,
+                p.z * u.x + q.z * u.y,
+            )
+        };
+        let squares = w.v.component_mul(&w.v);
+        let cw = c(&squares);
+        Dual {
+            v: cw.component_mul(&a.v),
+            d: std::array::from_fn(|k| {
+                c(&(w.v.component_mul(&w.d[k]) * 2.0)).component_mul(&a.v)
+                    + cw.component_mul(&a.d[k])
+            }),
+        }
+    }
+
+    /// ω⁽³⁾ at (ω, ω̇, ω̈) and, with K tangents, its derivatives along them
+    /// (forward mode: every term is a polynomial). K = 0 is the value alone,
+    /// K = 3 three of the Jacobian's columns, carried through one evaluation.
     // Out of line: inlined into both calls it would be several KB of the `.wasm`.
     #[inline(never)]
-    fn jerk(&self, w: Dual, w1: Dual, w2: Dual) -> Dual {
-        let b = |form, u, v| self.bilinear(form, u, v);
-        let a = w1 - b(Form::Euler, w, w);
-        let a1 = w2 - b(Form::Euler, w1, w) - b(Form::Euler, w, w1);
-        let ee = b(Form::Euler, w2, w) + b(Form::Euler, w1, w1).scale(2.0) + b(Form::Euler, w, w2);
-        let wa = b(Form::Cross, w, a);
-        let squares = Dual::new(w.v.component_mul(&w.v), w.v.component_mul(&w.d) * 2.0);
-        b(Form::D, w1, a)
-            + b(Form::D, w, a1)
-            + b(Form::D, a1, w)
-            + b(Form::D, wa, w)
-            + b(Form::Cross, a1, w)
-            + b(Form::F, squares, a)
-            + ee
+    fn jerk<const K: usize>(&self, w: &Dual<K>, w1: &Dual<K>, w2: &Dual<K>) -> Dual<K> {
+        let b = |form, u: &Dual<K>, v: &Dual<K>| self.bilinear(form, u, v);
+        let a = w1 - &b(Form::Euler, w, w);
+        let a1 = &(w2 - &b(Form::Euler, w1, w)) - &b(Form::Euler, w, w1);
+        // ë = E(ω̈, ω) + 2E(ω̇, ω̇) + E(ω, ω̈), the doubling as a sum (exact either way).
+        let e11 = b(Form::Euler, w1, w1);
+        let ee = &(&b(Form::Euler, w2, w) + &(&e11 + &e11)) + &b(Form::Euler, w, w2);
+        let wa = b(Form::Cross, w, &a);
+        let terms = [
+            b(Form::D, w1, &a),
+            b(Form::D, w, &a1),
+            b(Form::D, &a1, w),
+            b(Form::D, &wa, w),
+            b(Form::Cross, &a1, w),
+            self.f_form(w, &a),
+        ];
+        // Summed in the order of the module's Ä + ë.
+        let sum = terms[1..].iter().fold(terms[0], |sum, t| &sum + t);
+        &sum + &ee
+    }
+
+    /// ∂ω⁽³⁾/∂ω̈ along the unit vectors (in `d`): ω̈ enters the module's ω⁽³⁾
+    /// only through Ȧ = ω̈ − … and ë = E(ω̈, ω) + … + E(ω, ω̈), linearly, so the
+    /// derivative along t is D(ω, t) + D(t, ω) + t × ω + E(t, ω) + E(ω, t),
+    /// five of the forms instead of the jerk's thirteen.
+    fn jerk_along_second_derivative(&self, w: &Vector3<f64>) -> Dual<3> {
+        let w = Dual {
+            v: *w,
+            d: [Vector3::zeros(); 3],
+        };
+        let t = Dual {
+            v: Vector3::zeros(),
+            d: [Vector3::x(), Vector3::y(), Vector3::z()],
+        };
+        let b = |form, u: &Dual<3>, v: &Dual<3>| self.bilinear(form, u, v);
+        let d = &b(Form::D, &w, &t) + &b(Form::D, &t, &w);
+        let e = &b(Form::Euler, &t, &w) + &b(Form::Euler, &w, &t);
+        &(&d + &b(Form::Cross, &t, &w)) + &e
     }
 }
 
@@ -116,38 +157,46 @@ enum Form {
     Euler,
     D,
     Cross,
-    F,
 }
 
-/// A vector and its derivative along one tangent.
+/// A vector and its derivatives along K tangents.
 #[derive(Debug, Clone, Copy)]
-struct Dual {
+struct Dual<const K: usize> {
     v: Vector3<f64>,
-    d: Vector3<f64>,
+    d: [Vector3<f64>; K],
 }
 
-impl Dual {
-    fn new(v: Vector3<f64>, d: Vector3<f64>) -> Self {
-        Dual { v, d }
-    }
-
-    fn scale(self, s: f64) -> Dual {
-        Dual::new(self.v * s, self.d * s)
-    }
-}
-
-impl std::ops::Add for Dual {
-    type Output = Dual;
-    fn add(self, o: Dual) -> Dual {
-        Dual::new(self.v + o.v, self.d + o.d)
+// The operations out of line: inlined at every use they would add KBs to the `.wasm`.
+impl<const K: usize> std::ops::Add for &Dual<K> {
+    type Output = Dual<K>;
+    #[inline(never)]
+    fn add(self, o: &Dual<K>) -> Dual<K> {
+        Dual {
+            v: self.v + o.v,
+            d: std::array::from_fn(|k| self.d[k] + o.d[k]),
+        }
     }
 }
 
-impl std::ops::Sub for Dual {
-    type Output = Dual;
-    fn sub(self, o: Dual) -> Dual {
-        Dual::new(self.v - o.v, self.d - o.d)
+impl<const K: usize> std::ops::Sub for &Dual<K> {
+    type Output = Dual<K>;
+    #[inline(never)]
+    fn sub(self, o: &Dual<K>) -> Dual<K> {
+        Dual {
+            v: self.v - o.v,
+            d: std::array::from_fn(|k| self.d[k] - o.d[k]),
+        }
     }
+}
+
+/// (ω, ω̇, ω̈) with the unit tangents of one of them (`block`: 0 or 1).
+fn with_unit_tangents(w: [Vector3<f64>; 3], block: usize) -> [Dual<3>; 3] {
+    let mut out = w.map(|v| Dual {
+        v,
+        d: [Vector3::zeros(); 3],
+    });
+    out[block].d = [Vector3::x(), Vector3::y(), Vector3::z()];
+    out
 }
 
 /// Right-hand side f_a of (23).
@@ -181,12 +230,27 @@ impl MinimumAccelerationOde {
         let relative = omega - u;
         let w1 = Vector3::new(x[6], x[7], x[8]);
         let w2 = Vector3::new(x[9], x[10], x[11]);
-        let w3 = match &self.anisotropy {
+        // With a Jacobian, the anisotropic ω⁽³⁾ comes with its derivatives (below).
+        // Passes of three tangents each, ∂/∂ω and ∂/∂ω̇ (nine in one pass would be
+        // faster still, but several KB more of the `.wasm`), and ∂/∂ω̈ of the
+        // affine dependence.
+        let jerk = match (&self.anisotropy, jac.is_some()) {
+            (Some(c), true) => {
+                let [j0, j1] = [0, 1].map(|block| {
+                    let [a, b, d] = with_unit_tangents([omega, w1, w2], block);
+                    c.jerk(&a, &b, &d)
+                });
+                Some([j0, j1, c.jerk_along_second_derivative(&omega)])
+            }
+            _ => None,
+        };
+        let w3 = match (&self.anisotropy, &jerk) {
             // (20): ω⁽³⁾ = −ω × ω̈.
-            None => -omega.cross(&w2),
-            Some(c) => {
-                let at = |v| Dual::new(v, Vector3::zeros());
-                c.jerk(at(omega), at(w1), at(w2)).v
+            (None, _) => -omega.cross(&w2),
+            (Some(_), Some(j)) => j[0].v,
+            (Some(c), None) => {
+                let at = |v| Dual { v, d: [] };
+                c.jerk(&at(omega), &at(w1), &at(w2)).v
             }
         };
         f[3..9].copy_from_slice(&x[6..12]);
@@ -210,7 +274,7 @@ impl MinimumAccelerationOde {
                         jac[i * N + 3 + j] = dw[(i, j)];
                     }
                 }
-                match &self.anisotropy {
+                match &jerk {
                     None => {
                         // ∂(−ω × ω̈)/∂ω = (ω̈)^, ∂(−ω × ω̈)/∂ω̈ = −ω̂.
                         let d_w = so3::hat(&w2);
@@ -222,15 +286,10 @@ impl MinimumAccelerationOde {
                             }
                         }
                     }
-                    Some(c) => {
-                        // Column by column: the derivative along each unit tangent.
-                        for column in 0..9 {
-                            let mut basis = [Vector3::zeros(); 3];
-                            basis[column / 3][column % 3] = 1.0;
-                            let [b0, b1, b2] = basis;
-                            let d = c
-                                .jerk(Dual::new(omega, b0), Dual::new(w1, b1), Dual::new(w2, b2))
-                                .d;
+                    // Column by column: the derivative along each unit tangent.
+                    Some(j) => {
+                        let columns = j.iter().flat_map(|pass| &pass.d);
+                        for (column, d) in columns.enumerate() {
                             for i in 0..3 {
                                 jac[(9 + i) * N + 3 + column] = d[i];
                             }
@@ -290,7 +349,7 @@ mod tests {
             Vector3::new(0.5, 1.9, -1.2),
             Vector3::new(-2.1, 0.8, 0.6),
         );
-        let at = |v| Dual::new(v, Vector3::zeros());
-        assert_eq!(c.jerk(at(w), at(w1), at(w2)).v, -w.cross(&w2));
+        let at = |v| Dual { v, d: [] };
+        assert_eq!(c.jerk(&at(w), &at(w1), &at(w2)).v, -w.cross(&w2));
     }
 }
