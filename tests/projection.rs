@@ -1060,6 +1060,41 @@ fn clenshaw_curtis_energy_agrees_with_adaptive_gauss_kronrod_on_random_geodesics
 /// 1579.0 (a 40-digit computation gives 1578.97681). Checked here against the
 /// SVD quadrature on a grid graded to 1e-12 from t = ½, and ω(½) against ω from
 /// the SVD, Ω̂ = V·[(UᵀȦV)ᵢⱼ − (UᵀȦV)ⱼᵢ]/(σᵢ + σⱼ)·Vᵀ (signed σ₃), written here.
+/// Regression (review 17): a rod G = (1, 1, 1e-6) turning about its own axis to
+/// δ = 2e-6 short of a half-turn. M(t) = (1 − t)I + tR_z(θ) and W are aligned
+/// with z, so R(t) = R_z(φ), φ = arg((1 − t) + te^{iθ}), and
+/// E = G_z∫φ′² = G_z[β + 2√(β/α)·atan√(β/α)], α = 2sin²(δ/2), β = 1 + cos δ.
+/// λ_min(H) is 5e-13 of its trace there, below the factor's definiteness
+/// tolerance: the floor that locates the dip of λ_min was 0 on a plateau 4e-4
+/// wide around a peak of ω 1e-6 wide, and the energy came out 46% low. The
+/// tolerance is the conditioning of such data (README, Accuracy).
+#[test]
+fn regression_the_energy_of_a_rod_near_a_half_turn_about_its_axis_is_not_missed() {
+    for (g, delta) in [
+        ([1.0, 1.0, 1e-6], 2e-6),
+        ([1e6, 1e6, 1.0], 2e-6),
+        ([1.0, 1.0, 1e-6], 1e-5),
+        ([1.0, 1.0, 1e-5], 2e-6),
+        ([1.0, 1.0, 1e-6], 1e-4),
+    ] {
+        let body = Body::from_inertia(g, 1.0).unwrap();
+        let theta = PI - delta;
+        let bc = BoundaryConditions {
+            start: Endpoint::at_rest(Matrix3::identity(), Vector3::zeros()),
+            end: Endpoint::at_rest(so3::exp(&Vector3::new(0.0, 0.0, theta)), Vector3::zeros()),
+        };
+        let alpha = 2.0 * (delta / 2.0).sin().powi(2);
+        let beta = 1.0 + delta.cos();
+        let ratio = (beta / alpha).sqrt();
+        let exact = g[2] * (beta + 2.0 * ratio * ratio.atan());
+        let energy = Projection::geodesic(&body, &bc).unwrap().energy();
+        assert!(
+            (energy - exact).abs() < 1e-4 * exact,
+            "G = {g:?}, δ = {delta:e}: E = {energy}, exact {exact}"
+        );
+    }
+}
+
 #[test]
 fn energy_and_omega_of_a_thin_rod_near_a_half_turn() {
     let body = Body::from_inertia(

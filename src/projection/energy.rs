@@ -73,12 +73,18 @@ impl Projection {
         smooth.unwrap_or_else(|| functionals::integrate_adaptive(&mut density, ENERGY_TOLERANCE))
     }
 
-    /// [`super::polar::Polar::hessian_floor`] at t, from a cold polar decomposition.
+    /// [`super::polar::Polar::hessian_floor_unclipped`] at t, from a cold polar
+    /// decomposition: positive down to rounding, so that a dip whose floor is
+    /// below the factor's definiteness tolerance is still located.
+    ///
+    /// Regression: for G = (1, 1, 1e-6) turning 2e-6 rad short of a half-turn
+    /// about its axis, the clipped floor was 0 for |t − ½| < 2e-4 while ω's peak
+    /// is 1e-6 wide; the panels missed it and the energy came out 46% low.
     #[inline(never)]
     fn hessian_floor_at(&self, t: f64) -> f64 {
         WarmStart::default()
             .project(t, &self.curve.a(t))
-            .hessian_floor()
+            .hessian_floor_unclipped()
     }
 
     /// Breakpoints on [0, 1] graded towards t*, the minimum near `t` of the

@@ -61,6 +61,15 @@ impl Polar {
         }
     }
 
+    /// det H/tr(P)², as [`Self::hessian_floor`] but also where H is too near
+    /// singular for its factor (a pivot below `DEFINITENESS_TOLERANCE`·tr):
+    /// there that floor is 0 on a plateau, on which no minimum can be located.
+    #[inline(never)]
+    pub(super) fn hessian_floor_unclipped(&self) -> f64 {
+        let trace = self.p.trace();
+        hessian(&self.p).determinant() / (trace * trace)
+    }
+
     /// (tr(P)I − P)⁻¹ b; the least-norm solution where the factor is missing.
     #[inline]
     pub(super) fn solve(&self, b: &Vector3<f64>) -> Vector3<f64> {
