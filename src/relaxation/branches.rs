@@ -697,10 +697,21 @@ mod tests {
     /// [`BranchRequest::long_class_bound`] of G = αI between R(0), R(1)
     /// (rotation vectors) with body spins ω(0), ω(1), and (19) of the long
     /// class's answer (both charts), if it converged.
-    fn bound_and_long_answer(
-        alpha: f64,
+    fn bound_and_long_answer(alpha: f64, ends: [Vector3<f64>; 4]) -> (f64, Option<f64>) {
+        with_request(Vector3::repeat(alpha), ends, |request| {
+            let long = request.solve(Some(Branch::Long)).ok().map(|s| s.rotational);
+            (request.long_class_bound(), long)
+        })
+    }
+
+    /// `f` of the minimum-acceleration branch search of the body G between
+    /// R(0), R(1) (rotation vectors) with body spins ω(0), ω(1), at rest in
+    /// position, with the default settings.
+    fn with_request<T>(
+        g: Vector3<f64>,
         [r0, w0, r1, w1]: [Vector3<f64>; 4],
-    ) -> (f64, Option<f64>) {
+        f: impl FnOnce(&BranchRequest) -> T,
+    ) -> T {
         let at = |r: &Vector3<f64>, w: Vector3<f64>| Endpoint {
             angular_velocity: w,
             ..Endpoint::at_rest(so3::exp(r), Vector3::zeros())
@@ -709,15 +720,15 @@ mod tests {
             start: at(&r0, w0),
             end: at(&r1, w1),
         };
+        let isotropic = g.x == g.y && g.y == g.z;
         let ode = Ode::MinimumAcceleration(MinimumAccelerationOde {
             kinematics: Kinematics::Exact,
             frame: Vector3::zeros(),
-            anisotropy: None,
+            anisotropy: (!isotropic).then(|| Anisotropy::new(&g)),
         });
-        let inertia = Vector3::repeat(alpha);
-        let request = BranchRequest {
+        f(&BranchRequest {
             ode: &ode,
-            inertia: &inertia,
+            inertia: &g,
             boundary: &boundary,
             short: so3::log(&(boundary.start.rotation.transpose() * boundary.end.rotation)),
             kinematics: Kinematics::Exact,
@@ -727,9 +738,7 @@ mod tests {
                 max_iterations: 50,
                 solver: LinearSolver::BlockBanded,
             },
-        };
-        let long = request.solve(Some(Branch::Long)).ok().map(|s| s.rotational);
-        (request.long_class_bound(), long)
+        })
     }
 
     #[test]
@@ -798,38 +807,10 @@ mod tests {
 
     /// A minimum-acceleration request for body `g` between rotation vectors
     /// r0, r1 with body spins w0, w1, at the default settings.
-    fn solve_minimum_acceleration(
-        g: Vector3<f64>,
-        [r0, w0, r1, w1]: [Vector3<f64>; 4],
-    ) -> Option<f64> {
-        let at = |r: &Vector3<f64>, w: Vector3<f64>| Endpoint {
-            angular_velocity: w,
-            ..Endpoint::at_rest(so3::exp(r), Vector3::zeros())
-        };
-        let boundary = BoundaryConditions {
-            start: at(&r0, w0),
-            end: at(&r1, w1),
-        };
-        let isotropic = g.x == g.y && g.y == g.z;
-        let ode = Ode::MinimumAcceleration(MinimumAccelerationOde {
-            kinematics: Kinematics::Exact,
-            frame: Vector3::zeros(),
-            anisotropy: (!isotropic).then(|| Anisotropy::new(&g)),
-        });
-        let request = BranchRequest {
-            ode: &ode,
-            inertia: &g,
-            boundary: &boundary,
-            short: so3::log(&(boundary.start.rotation.transpose() * boundary.end.rotation)),
-            kinematics: Kinematics::Exact,
-            mesh: None,
-            settings: Settings {
-                tolerance: 1e-10,
-                max_iterations: 50,
-                solver: LinearSolver::BlockBanded,
-            },
-        };
-        request.solve(None).ok().map(|s| s.rotational)
+    fn solve_minimum_acceleration(g: Vector3<f64>, ends: [Vector3<f64>; 4]) -> Option<f64> {
+        with_request(g, ends, |request| {
+            request.solve(None).ok().map(|s| s.rotational)
+        })
     }
 
     /// Refining the screened candidates cheapest first, the screening margin and
