@@ -26,6 +26,8 @@ import { Se3MotionError } from './error.js';
 
 const MAX_DEPTH = 8;
 const MAX_NODES = 1 << 16;
+/** three.js value types that are neither a Vector3 nor a Quaternion, named in messages. */
+const THREE_TYPES = ['Vector2', 'Vector4', 'Matrix3', 'Matrix4', 'Color', 'Box3', 'Sphere'];
 const MAX_TAPE = 1 << 22; // entries (32 MiB)
 const MAX_STRING = 256; // UTF-16 code units of a string that cross (see the top)
 const MAX_SPARE = 1 << 16; // entries of a tape kept for the next call (512 KiB)
@@ -214,11 +216,25 @@ class Encoder {
    */
   threeComponents(value) {
     try {
-      if (value.isVector3 === true) return [value.x, value.y, value.z];
-      if (value.isQuaternion === true) return [value.x, value.y, value.z, value.w];
+      const key = this.path[this.path.length - 1];
+      if (value.isVector3 === true) {
+        if (key === 'quaternion') throw this.fail('expected a unit quaternion [x, y, z, w], got a three.js Vector3 (give a Quaternion, or the rotation vector as rotation)');
+        return [value.x, value.y, value.z];
+      }
+      if (value.isQuaternion === true) {
+        if (key === 'rotation') throw this.fail('expected 3 finite numbers (a rotation vector), got a three.js Quaternion (give it as quaternion instead of rotation)');
+        return [value.x, value.y, value.z, value.w];
+      }
       // Euler angles are no rotation vector: read as [x, y, z], they would be a wrong rotation.
       if (value.isEuler === true) {
         throw this.fail("expected 3 finite numbers, got a three.js Euler (Euler angles are not a rotation vector: give the object's quaternion instead, as quaternion: object.quaternion)");
+      }
+      // An object's own pose is what an end takes, not the object.
+      if (value.isObject3D === true) {
+        throw this.fail('expected plain data, got a three.js Object3D (give its pose: { quaternion: object.quaternion, position: object.position })');
+      }
+      for (const type of THREE_TYPES) {
+        if (value[`is${type}`] === true) throw this.fail(`expected plain data, a three.js Vector3 or a Quaternion, got a three.js ${type}`);
       }
     } catch (exception) {
       if (exception instanceof Failure) throw exception;

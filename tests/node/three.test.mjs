@@ -105,6 +105,26 @@ test('regression: a three.js Euler given as a rotation says to give the quaterni
   );
 });
 
+// Regression (review of the package, session 17): three.js objects of the wrong kind were
+// described as plain arrays or objects ("got an array of 4", "got an object"), or, for an
+// Object3D as an end, by the Euler inside it.
+test('regression: a three.js object of the wrong kind is named, with what to give instead', () => {
+  const object = new THREE.Object3D();
+  const base = { kind: 'geodesic', body: { inertia: [4, 4, 4], mass: 12 }, start: { rotation: [0, 0, 0], position: [0, 0, 0] }, end: { rotation: [0, 0, 1], position: [1, 2, 3] } };
+  const cases = [
+    [{ ...base, end: object }, 'end', /got a three\.js Object3D \(give its pose: \{ quaternion: object\.quaternion, position: object\.position \}\)$/],
+    [{ ...base, start: { rotation: new THREE.Quaternion(), position: [0, 0, 0] } }, 'start.rotation', /got a three\.js Quaternion \(give it as quaternion instead of rotation\)$/],
+    [{ ...base, start: { quaternion: new THREE.Vector3(), position: [0, 0, 0] } }, 'start.quaternion', /got a three\.js Vector3/],
+    [{ ...base, end: { rotation: [0, 0, 1], position: new THREE.Matrix4() } }, 'end.position', /got a three\.js Matrix4$/],
+    [{ ...base, end: { rotation: new THREE.Vector4(), position: [1, 2, 3] } }, 'end.rotation', /got a three\.js Vector4$/],
+  ];
+  for (const [problem, field, message] of cases) {
+    assert.throws(() => solve(problem), (error) => error.name === 'Se3MotionError' && error.field === field && message.test(error.message), field);
+  }
+  // The module still works, and the right objects are still read.
+  assert.equal(solve({ ...base, start: { quaternion: object.quaternion, position: object.position } }).samples, 101);
+});
+
 test('three.js Vector3 and Quaternion objects are read as the arrays they hold', () => {
   // An Object3D's own pose as the ends, and its velocities as Vector3s.
   const start = new THREE.Object3D();
@@ -137,11 +157,11 @@ test('three.js Vector3 and Quaternion objects are read as the arrays they hold',
     const worst = Math.max(...matrix.elements.map((x, i) => Math.abs(x - object.matrix.elements[i])));
     assert.ok(worst < 1e-12, `sample ${k}: ${worst}`);
   }
-  // Still checked as what they hold: a quaternion is not a rotation vector.
+  // Still checked as what they hold: a quaternion is not a rotation vector (named since session 17).
   assert.throws(() => solve({ ...given, start: { ...given.start, quaternion: undefined, rotation: start.quaternion } }), {
     name: 'Se3MotionError',
     field: 'start.rotation',
-    message: /start\.rotation: expected 3 finite numbers, got an array of 4/,
+    message: /start\.rotation: expected 3 finite numbers \(a rotation vector\), got a three\.js Quaternion/,
   });
   // A getter that throws is named, as for any other value.
   const broken = new THREE.Vector3();
