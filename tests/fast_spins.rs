@@ -78,13 +78,10 @@ fn dot(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-/// The homotopy class of a sampled path of rotations: lifted continuously to
-/// unit quaternions from R(0)'s, it ends at the lift of R(1) that the short
-/// geodesic from R(0) reaches (the short class) or at its negative.
-fn class_of(path: &[Matrix3<f64>]) -> Branch {
-    let r0 = path[0];
-    let r1 = path[path.len() - 1];
-    let mut lift = quaternion(&r0);
+/// The unit quaternion of a path's last rotation, lifted continuously along it
+/// from its first rotation's.
+fn lifted_end(path: &[Matrix3<f64>]) -> [f64; 4] {
+    let mut lift = quaternion(&path[0]);
     for r in &path[1..] {
         let q = quaternion(r);
         lift = if dot(&lift, &q) >= 0.0 {
@@ -93,21 +90,20 @@ fn class_of(path: &[Matrix3<f64>]) -> Branch {
             q.map(|c| -c)
         };
     }
+    lift
+}
+
+/// The homotopy class of a sampled path of rotations: lifted continuously to
+/// unit quaternions from R(0)'s, it ends at the lift of R(1) that the short
+/// geodesic from R(0) reaches (the short class) or at its negative.
+fn class_of(path: &[Matrix3<f64>]) -> Branch {
+    let (r0, r1) = (path[0], path[path.len() - 1]);
     // The short geodesic R(0)exp(t·log(R(0)ᵀR(1))), lifted the same way.
     let short = log(&(r0.transpose() * r1));
     let geodesic: Vec<_> = (0..=64)
         .map(|k| r0 * rodrigues(&(short * (f64::from(k) / 64.0))))
         .collect();
-    let mut reference = quaternion(&r0);
-    for r in &geodesic[1..] {
-        let q = quaternion(r);
-        reference = if dot(&reference, &q) >= 0.0 {
-            q
-        } else {
-            q.map(|c| -c)
-        };
-    }
-    if dot(&lift, &reference) > 0.0 {
+    if dot(&lifted_end(path), &lifted_end(&geodesic)) > 0.0 {
         Branch::Short
     } else {
         Branch::Long
