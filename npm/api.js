@@ -220,8 +220,27 @@ function writeBuffers(h, buffers) {
   }
 }
 
+/**
+ * `error` with its stack starting at the caller of `entry` (V8's Error.captureStackTrace),
+ * so that a stack trace points at the user's call rather than into this file.
+ */
+function fromCaller(error, entry) {
+  if (error instanceof Se3MotionError && typeof Error.captureStackTrace === 'function') {
+    Error.captureStackTrace(error, entry);
+  }
+  return error;
+}
+
 /** Solves a problem; returns the motion with Float64Array buffers (see index.d.ts). */
 export function solve(problem) {
+  try {
+    return solveMotion(problem);
+  } catch (error) {
+    throw fromCaller(error, solve);
+  }
+}
+
+function solveMotion(problem) {
   if (!ready) throw notReady();
   const { tape, emptyViews } = encodeProblem(problem); // a single crossing into wasm
   let header;
@@ -241,6 +260,14 @@ export function solve(problem) {
  * checked before any is written.
  */
 export function solveInto(problem, target) {
+  try {
+    return solveIntoTarget(problem, target);
+  } catch (error) {
+    throw fromCaller(error, solveInto);
+  }
+}
+
+function solveIntoTarget(problem, target) {
   if (!ready) throw notReady();
   const read = isPlainObject(target) ? readBuffers(target) : undefined;
   const { tape, emptyViews } = encodeProblem(problem);

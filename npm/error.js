@@ -8,13 +8,15 @@
 export class Se3MotionError extends Error {
   constructor(message, { field, code, iterations, residual, cause } = {}) {
     super(message, cause === undefined ? undefined : { cause });
-    this.name = 'Se3MotionError';
     this.field = field;
     this.code = code;
     if (iterations !== undefined) this.iterations = iterations;
     if (residual !== undefined) this.residual = residual;
   }
 }
+
+// On the prototype, as Error's own `name` is: an error's own enumerable keys are its data.
+Object.defineProperty(Se3MotionError.prototype, 'name', { value: 'Se3MotionError', writable: true, configurable: true });
 
 /** Where an `init` input points, for the message of a failed load. */
 function origin(input) {

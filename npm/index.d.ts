@@ -170,7 +170,12 @@ export interface Se3MotionErrorOptions {
 export class Se3MotionError extends Error {
   constructor(message: string, options: Se3MotionErrorOptions);
   readonly name: 'Se3MotionError';
-  /** Dotted path of the offending field, e.g. `end.rotation` (`poses` for solveInto's buffer, `init` before init). */
+  /**
+   * Where the problem is: the dotted path of the offending field, e.g. `end.rotation` or
+   * `body.inertia[2]`; `problem` when the problem itself is not an object or cannot be read;
+   * for {@link solveInto}, the buffer's name (`poses`, `times`, …) or `buffers`; `init` when
+   * the module is not loaded.
+   */
   readonly field: string;
   readonly code: ErrorCode;
   /** `not-converged` only: Newton iterations performed. */

@@ -6,6 +6,8 @@
 import { existsSync, mkdirSync, readFileSync, readdirSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { homedir } from 'node:os';
+import { minifyInterface } from './minify.mjs';
 import { ensureNodeModules, ensureWasmToolchain, root, run } from './setup.mjs';
 
 export const distDir = join(root, 'npm', 'dist');
@@ -13,10 +15,8 @@ export const distDir = join(root, 'npm', 'dist');
 export const targetDir = process.env.CARGO_TARGET_DIR ? resolve(process.env.CARGO_TARGET_DIR) : join(root, 'target');
 export const wasmFile = join(distDir, 'se3_motion_bg.wasm');
 export const glueFile = join(distDir, 'se3_motion.js');
-/** The issue's size target for the shipped .wasm, 200 KB read as 200 KiB (a warning when missed). */
-export const targetWasmBytes = 200 * 1024;
-/** The same target read as 200,000 bytes, met in sessions 10 to 15 and 17's first commits (a note when missed). */
-const strictWasmBytes = 200_000;
+/** The issue's size target for the shipped .wasm, 200 KB (a warning when missed; tests/node/api.test.mjs fails). */
+export const targetWasmBytes = 200_000;
 /** Hard ceiling: the build fails above it (the tests check it too). */
 export const maxWasmBytes = 300 * 1024;
 
@@ -48,9 +48,21 @@ function newestMtime(path) {
 /** True when npm/dist is newer than every input of the wasm build. */
 function upToDate() {
   if (!existsSync(wasmFile) || !existsSync(glueFile)) return false;
-  const inputs = ['src', 'Cargo.toml', 'Cargo.lock', 'scripts/build.mjs'].map((p) => newestMtime(join(root, p)));
+  const inputs = ['src', 'Cargo.toml', 'Cargo.lock', 'scripts/build.mjs', 'scripts/minify.mjs'].map((p) => newestMtime(join(root, p)));
   const built = Math.min(statSync(wasmFile).mtimeMs, statSync(glueFile).mtimeMs);
   return built > Math.max(...inputs);
+}
+
+/**
+ * `--remap-path-prefix` flags that drop the builder's cargo registry directories from the
+ * source paths a panic location carries (`nalgebra-0.33.3/src/base/matrix.rs` instead of
+ * `/root/.cargo/registry/src/index.crates.io-<hash>/nalgebra-0.33.3/...`): the shipped
+ * module then holds no path of the machine that built it, and 412 bytes fewer (session 18).
+ */
+function registryRemaps() {
+  const sources = join(process.env.CARGO_HOME ? resolve(process.env.CARGO_HOME) : join(homedir(), '.cargo'), 'registry', 'src');
+  if (!existsSync(sources)) return [];
+  return readdirSync(sources).map((index) => `--remap-path-prefix=${join(sources, index)}/=`);
 }
 
 /** The declarations for TypeScript before 5.7 (package.json `types@<5.7`). */
@@ -89,7 +101,7 @@ export async function buildPackage({ force = false } = {}) {
   // the results are bit for bit the same). For this one invocation only, so that
   // native builds and the wasm tests keep their flags (CARGO_ENCODED_RUSTFLAGS,
   // \x1f-separated, replaces RUSTFLAGS, which stays unset here).
-  const rustflags = ['-Ctarget-feature=+simd128', '-Cllvm-args=-inline-threshold=95'];
+  const rustflags = ['-Ctarget-feature=+simd128', '-Cllvm-args=-inline-threshold=95', ...registryRemaps()];
   log(`cargo build --release --lib --target wasm32-unknown-unknown (${rustflags.join(' ')})`);
   run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown'], {
     env: { ...process.env, CARGO_ENCODED_RUSTFLAGS: rustflags.join('\x1f') },
@@ -97,28 +109,35 @@ export async function buildPackage({ force = false } = {}) {
   const raw = join(targetDir, 'wasm32-unknown-unknown', 'release', 'se3_motion.wasm');
   rmSync(distDir, { recursive: true, force: true });
   mkdirSync(distDir, { recursive: true });
-  log('wasm-bindgen --target web');
-  run('wasm-bindgen', [raw, '--target', 'web', '--out-dir', distDir, '--out-name', 'se3_motion', '--no-typescript']);
-  // -Os: 1.4 KB smaller than -O3 at the same speed (within 1% for the projection and the
-  // closed form, 2.5% slower for a 101-sample relaxation; tested with scripts/bench.mjs cases),
-  // which kept the .wasm within 200,000 bytes until session 16. -Oz is no smaller here.
-  log('wasm-opt --merge-similar-functions --const-hoisting -Os --converge');
-  const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
-  // Rust's wasm32 layout leaves low memory unused and a fresh instance's memory is zeroed.
-  // --converge: -Os again until nothing changes (88 bytes, the same speed, a few seconds).
-  // --merge-similar-functions first: functions that differ only in constants become one
-  // (688 bytes in session 14; an in-process A/B within its noise on every benchmark case).
-  // --const-hoisting: an f64 constant used many times in a function is read from a local
-  // set once (2 bytes a use instead of 9): 5.3 KB; V8's optimizing tier sees the constant
-  // through the local (session 14's A/Bs within their noise).
-  const flags = ['--merge-similar-functions', '--const-hoisting', '-Os', '--converge', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
-  run(wasmOpt, [wasmFile, ...flags, ...wasmFeatures, '-o', wasmFile]);
+  try {
+    log('wasm-bindgen --target web');
+    run('wasm-bindgen', [raw, '--target', 'web', '--out-dir', distDir, '--out-name', 'se3_motion', '--no-typescript']);
+    // -Os: 1.4 KB smaller than -O3 at the same speed (within 1% for the projection and the
+    // closed form, 2.5% slower for a 101-sample relaxation; tested with scripts/bench.mjs cases),
+    // which kept the .wasm within 200,000 bytes until session 16. -Oz is no smaller here.
+    log('wasm-opt -Os --merge-similar-functions --const-hoisting -Os --converge');
+    const wasmOpt = join(root, 'node_modules', '.bin', 'wasm-opt');
+    // Rust's wasm32 layout leaves low memory unused and a fresh instance's memory is zeroed.
+    // --converge: -Os again until nothing changes (88 bytes, the same speed, a few seconds).
+    // --merge-similar-functions first: functions that differ only in constants become one
+    // (688 bytes in session 14; an in-process A/B within its noise on every benchmark case).
+    // --const-hoisting: an f64 constant used many times in a function is read from a local
+    // set once (2 bytes a use instead of 9): 5.3 KB; V8's optimizing tier sees the constant
+    // through the local (session 14's A/Bs within their noise).
+    // -Os once before those two: they then find 415 bytes more to merge and hoist
+    // (session 18; an in-process A/B within its noise).
+    const flags = ['-Os', '--merge-similar-functions', '--const-hoisting', '-Os', '--converge', '--low-memory-unused', '--zero-filled-memory', '--strip-debug', '--strip-producers'];
+    run(wasmOpt, [wasmFile, ...flags, ...wasmFeatures, '-o', wasmFile]);
+    log('wasm-opt --minify-imports-and-exports-and-modules --strip-target-features, and the glue to match');
+    minifyInterface({ wasmOpt, wasmFile, glueFile, features: wasmFeatures });
+  } catch (error) {
+    // A half-built npm/dist would pass for up to date on the next build.
+    rmSync(distDir, { recursive: true, force: true });
+    throw error;
+  }
   writeLegacyTypes();
   const size = statSync(wasmFile).size;
   log(`se3_motion_bg.wasm: ${size} bytes (${(size / 1024).toFixed(1)} KiB)`);
-  if (size > strictWasmBytes && size <= targetWasmBytes) {
-    log(`note: ${size - strictWasmBytes} bytes over 200,000, within 200 KiB`);
-  }
   if (size > targetWasmBytes) {
     log(`WARNING: ${size - targetWasmBytes} bytes over the ${targetWasmBytes}-byte target (look for what links core::fmt float printing or serde error formatting)`);
   }

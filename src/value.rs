@@ -108,6 +108,13 @@ fn js_number(x: f64) -> NumberValue {
     wasm_bindgen::JsValue::from_f64(x).unchecked_into()
 }
 
+#[cfg(target_arch = "wasm32")]
+fn push_zeros(out: &mut String, count: i32) {
+    for _ in 0..count {
+        out.push('0');
+    }
+}
+
 /// [`Plain`] as a `String`.
 #[cfg(target_arch = "wasm32")]
 pub fn format_plain(x: f64) -> String {
@@ -136,21 +143,24 @@ pub fn format_plain(x: f64) -> String {
     } else {
         magnitude
     } + 1; // digits before the point
-    let digits = mantissa.chars().filter(|c| *c != '.');
+           // One digit before the point, then `fraction`; joined from slices, as
+           // pushing each digit as a char took 1.x KB of the wasm.
+    let (lead, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
     if point <= 0 {
         out.push_str("0.");
-        out.extend((0..-point).map(|_| '0'));
-        out.extend(digits);
+        push_zeros(&mut out, -point);
+        out.push_str(lead);
+        out.push_str(fraction);
     } else {
-        let mut count = 0;
-        for c in digits {
-            if count == point {
-                out.push('.');
-            }
-            out.push(c);
-            count += 1;
+        let whole = (point as usize).saturating_sub(lead.len());
+        let (before, after) = fraction.split_at_checked(whole).unwrap_or((fraction, ""));
+        out.push_str(lead);
+        out.push_str(before);
+        push_zeros(&mut out, (whole - before.len()) as i32);
+        if !after.is_empty() {
+            out.push('.');
+            out.push_str(after);
         }
-        out.extend((count..point).map(|_| '0'));
     }
     out
 }

@@ -5,7 +5,7 @@ import { createRequire } from 'node:module';
 import { dirname, join } from 'node:path';
 import { test } from 'node:test';
 import * as pkg from 'se3-motion';
-import { Se3MotionError, init, solve } from 'se3-motion';
+import { Se3MotionError, init, solve, solveInto } from 'se3-motion';
 import { arrayFields, cubeProblem, paperProblems, slabProblem, strides } from './helpers.mjs';
 
 const installed = dirname(createRequire(import.meta.url).resolve('se3-motion/package.json'));
@@ -42,11 +42,8 @@ test('the installed package ships only what users need, with its types and licen
   assert.ok(!existsSync(join(installed, 'src')), 'no Rust sources in the package');
   assert.ok(!existsSync(join(installed, 'Cargo.toml')), 'no Cargo.toml in the package');
   const wasmBytes = readFileSync(join(installed, 'npm/dist/se3_motion_bg.wasm')).length;
-  // The issue's target, ≤ 200 KB, read as 200 KiB = 204,800 bytes. The stricter reading, 200,000
-  // bytes, held until session 15 and again early in session 17 (Talc instead of dlmalloc); that
-  // session's turns about the mean spin and 2.3× faster anisotropic minimum acceleration took it
-  // past again (BENCHMARKS.md says by how much).
-  assert.ok(wasmBytes <= 200 * 1024, `.wasm is ${wasmBytes} bytes`);
+  // The issue's target, ≤ 200 KB, as 200,000 bytes (BENCHMARKS.md has its history).
+  assert.ok(wasmBytes <= 200_000, `.wasm is ${wasmBytes} bytes`);
   // Every runtime export is declared in the types.
   const types = readFileSync(join(installed, manifest.types), 'utf8');
   for (const name of Object.keys(pkg)) {
@@ -168,6 +165,39 @@ test('bad input throws a Se3MotionError naming the field, as the CLI does', () =
   }
   // The module still works.
   assert.equal(solve(slabProblem({ samples: 3 })).poses.length, 48);
+});
+
+test('an error\'s stack starts at the caller, and its own keys are its data', () => {
+  const thrownBy = (call) => {
+    try {
+      call();
+    } catch (error) {
+      return error;
+    }
+    assert.fail('no error');
+  };
+  const poses = new Float64Array(16 * 3);
+  const errors = [
+    thrownBy(function callsSolve() { solve(slabProblem({ samples: 3.5 })); }), // from the core
+    thrownBy(function callsSolve() { solve(null); }), // from the encoder
+    thrownBy(function callsSolve() { solve(slabProblem({ samples: 3, maxIterations: 1, method: 'relaxation' })); }),
+    thrownBy(function callsSolve() { solveInto(slabProblem({ samples: 4 }), poses); }), // the buffer
+    thrownBy(function callsSolve() { solveInto(slabProblem({ samples: 3 }), { poses, speed: poses }); }),
+  ];
+  for (const error of errors) {
+    assert.ok(error instanceof Se3MotionError, String(error));
+    const frames = error.stack.split('\n').filter((line) => /^\s+at /.test(line));
+    assert.match(frames[0], /callsSolve/, error.stack);
+    assert.doesNotMatch(error.stack, /se3-motion[/\\]npm/, error.stack);
+    assert.ok(error.stack.startsWith(`Se3MotionError: ${error.message}`), error.stack);
+    const keys = Object.keys(error);
+    assert.deepEqual(keys.slice(0, 2), ['field', 'code'], `${keys}`);
+    assert.ok(keys.every((key) => ['field', 'code', 'iterations', 'residual'].includes(key)), `${keys}`);
+    assert.equal(error.name, 'Se3MotionError');
+    assert.equal(String(error), `Se3MotionError: ${error.message}`);
+  }
+  assert.equal(errors[2].code, 'not-converged');
+  assert.deepEqual(Object.keys(errors[2]), ['field', 'code', 'iterations', 'residual']);
 });
 
 test('the error message for a wrong array length is exactly the CLI one', () => {

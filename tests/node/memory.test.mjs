@@ -15,10 +15,13 @@ v8.setFlagsFromString('--expose-gc');
 const gc = vm.runInNewContext('gc');
 
 // The wasm-bindgen glue the package's Node entry instantiated (same URL, same instance):
-// initSync() returns the existing exports, whose `memory` is the module's linear memory.
+// initSync() returns the existing exports, one of which is the module's linear memory (under a
+// minified name: scripts/minify.mjs).
 const installed = dirname(createRequire(import.meta.url).resolve('se3-motion/package.json'));
 const glue = await import(pathToFileURL(join(installed, 'npm', 'dist', 'se3_motion.js')).href);
-const memory = glue.initSync().memory;
+const memories = Object.values(glue.initSync()).filter((value) => value instanceof WebAssembly.Memory);
+assert.equal(memories.length, 1, 'the module exports one memory');
+const [memory] = memories;
 
 const problems = [
   cubeProblem({ kind: 'geodesic', samples: 11 }),
