@@ -101,6 +101,8 @@ export async function buildPackage({ force = false } = {}) {
   // the results are bit for bit the same). For this one invocation only, so that
   // native builds and the wasm tests keep their flags (CARGO_ENCODED_RUSTFLAGS,
   // \x1f-separated, replaces RUSTFLAGS, which stays unset here).
+  // The dependencies' sources first, so that their registry directories exist to be remapped.
+  run('cargo', ['fetch', '--quiet']);
   const rustflags = ['-Ctarget-feature=+simd128', '-Cllvm-args=-inline-threshold=95', ...registryRemaps()];
   log(`cargo build --release --lib --target wasm32-unknown-unknown (${rustflags.join(' ')})`);
   run('cargo', ['build', '--release', '--lib', '--target', 'wasm32-unknown-unknown'], {
