@@ -108,28 +108,43 @@ fn js_number(x: f64) -> NumberValue {
     wasm_bindgen::JsValue::from_f64(x).unchecked_into()
 }
 
+/// `s` split around its first byte `b` (ASCII), without `str::split_once`'s
+/// pattern searcher, which the wasm inlined at each call.
 #[cfg(target_arch = "wasm32")]
-fn push_zeros(out: &mut String, count: i32) {
+fn split_at_ascii(s: &str, b: u8) -> Option<(&str, &str)> {
+    let (head, tail) = s.split_at_checked(s.bytes().position(|c| c == b)?)?;
+    Some((head, tail.get(1..)?))
+}
+
+/// `out.push_str(s)`, kept out of line for the messages' string building:
+/// inlined, each call carried its own growth code into the wasm.
+#[inline(never)]
+pub(crate) fn append(out: &mut String, s: &str) {
+    out.push_str(s);
+}
+
+#[cfg(target_arch = "wasm32")]
+fn append_zeros(out: &mut String, count: i32) {
     for _ in 0..count {
-        out.push('0');
+        append(out, "0");
     }
 }
 
 /// [`Plain`] as a `String`.
 #[cfg(target_arch = "wasm32")]
 pub fn format_plain(x: f64) -> String {
-    let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
     if x.is_nan() {
         return "NaN".to_owned();
     }
+    let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
     if x.is_infinite() {
-        out.push_str("inf");
+        append(&mut out, "inf");
         return out;
     }
     let js = String::from(js_number(x.abs()).to_string_shortest());
     // JS writes 1e+21 and 1.5e-7 in exponent form, with one digit before the point.
-    let Some((mantissa, exponent)) = js.split_once('e') else {
-        out.push_str(&js);
+    let Some((mantissa, exponent)) = split_at_ascii(&js, b'e') else {
+        append(&mut out, &js);
         return out;
     };
     // JS writes the exponent as e+21 or e-7; read by hand (str::parse links a
@@ -144,22 +159,22 @@ pub fn format_plain(x: f64) -> String {
         magnitude
     } + 1; // digits before the point
            // One digit before the point, then `fraction`; joined from slices, as
-           // pushing each digit as a char took 1.x KB of the wasm.
-    let (lead, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+           // pushing each digit as a char took 0.8 KB of the wasm.
+    let (lead, fraction) = split_at_ascii(mantissa, b'.').unwrap_or((mantissa, ""));
     if point <= 0 {
-        out.push_str("0.");
-        push_zeros(&mut out, -point);
-        out.push_str(lead);
-        out.push_str(fraction);
+        append(&mut out, "0.");
+        append_zeros(&mut out, -point);
+        append(&mut out, lead);
+        append(&mut out, fraction);
     } else {
         let whole = (point as usize).saturating_sub(lead.len());
         let (before, after) = fraction.split_at_checked(whole).unwrap_or((fraction, ""));
-        out.push_str(lead);
-        out.push_str(before);
-        push_zeros(&mut out, (whole - before.len()) as i32);
+        append(&mut out, lead);
+        append(&mut out, before);
+        append_zeros(&mut out, (whole - before.len()) as i32);
         if !after.is_empty() {
-            out.push('.');
-            out.push_str(after);
+            append(&mut out, ".");
+            append(&mut out, after);
         }
     }
     out
@@ -197,7 +212,13 @@ pub fn format_exponential(x: f64) -> String {
     // The sign apart: JS writes -0 as 0e+0.
     let mut out = String::from(if x.is_sign_negative() { "-" } else { "" });
     let digits = String::from(js_number(x.abs()).to_exponential_shortest());
-    out.extend(digits.chars().filter(|&c| c != '+'));
+    match split_at_ascii(&digits, b'+') {
+        Some((mantissa, exponent)) => {
+            append(&mut out, mantissa);
+            append(&mut out, exponent);
+        }
+        None => append(&mut out, &digits),
+    }
     out
 }
 
@@ -225,27 +246,32 @@ pub fn quote(s: &str) -> String {
 /// took 1 KB of the wasm).
 pub fn quote_at_most(s: &str, max: usize) -> String {
     let mut out = String::with_capacity(s.len().min(max) + 2);
-    out.push('"');
+    append(&mut out, "\"");
     let mut chars = s.chars();
     for c in chars.by_ref().take(max) {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            '\r' => out.push_str("\\r"),
-            c if (c as u32) < 0x20 || c == '\u{7f}' => {
-                const HEX: &[u8; 16] = b"0123456789abcdef";
-                out.push_str("\\u00");
-                out.push(char::from(HEX[(c as usize >> 4) & 15]));
-                out.push(char::from(HEX[c as usize & 15]));
-            }
-            c => out.push(c),
+        let escape = match c {
+            '"' => "\\\"",
+            '\\' => "\\\\",
+            '\n' => "\\n",
+            '\t' => "\\t",
+            '\r' => "\\r",
+            _ => "",
+        };
+        if !escape.is_empty() {
+            append(&mut out, escape);
+        } else if (c as u32) < 0x20 || c == '\u{7f}' {
+            const HEX: &str = "0123456789abcdef";
+            let digit = |d: usize| HEX.get(d..d + 1).unwrap_or_default();
+            append(&mut out, "\\u00");
+            append(&mut out, digit((c as usize >> 4) & 15));
+            append(&mut out, digit(c as usize & 15));
+        } else {
+            append(&mut out, c.encode_utf8(&mut [0; 4]));
         }
     }
-    out.push('"');
+    append(&mut out, "\"");
     if chars.next().is_some() {
-        out.push('…');
+        append(&mut out, "…");
     }
     out
 }

@@ -8,7 +8,7 @@ use crate::boundary::Endpoint;
 use crate::error::{Error, Result};
 use crate::motion::Kind;
 use crate::so3;
-use crate::value::{format_exponential, format_number, quote_at_most, Value};
+use crate::value::{append, format_exponential, format_number, quote_at_most, Value};
 use nalgebra::Vector3;
 
 /// The entries of an object, checked against its allowed field names.
@@ -88,11 +88,13 @@ pub(super) fn join(prefix: &str, key: &str) -> String {
 }
 
 pub(super) fn quoted(names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| format!("\"{n}\""))
-        .collect::<Vec<_>>()
-        .join(", ")
+    let mut out = String::new();
+    for (i, name) in names.iter().enumerate() {
+        append(&mut out, if i == 0 { "\"" } else { ", \"" });
+        append(&mut out, name);
+        append(&mut out, "\"");
+    }
+    out
 }
 
 pub(super) fn one_of(names: &[&str]) -> String {

@@ -161,9 +161,12 @@ impl Reader<'_> {
                 for _ in 0..n {
                     units.push(self.integer(0xFFFF)? as u16);
                 }
-                Ok(char::decode_utf16(units)
-                    .map(|c| c.unwrap_or(char::REPLACEMENT_CHARACTER))
-                    .collect())
+                let mut text = String::with_capacity(n.min(PRESIZED));
+                for c in char::decode_utf16(units) {
+                    let c = c.unwrap_or(char::REPLACEMENT_CHARACTER);
+                    super::append(&mut text, c.encode_utf8(&mut [0; 4]));
+                }
+                Ok(text)
             }
             _ => {
                 self.at -= 1;
