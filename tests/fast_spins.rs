@@ -204,6 +204,33 @@ fn torque_free_motions_between_fast_spins_have_no_acceleration() {
     }
 }
 
+/// Regression: a box (1, 2, 3) tumbling about its largest axis at 5 rad/s,
+/// nutating by 0.3 of that: the relaxation found its free motion (L_a = 0) in
+/// one class and failed the other, and reported the failure. No motion costs
+/// less than zero, so a zero-cost motion now excludes the failed class.
+#[test]
+fn regression_a_free_motion_is_returned_when_the_other_class_fails() {
+    let g = Vector3::new(1.0, 2.0, 3.0);
+    let body = Body::from_inertia([1.0, 2.0, 3.0], 1.0).unwrap();
+    let r0 = rodrigues(&Vector3::new(
+        -0.979124827801859,
+        2.582884792940914,
+        0.5273850170336398,
+    ));
+    let w0 = Vector3::new(-0.9125587757029952, -0.990543749741925, 5.660348060294461);
+    let shot = shoot_free_motion(&g, &r0, &w0, 401, 50);
+    let (r1, w1) = shot[400];
+    let boundary = spinning_ends([r0, r1], [w0, w1]);
+    let rotations: Vec<_> = shot.iter().step_by(4).map(|(r, _)| *r).collect();
+    assert_returns(
+        &body,
+        &boundary,
+        &rotations,
+        1e-10 * 3.0 * 25.0,
+        "tumbling at 5 rad/s",
+    );
+}
+
 /// A coaxial spin-up of a body with G = αI, ω from a·e to b·e with
 /// R(1) = R(0)exp((a + b)/2·ê): (19) ≥ α‖w(1) − w(0)‖² for any curve (w = Rω,
 /// ∫‖ω̇‖² = ∫‖ẇ‖² ≥ ‖∫ẇ‖², Cauchy–Schwarz), attained by the uniform spin-up

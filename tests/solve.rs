@@ -361,6 +361,54 @@ fn auto_falls_back_to_the_cheapest_motion_found_where_the_relaxation_cannot_conv
     assert_eq!(methods, [Method::Relaxation, Method::Projection]);
 }
 
+/// Regression (session 18): where the centred search failed one class, and the
+/// moving frame found that class but failed the other, the moving frame's motion
+/// was dropped, so `auto` fell back to the projection (here 14,495) although the
+/// relaxation had found a cheaper motion (10,487).
+#[test]
+fn regression_auto_keeps_a_class_only_the_moving_frame_found() {
+    let json = r#"{ "kind": "minimum-acceleration", "method": "METHOD",
+  "body": { "inertia": [0.36694652026610075, 0.36694652026610075, 0.36694652026610075],
+            "mass": 4.47411601117781 },
+  "start": { "rotation": [-0.013100631576569497, -0.8863682500196157, 0.7171099292628632],
+             "position": [0, 0, 0],
+             "angularVelocity": [-17.884494460759228, -14.873334072720903, 24.38792399253979],
+             "velocity": [5.045010754919226, -9.863898400023157, 4.6099213482195065] },
+  "end": { "rotation": [-0.06285727714179994, -0.060712962742849964, 0.0005839008329972292],
+           "position": [5.109377646812042, 1.7420572165045465, 5.904193146966135],
+           "angularVelocity": [-13.640309784984433, 3.697827904646335, -3.1916344793079476],
+           "velocity": [-11.562469174492579, 3.2102004741798345, -0.06260594607913404] },
+  "samples": 41 BRANCH }"#;
+    let problem = |method: &str, branch: &str| {
+        let json = json.replace("METHOD", method).replace("BRANCH", branch);
+        Problem::from_json(&json).unwrap_or_else(|e| panic!("valid problem: {e}"))
+    };
+    let classes: Vec<Motion> = ["short", "long"]
+        .iter()
+        .filter_map(|b| solve(&problem("relaxation", &format!(r#", "branch": "{b}""#))).ok())
+        .collect();
+    assert_eq!(classes.len(), 1, "one class converges");
+    let found = &classes[0];
+    let projection = solved(&problem("projection", ""));
+    assert!(
+        found.energy < projection.energy,
+        "{} vs {}",
+        found.energy,
+        projection.energy
+    );
+    // The other class fails, and `auto` returns the motion of the one found.
+    assert!(matches!(
+        solve(&problem("relaxation", "")),
+        Err(Error::NotConverged { .. })
+    ));
+    let auto = solved(&problem("auto", ""));
+    assert_eq!(
+        (auto.method, auto.branch),
+        (Method::Relaxation, found.branch)
+    );
+    assert_eq!(auto.poses, found.poses);
+}
+
 /// Regression: a geodesic that did not converge was told to "reduce the
 /// boundary velocities", which geodesics do not use; and one iteration read
 /// "after 1 iterations".

@@ -449,25 +449,35 @@ impl BranchRequest<'_> {
             Ok(b) if self.challenges_short_winner(class, b, long_bound) => Some(Branch::Long),
             _ => return centred,
         };
-        let (moving, complete) = match self.search(moving_class, true, ceiling, long_bound) {
-            Ok(e) => (Some(e), true),
-            Err((_, _, other)) => (other.map(|o| *o), false),
+        let (moving, moving_failure) = match self.search(moving_class, true, ceiling, long_bound) {
+            Ok(e) => (Some(e), None),
+            Err((failed, failure, other)) => (other.map(|o| *o), Some((failed, failure))),
         };
         let centred = match centred {
             Ok(b) => Some(b),
             Err((failed, failure, other)) => {
                 let other = other.map(|o| *o);
-                // A complete moving-frame search represents (or excludes) every
-                // class asked for, the one the centred search failed on too; an
-                // incomplete one may still represent that class while the
-                // centred search represents the other.
-                let represented = complete
-                    || (other.is_some()
-                        && moving.as_ref().is_some_and(|m| m.problem.branch == failed));
-                if !represented {
-                    // The cheapest motion of the other class either search found.
-                    let other = cheapest([other, moving.filter(|m| m.problem.branch != failed)]);
-                    return Err((failed, failure, other.map(Box::new)));
+                let moving_found_failed =
+                    moving.as_ref().is_some_and(|m| m.problem.branch == failed);
+                match moving_failure {
+                    // A complete moving-frame search represents (or excludes) every
+                    // class asked for, the one the centred search failed on too.
+                    None => {}
+                    // Each search represents the class the other failed on.
+                    Some(_) if other.is_some() && moving_found_failed => {}
+                    // The moving frame found the centred search's failed class and
+                    // failed on the other, which the centred search did not find
+                    // either. Regression: its motion was dropped, and `auto` fell
+                    // back to a dearer projection.
+                    Some((moving_failed, moving_failure)) if moving_found_failed => {
+                        return Err((moving_failed, moving_failure, moving.map(Box::new)));
+                    }
+                    Some(_) => {
+                        // The cheapest motion of the other class either search found.
+                        let other =
+                            cheapest([other, moving.filter(|m| m.problem.branch != failed)]);
+                        return Err((failed, failure, other.map(Box::new)));
+                    }
                 }
                 other
             }
@@ -623,9 +633,18 @@ impl BranchRequest<'_> {
                 }
             }
         }
-        // A failed candidate is tolerable only if its class is represented or excluded.
+        // A failed candidate is tolerable only if its class is represented or
+        // excluded: by the long class's bound, or by a motion that costs nothing
+        // (to rounding; a free motion between its own ends, (19) = 0), which no
+        // motion undercuts.
+        let (w0, w1) = (
+            self.boundary.start.angular_velocity.norm(),
+            self.boundary.end.angular_velocity.norm(),
+        );
+        let rounding = 1e-12 * self.inertia.max() * w0.max(w1).max(self.short.norm()).powi(2);
         for (branch, failure) in failures {
             let excluded = match (&best, branch) {
+                (Some(b), _) if b.rotational <= rounding => true,
                 (Some(b), Branch::Long) => long_bound > b.rotational,
                 _ => false,
             };
